@@ -1,0 +1,38 @@
+# kinsym: every target installs what it needs into .venv by itself.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+export MPLBACKEND := Agg
+export PYTHONHASHSEED := 0
+
+.PHONY: setup test test-unit test-notebooks reproduce lab bench lint clean
+
+setup: $(STAMP)
+
+$(STAMP): pyproject.toml constraints.txt
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -c constraints.txt -e ".[test,notebooks,dev]"
+	$(PY) -m ipykernel install --sys-prefix --name kinsym --display-name "kinsym (.venv)" >/dev/null
+	touch $(STAMP)
+
+test: $(STAMP)
+	$(PY) -m ruff check kinsym tests scripts benchmarks
+	$(PY) -m pytest tests
+	$(PY) -m pytest -p no:randomly --nbval-lax --nbval-current-env notebooks
+
+reproduce: $(STAMP)
+	$(PY) scripts/reproduce.py
+
+lab: $(STAMP)
+	$(VENV)/bin/jupyter lab notebooks
+
+bench: $(STAMP)
+	$(PY) benchmarks/run.py
+
+lint: $(STAMP)
+	$(PY) -m ruff check kinsym tests scripts benchmarks
+
+clean:
+	rm -rf build .pytest_cache .ruff_cache kinsym/__pycache__ tests/__pycache__

@@ -1,0 +1,7 @@
+"""``python -m kinsym`` runs the same CLI as ``kinsym``."""
+
+import sys
+
+from kinsym.cli import main
+
+sys.exit(main())

@@ -1,0 +1,86 @@
+"""``kinsym`` command line: one subcommand per capability.
+
+Bad input prints one line on stderr and exits 2, never a traceback.
+Each subcommand lives beside its capability and registers itself here.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import math
+import sys
+from collections.abc import Sequence
+
+from kinsym.errors import InputError, NumericalError
+
+# name -> module exposing register(subparsers) and run(args) -> dict | str
+SUBCOMMANDS = {
+    "fourbar": "kinsym.fourbar.cli",
+    "focal": "kinsym.focal.cli",
+    "spherical": "kinsym.spherical.cli",
+}
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports usage errors as one line and exit code 2."""
+
+    def error(self, message: str):  # noqa: D401
+        self.exit(2, f"kinsym: error: {message}\n")
+
+
+def _modules() -> dict:
+    mods = {}
+    for name, path in SUBCOMMANDS.items():
+        try:
+            mods[name] = importlib.import_module(path)
+        except ModuleNotFoundError as exc:
+            if exc.name != path:  # a real import failure inside the module
+                raise
+    return mods
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="kinsym",
+        description="Kinematic synthesis of steering mechanisms (Yao & Angeles).",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for mod in _modules().values():
+        mod.register(sub)
+    return parser
+
+
+def _check_no_nan(obj, where: str = "result") -> None:
+    """Refuse to print NaN or inf anywhere in a result."""
+    if isinstance(obj, float) and not math.isfinite(obj):
+        raise NumericalError(f"{where} is not finite ({obj}); refusing to print it")
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            _check_no_nan(v, f"{where}.{k}")
+    elif isinstance(obj, (list, tuple)):
+        for i, v in enumerate(obj):
+            _check_no_nan(v, f"{where}[{i}]")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        out = args.run(args)
+        if isinstance(out, dict):
+            _check_no_nan(out)
+            out = json.dumps(out, indent=2)
+    except InputError as exc:
+        print(f"kinsym {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except NumericalError as exc:
+        print(f"kinsym {args.command}: numerical error: {exc}", file=sys.stderr)
+        return 2
+    print(out)
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

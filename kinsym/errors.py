@@ -1,0 +1,108 @@
+"""The input contract shared by every public entry point.
+
+Every check raises :class:`InputError` whose message names the parameter, the
+value received and what is allowed, so the CLI can print it as one line.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from numbers import Integral, Real
+
+__all__ = [
+    "InputError",
+    "NumericalError",
+    "check_finite",
+    "check_positive",
+    "check_int",
+    "check_interval",
+    "collect",
+]
+
+
+class InputError(ValueError):
+    """A parameter outside its allowed range (a ValueError subclass)."""
+
+
+class NumericalError(RuntimeError):
+    """A computation that cannot be completed or certified; never silent."""
+
+
+def _fmt(value: object) -> str:
+    return repr(value) if not isinstance(value, float) else f"{value!r}"
+
+
+def _as_real(name: str, value: object) -> float:
+    if isinstance(value, bool) or not isinstance(value, Real):
+        try:
+            value = float(value)  # accepts numpy scalars, mpf, Fraction, str
+        except (TypeError, ValueError):
+            raise InputError(
+                f"{name}={_fmt(value)} is not a number; allowed: a finite real number"
+            ) from None
+    return float(value)
+
+
+def check_finite(name: str, value: object) -> float:
+    """Return ``value`` as float; raise unless it is a finite real number."""
+    v = _as_real(name, value)
+    if not math.isfinite(v):
+        raise InputError(f"{name}={_fmt(value)} is not finite; allowed: a finite real")
+    return v
+
+
+def check_positive(name: str, value: object, *, upper: float | None = None) -> float:
+    """A finite real in (0, upper) (upper open), or (0, inf) when upper is None."""
+    v = check_finite(name, value)
+    if v <= 0 or (upper is not None and v >= upper):
+        allowed = f"0 < {name} < {upper:g}" if upper is not None else f"{name} > 0"
+        raise InputError(f"{name}={_fmt(value)} is out of range; allowed: {allowed}")
+    return v
+
+
+def check_interval(
+    name: str, value: object, lo: float, hi: float, *, closed: bool = False
+) -> float:
+    """A finite real inside (lo, hi), or [lo, hi] when ``closed``."""
+    v = check_finite(name, value)
+    inside = lo <= v <= hi if closed else lo < v < hi
+    if not inside:
+        br = ("[", "]") if closed else ("(", ")")
+        raise InputError(
+            f"{name}={_fmt(value)} is out of range; allowed: "
+            f"{br[0]}{lo:g}, {hi:g}{br[1]}"
+        )
+    return v
+
+
+def check_int(name: str, value: object, lo: int, hi: int | None = None) -> int:
+    """An integer in [lo, hi] (hi=None: no upper bound)."""
+    allowed = f"an integer >= {lo}" if hi is None else f"an integer in [{lo}, {hi}]"
+    if isinstance(value, bool) or not isinstance(value, Integral):
+        if isinstance(value, float) and value.is_integer():
+            value = int(value)
+        else:
+            raise InputError(
+                f"{name}={_fmt(value)} is not an integer; allowed: {allowed}")
+    v = int(value)
+    if v < lo or (hi is not None and v > hi):
+        raise InputError(f"{name}={v!r} is out of range; allowed: {allowed}")
+    return v
+
+
+def collect(checks: Iterable[tuple]) -> list:
+    """Run every ``(func, *args)`` check and raise one InputError naming all problems.
+
+    Returns the checked values in order when all pass.
+    """
+    values, problems = [], []
+    for func, *args in checks:
+        try:
+            values.append(func(*args))
+        except InputError as exc:
+            problems.append(str(exc))
+            values.append(None)
+    if problems:
+        raise InputError("; ".join(problems))
+    return values

@@ -1,0 +1,89 @@
+"""Numeric kernels lambdified from the derived bundle (the only sympy use
+on the numeric side, done once per process at first use, never at import).
+
+Argument order puts the unknowns first: ``kernel(x, y, M)`` with ``M`` the
+ten moments in :data:`kinsym.symbols.MOMENT_NAMES` order (scalars or equal-
+shaped arrays). ``modules="numpy"`` for the fast path, ``"mpmath"`` for
+polishing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+from typing import Any
+
+import sympy as sp
+
+from kinsym import cache as _cache
+from kinsym.fourbar import derivation
+from kinsym.symbols import a1, moment_symbols, phi1, phi2, rho, x, y
+
+__all__ = ["Kernels", "kernels", "octic_cse"]
+
+_MOD = "numpy"
+
+
+def _octic_exprs() -> list[sp.Expr]:
+    b = derivation.bundle()
+    return [b[f"r{k}"] for k in range(8, -1, -1)]
+
+
+def _derive_octic_cse() -> dict[str, sp.Expr]:
+    reps, reduced = sp.cse(_octic_exprs())
+    out = {f"sub{i}": sp.Tuple(s, e) for i, (s, e) in enumerate(reps)}
+    out.update({f"red{i}": e for i, e in enumerate(reduced)})
+    return out
+
+
+@cache
+def octic_cse() -> tuple[list[tuple[sp.Symbol, sp.Expr]], list[sp.Expr]]:
+    """Common subexpressions of r8..r0, cached on disk as expressions."""
+    from kinsym.fourbar import kernels as this
+
+    blob = _cache.cached_expressions("octic-cse", _derive_octic_cse,
+                                     (*derivation._MODULES, this))
+    n_sub = sum(1 for k in blob if k.startswith("sub"))
+    reps = [tuple(blob[f"sub{i}"]) for i in range(n_sub)]
+    reduced = [blob[f"red{i}"] for i in range(9)]
+    return reps, reduced
+
+
+@dataclass(frozen=True)
+class Kernels:
+    """Lambdified kernels for one backend ("numpy" or "mpmath")."""
+
+    data: Any  # (phi1, phi2) -> (A, B, C, D), eq. (9b)
+    phi2: Any  # (phi1, rho) -> phi2 on the steering condition, eq. (3a)
+    octic: Any  # (M) -> [r8, ..., r0], eq. (16)
+    cubics: Any  # (y, M) -> [p1..p4, q1..q4], eqs. (12)-(13)
+    grad: Any  # (x, y, M) -> [dz/dx, dz/dy], eq. (11)
+    hess: Any  # (x, y, M) -> [hxx, hxy, hyy]
+    z: Any  # (x, y, M) -> z, eq. (10a)
+    links: Any  # (x, y) -> [k2, beta, a2/a1, a3/a1], eqs. (17)-(18) derived
+    pqr: Any  # (phi1, x, y) -> [P, Q, R]: P cos phi2 + Q sin phi2 + R = 0
+    f: Any  # (phi1, phi2, x, y) -> f, eq. (9a) derived
+
+
+@cache
+def kernels(backend: str = "numpy") -> Kernels:
+    """Build (once per backend) every kernel from the derived expressions."""
+    b = derivation.bundle()
+    M = moment_symbols()
+    lam = lambda args, ex, **kw: sp.lambdify(args, ex, modules=backend, **kw)  # noqa: E731
+    reps, reduced = octic_cse()
+    fxy = sum(b[f"c{j}"] * b[j] for j in "ABCD")
+    return Kernels(
+        data=lam((phi1, phi2), [b[j] for j in "ABCD"]),
+        phi2=lam((phi1, rho), b["phi2"]),
+        octic=lam([M], _octic_exprs(), cse=lambda _e: (reps, reduced)),
+        cubics=lam((y, M), [b[f"p{i}"] for i in range(1, 5)]
+                   + [b[f"q{i}"] for i in range(1, 5)]),
+        grad=lam((x, y, M), [b["gx"], b["gy"]], cse=True),
+        hess=lam((x, y, M), [b["hxx"], b["hxy"], b["hyy"]], cse=True),
+        z=lam((x, y, M), b["z"], cse=True),
+        links=lam((x, y), [b["k2"], b["beta"], b["a2"].subs(a1, 1),
+                           b["a3"].subs(a1, 1)]),
+        pqr=lam((phi1, x, y), [b["P"], b["Q"], b["R"]], cse=True),
+        f=lam((phi1, phi2, x, y), fxy),
+    )

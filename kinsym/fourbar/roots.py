@@ -1,0 +1,97 @@
+"""All real roots of the octic (16), none lost to floating point.
+
+Rounding can turn two close real roots into a complex pair with a small
+imaginary part; a plain ``|Im| < tol`` filter would then drop real critical
+points silently. Here every root whose reality is in doubt sends the whole
+decision to exact isolation (:mod:`kinsym.fourbar.certify`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mpmath as mp
+import numpy as np
+
+from kinsym.fourbar.certify import Certificate, certify_octic
+
+__all__ = ["RealRoots", "real_roots_float", "real_roots_mp"]
+
+REAL_TOL = 1e-9  # |Im| below this (relative) is rounding of a real root
+DOUBT_TOL = 1e-3  # |Im| below this is in doubt: decide exactly
+CLUSTER_TOL = 1e-5  # real roots closer than this may be a rounded pair
+
+
+@dataclass
+class RealRoots:
+    """Real roots y of the octic and how their count was decided."""
+
+    y: list  # floats or mpf, ascending
+    method: str  # "float", "mpmath" or "certified"
+    certificate: Certificate | None = None
+    leading_small: bool = False  # |r8| tiny: roots near infinity
+
+
+def _certified(M) -> RealRoots:
+    cert = certify_octic(M)
+    ys = []
+    for lo, hi, _mult in cert.intervals:
+        ys.append(0.5 * (lo + hi))
+    return RealRoots(y=ys, method="certified", certificate=cert)
+
+
+def real_roots_float(r: np.ndarray, M: np.ndarray) -> RealRoots:
+    """Real roots from float64 coefficients ``r = [r8..r0]``.
+
+    Falls back to certified isolation when any root is nearly real, two real
+    roots nearly coincide, or the leading coefficient nearly vanishes.
+    """
+    r = np.asarray(r, dtype=float)
+    scale = np.max(np.abs(r))
+    if not np.isfinite(scale) or scale == 0:
+        return _certified(M)
+    rn = r / scale
+    lead = int(np.argmax(np.abs(rn) > 1e-14))
+    roots = np.roots(rn[lead:])
+    mag = np.maximum(1.0, np.abs(roots))
+    im = np.abs(roots.imag) / mag
+    doubt = np.any((im > REAL_TOL) & (im < DOUBT_TOL)) or lead > 0 or abs(rn[0]) < 1e-10
+    real = np.sort(roots[im <= REAL_TOL].real)
+    if real.size > 1 and np.any(np.diff(real) < CLUSTER_TOL * np.maximum(1, np.abs(real[1:]))):
+        doubt = True
+    if doubt:
+        out = _certified(M)
+        out.leading_small = lead > 0 or abs(rn[0]) < 1e-10
+        return out
+    return RealRoots(y=list(real), method="float")
+
+
+def real_roots_mp(r: list, M: list, digits: int) -> RealRoots:
+    """Real roots at the current mpmath precision (``digits`` significant).
+
+    mpmath's polyroots (Durand-Kerner) finds all eight; a root counts as real
+    when its imaginary part is below 10^(-digits/2) relative, and any root in
+    the doubt band is decided by exact isolation instead.
+    """
+    scale = max(abs(c) for c in r)
+    if scale == 0:
+        return _certified([float(m) for m in M])
+    rn = [c / scale for c in r]
+    lead = 0
+    while abs(rn[lead]) < mp.mpf(10) ** (-digits):
+        lead += 1
+    roots = mp.polyroots(rn[lead:], maxsteps=400, extraprec=4 * digits)
+    real_tol = mp.mpf(10) ** (-(digits // 2))
+    doubt_tol = mp.mpf(10) ** (-4)
+    real, doubt = [], lead > 0
+    for z in roots:
+        z = mp.mpc(z)
+        rel = abs(z.imag) / max(1, abs(z))
+        if rel <= real_tol:
+            real.append(z.real)
+        elif rel < doubt_tol:
+            doubt = True
+    real.sort()
+    if doubt:
+        return _certified(M)
+    return RealRoots(y=real, method="mpmath")

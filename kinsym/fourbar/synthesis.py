@@ -1,0 +1,282 @@
+"""Every critical point of the steering four-bar's design error (Sec. 2.3).
+
+``synthesize`` runs the octic route: moments -> r8..r0 -> all real roots y
+(none dropped) -> x by back-substitution -> Newton polish (float64, then
+mpmath at ``digits``) -> kind from the Hessian -> link lengths -> structural
+error from exact loop closure.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+import mpmath as mp
+import numpy as np
+
+from kinsym.errors import InputError, NumericalError, check_int, check_positive
+from kinsym.fourbar import polish
+from kinsym.fourbar.certify import Certificate, certify_octic
+from kinsym.fourbar.data import Problem, make_problem, moments, moments_mp
+from kinsym.fourbar.kernels import kernels
+from kinsym.fourbar.roots import real_roots_float, real_roots_mp
+from kinsym.fourbar.structural import structural_error
+
+__all__ = ["CriticalPoint", "FourBarSynthesis", "synthesize", "DIGITS_RANGE"]
+
+DIGITS_RANGE = (15, 1000)
+COUPLER_MIN = 0.01  # |a3| / a1 below this: "virtually a triangle" (Sec. 2.4.1)
+SAME_POINT = 1e-7
+
+
+@dataclass
+class CriticalPoint:
+    """One real critical point of z (eq. 10a) and the linkage it defines."""
+
+    x: float
+    y: float
+    k2: float
+    beta_deg: float
+    a1: float
+    a2: float
+    a3: float
+    a4: float
+    kind: str  # "minimum", "saddle", "maximum" or "degenerate"
+    z: float
+    residual: float  # max |dz/dx|, |dz/dy| at the polished point
+    structural_error_rms_deg: float | None
+    structural_error_max_deg: float | None
+    assemblable: bool
+    hessian_eigenvalues: tuple[float, float]
+    flags: list[str] = field(default_factory=list)
+    x_hp: str | None = None  # high-precision decimal strings (digits path)
+    y_hp: str | None = None
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["hessian_eigenvalues"] = list(self.hessian_eigenvalues)
+        return d
+
+
+@dataclass
+class FourBarSynthesis:
+    """Result of :func:`synthesize`; ``to_dict()`` is the CLI's JSON."""
+
+    problem: Problem
+    digits: int | None
+    octic: list[float]  # r8..r0, highest degree first
+    critical_points: list[CriticalPoint]
+    root_method: str
+    moments: list[float]
+    certificate: Certificate | None = None
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def global_minimum(self) -> int | None:
+        """Index of the lowest-z assemblable minimum, or None."""
+        for i, cp in enumerate(self.critical_points):
+            if cp.kind == "minimum" and cp.assemblable:
+                return i
+        return None
+
+    def to_dict(self) -> dict:
+        p = self.problem
+        out = {
+            "input": {"rho": p.rho, "phi1_deg": [p.lo_deg, p.hi_deg], "n": p.n,
+                      "digits": self.digits, "a1": self.critical_points[0].a1
+                      if self.critical_points else None,
+                      "data_convention": "n points uniform in phi1 over [lo, hi], "
+                      "ends included; phi2 from the steering condition (3a)"},
+            "precision": {"digits": self.digits,
+                          "arithmetic": "mpmath" if self.digits else "float64",
+                          "residual": "max(|dz/dx|, |dz/dy|) at the polished point",
+                          "root_count_method": self.root_method},
+            "octic": self.octic,
+            "critical_points": [cp.to_dict() for cp in self.critical_points],
+            "global_minimum": self.global_minimum,
+            "notes": self.notes,
+        }
+        if self.certificate is not None:
+            out["certificate"] = self.certificate.to_dict()
+        return out
+
+
+def _check_digits(digits) -> int | None:
+    if digits is None:
+        return None
+    return check_int("digits", digits, *DIGITS_RANGE)
+
+
+def _classify(hxx: float, hxy: float, hyy: float) -> tuple[str, tuple[float, float]]:
+    ev = np.linalg.eigvalsh(np.array([[hxx, hxy], [hxy, hyy]], dtype=float))
+    lo, hi = float(ev[0]), float(ev[1])
+    big = max(abs(lo), abs(hi))
+    if big == 0 or min(abs(lo), abs(hi)) <= 1e-10 * big:
+        return "degenerate", (lo, hi)
+    if lo > 0:
+        return "minimum", (lo, hi)
+    if hi < 0:
+        return "maximum", (lo, hi)
+    return "saddle", (lo, hi)
+
+
+def _dedupe(points: list[tuple]) -> list[tuple]:
+    out: list[tuple] = []
+    for pt in points:
+        if not any(abs(pt[0] - q[0]) <= SAME_POINT * (1 + abs(q[0]))
+                   and abs(pt[1] - q[1]) <= SAME_POINT * (1 + abs(q[1])) for q in out):
+            out.append(pt)
+    return out
+
+
+def _is_origin(x, y) -> bool:
+    return abs(x) < 1e-12 and abs(y) < 1e-12
+
+
+def _float_points(M: np.ndarray, ys: list[float]) -> list[tuple[float, float, float]]:
+    pts = []
+    for yv in ys:
+        for xv in polish.x_candidates(float(yv), M):
+            x, y, res = polish.newton_float(xv, float(yv), M)
+            if not _is_origin(x, y):
+                pts.append((x, y, res))
+    return _dedupe(pts)
+
+
+def _mp_points(problem: Problem, digits: int, seeds: list[tuple], notes: list[str]):
+    """All critical points at ``digits``; precision is raised where in doubt."""
+    work = digits
+    for _attempt in range(3):
+        with mp.workdps(work + 10):
+            p1, p2 = problem.phi_mp()
+            M = moments_mp(p1, p2)
+            r = kernels("mpmath").octic(M)
+            roots = real_roots_mp(r, M, work)
+            pts, all_ok = [], True
+            for yv in roots.y:
+                seeds_y = [s for s in seeds if abs(s[1] - float(yv)) < 1e-6 * (1 + abs(s[1]))]
+                xs = [s[0] for s in seeds_y] or polish.x_candidates_mp(mp.mpf(yv), M)
+                for xv in xs:
+                    x, y, res, ok = polish.newton_mp(xv, yv, M, work)
+                    all_ok &= ok
+                    if not _is_origin(x, y):
+                        pts.append((x, y, res, ok))
+            pts = _dedupe(pts)
+            if all_ok:
+                return pts, M, r, roots, work
+        notes.append(f"Newton did not converge at {work} digits; precision raised "
+                     f"to {2 * work}")
+        work *= 2
+    notes.append(f"some points remain ill-conditioned at {work // 2} digits "
+                 "(flag 'ill_conditioned')")
+    return pts, M, r, roots, work // 2
+
+
+def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
+               n: int = 40, digits: int | None = 50, a1: float = 1.0,
+               certify: bool = False) -> FourBarSynthesis:
+    """All real critical points of the design error z (eq. 10a).
+
+    Parameters
+    ----------
+    rho : b/a, kingpin track over wheelbase (eq. 3b), 0 < rho <= 10.
+    phi1_deg : (lo, hi) range of phi1 in degrees, -90 < lo < 0 < hi < acot(rho).
+    n : number of data points (>= 3), uniform in phi1, ends included.
+    digits : mpmath precision for polishing (15..1000); None = float64 fast path.
+    a1 : kingpin distance AD in metres (> 0); link lengths scale with it.
+    certify : also prove the real-root count by exact isolation (flint).
+
+    Returns
+    -------
+    FourBarSynthesis whose critical points are sorted by z, lowest first.
+    """
+    problems = []
+    try:
+        problem = make_problem(rho, phi1_deg, n)
+    except InputError as exc:
+        problems.append(str(exc))
+    try:
+        digits = _check_digits(digits)
+    except InputError as exc:
+        problems.append(str(exc))
+    try:
+        a1 = check_positive("a1", a1)
+    except InputError as exc:
+        problems.append(str(exc))
+    if problems:
+        raise InputError("; ".join(problems))
+
+    k = kernels("numpy")
+    p1, p2 = problem.phi()
+    M = moments(p1, p2)
+    r = np.array(k.octic(list(M)), dtype=float)
+    roots = real_roots_float(r, M)
+    pts = _float_points(list(M), roots.y)
+    notes: list[str] = []
+    method = roots.method
+    cert = roots.certificate
+    hp: dict[int, tuple[str, str]] = {}
+    ill: set[int] = set()
+    Mk = list(M)
+    if digits is not None:
+        mpts, Mmp, rmp, mroots, used = _mp_points(problem, digits, pts, notes)
+        if len(mpts) != len(pts):
+            notes.append(f"float64 found {len(pts)} critical points, mpmath at "
+                         f"{used} digits found {len(mpts)}; the higher precision wins")
+        for fx, fy, _ in pts:
+            if not any(abs(fx - float(q[0])) < 1e-6 * (1 + abs(fx))
+                       and abs(fy - float(q[1])) < 1e-6 * (1 + abs(fy)) for q in mpts):
+                notes.append(f"float64 point ({fx:.8g}, {fy:.8g}) has no mpmath "
+                             "counterpart; dropped in favour of the higher precision")
+        r = [float(c) for c in rmp]
+        Mk = [float(m) for m in Mmp]
+        method = mroots.method
+        cert = mroots.certificate or cert
+        pts = []
+        for i, (x, y, res, ok) in enumerate(mpts):
+            pts.append((float(x), float(y), float(res)))
+            hp[i] = (mp.nstr(x, digits), mp.nstr(y, digits))
+            if not ok:
+                ill.add(i)
+    if certify and cert is None:
+        cert = certify_octic(Mk)
+    if cert is not None and cert.n_real != len({round(p[1], 9) for p in pts}):
+        raise NumericalError(
+            f"certificate proves {cert.n_real} real roots of the octic but "
+            f"{len({round(p[1], 9) for p in pts})} distinct y were polished")
+    cps = [_critical_point(i, x, y, res, problem, a1, Mk, hp, ill)
+           for i, (x, y, res) in enumerate(pts)]
+    cps.sort(key=lambda c: c.z)
+    return FourBarSynthesis(problem=problem, digits=digits, octic=list(map(float, r)),
+                            critical_points=cps, root_method=method,
+                            moments=[float(m) for m in Mk], certificate=cert,
+                            notes=notes)
+
+
+def _critical_point(i, x, y, res, problem, a1, M, hp, ill) -> CriticalPoint:
+    k = kernels("numpy")
+    k2, beta, a2n, a3n = (float(v) for v in k.links(x, y))
+    kind, ev = _classify(*(float(v) for v in k.hess(x, y, M)))
+    se = structural_error(x, y, problem.rho, problem.lo_deg, problem.hi_deg)
+    flags = []
+    if abs(a3n) < COUPLER_MIN:
+        flags.append("near_zero_coupler")
+    if a3n < 0:
+        flags.append("crossed")
+    if not se.assemblable:
+        flags.append("not_assemblable_over_range")
+    if abs(x) < 1e-6:
+        flags.append("x_near_zero_parallelogram")
+    if abs(y) < 1e-6:
+        flags.append("y_near_zero_aligned")
+    if i in ill:
+        flags.append("ill_conditioned")
+    assemblable = se.assemblable and abs(a3n) >= COUPLER_MIN and abs(x) >= 1e-6 \
+        and abs(y) >= 1e-6
+    xs, ys = hp.get(i, (None, None))
+    return CriticalPoint(
+        x=x, y=y, k2=k2, beta_deg=math.degrees(beta), a1=a1, a2=a1 * a2n,
+        a3=a1 * a3n, a4=a1 * a2n, kind=kind, z=float(k.z(x, y, M)), residual=res,
+        structural_error_rms_deg=se.rms_deg, structural_error_max_deg=se.max_deg,
+        assemblable=assemblable, hessian_eigenvalues=ev, flags=flags,
+        x_hp=xs, y_hp=ys)
