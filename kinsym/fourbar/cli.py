@@ -1,0 +1,99 @@
+"""``kinsym fourbar``: every critical point of the steering four-bar."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from kinsym.errors import InputError
+from kinsym.fourbar.synthesis import DIGITS_RANGE, FourBarSynthesis, synthesize
+
+__all__ = ["register", "run", "format_table"]
+
+
+def _real(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    return v
+
+
+def _int(text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+
+
+def _digits(text: str) -> int | None:
+    if text.lower() in ("none", "float", "float64"):
+        return None
+    return _int(text)
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "fourbar",
+        help="all critical points of the steering four-bar (paper Sec. 2)",
+        description="Synthesize the symmetric steering four-bar by the octic "
+        "route: every real critical point of the least-squares design error, "
+        "classified, polished and turned into link lengths.",
+    )
+    p.add_argument("--rho", type=_real, required=True,
+                   help="b/a, kingpin track over wheelbase (dimensionless, eq. 3b)")
+    p.add_argument("--phi1", type=_real, nargs=2, metavar=("LO", "HI"),
+                   default=(-40.0, 31.1918),
+                   help="range of the wheel angle phi1 in degrees, LO < 0 < HI "
+                   "(default: -40 31.1918)")
+    p.add_argument("--n", type=_int, default=40,
+                   help="number of data points, uniform in phi1, ends included "
+                   "(default 40)")
+    p.add_argument("--digits", type=_digits, default=50,
+                   help=f"mpmath polishing precision in decimal digits "
+                   f"({DIGITS_RANGE[0]}..{DIGITS_RANGE[1]}), or 'none' for the "
+                   "float64 fast path (default 50)")
+    p.add_argument("--a1", type=_real, default=1.0,
+                   help="kingpin distance AD in metres (default 1)")
+    p.add_argument("--certify", action="store_true",
+                   help="prove the number of real roots by exact isolation "
+                   "and add a 'certificate' to the output")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=run)
+
+
+def run(args) -> dict | str:
+    if not all(math.isfinite(v) for v in (*args.phi1, args.rho, args.a1)):
+        bad = [f"{n}={v!r}" for n, v in (("rho", args.rho), ("a1", args.a1),
+               ("phi1[0]", args.phi1[0]), ("phi1[1]", args.phi1[1]))
+               if not math.isfinite(v)]
+        raise InputError(f"{', '.join(bad)} not finite; allowed: finite reals")
+    res = synthesize(args.rho, phi1_deg=tuple(args.phi1), n=args.n,
+                     digits=args.digits, a1=args.a1, certify=args.certify)
+    return res.to_dict() if args.json else format_table(res)
+
+
+def _fmt(v, spec: str) -> str:
+    return "-" if v is None else format(v, spec)
+
+
+def format_table(res: FourBarSynthesis) -> str:
+    """A readable table of the critical points, lowest z first."""
+    p = res.problem
+    lines = [
+        f"steering four-bar: rho={p.rho:g}, phi1 in [{p.lo_deg:g}, {p.hi_deg:g}] "
+        f"deg, n={p.n}, precision="
+        f"{res.digits if res.digits else 'float64'} ({res.root_method} root count)",
+        f"{'#':>2} {'kind':<10} {'x':>9} {'y':>9} {'beta':>8} {'a2=a4':>8} "
+        f"{'a3':>8} {'z':>10} {'e_rms':>7} {'e_max':>7}  flags",
+    ]
+    for i, c in enumerate(res.critical_points):
+        star = "*" if i == res.global_minimum else " "
+        lines.append(
+            f"{i:>2}{star}{c.kind:<10} {c.x:>9.5f} {c.y:>9.5f} {c.beta_deg:>8.3f} "
+            f"{c.a2:>8.4f} {c.a3:>8.4f} {c.z:>10.3e} "
+            f"{_fmt(c.structural_error_rms_deg, '7.4f')} "
+            f"{_fmt(c.structural_error_max_deg, '7.4f')}  {','.join(c.flags)}")
+    lines.append("beta and e_rms/e_max (structural error) in degrees; lengths in "
+                 "the unit of a1; * = global minimum")
+    return "\n".join(lines)
