@@ -1,0 +1,54 @@
+"""Mobility (crank) conditions of the spherical four-bar (derivation Step 5).
+
+The input turns fully iff A^2 + B^2 - C^2 >= 0 for every Th. As a function
+of x = cos(Th), g = -(A^2 + B^2 - C^2) is a quadratic with leading
+coefficient k2^2 + 1 - k3^2 = k2^2 + sin^2(alpha1) > 0 (convex), so its
+maximum over [-1, 1] is at x = +-1:
+  (k1 + k2)^2 - (k3 - k4)^2 <= 0 and (k1 - k2)^2 - (k3 + k4)^2 <= 0,
+which are Zheng & Angeles' conditions printed in Sec. 4.3. The output's are
+the same with (k1, k2, k4) -> (k1, -k4, -k2) analogues (derived, not printed):
+  (k1 - k4)^2 - (k2 + k3)^2 <= 0 and (k1 + k4)^2 - (k2 - k3)^2 <= 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from kinsym.spherical import _kernels
+from kinsym.spherical.position import input_angles, output_angles
+
+__all__ = ["Mobility", "mobility", "full_rotation"]
+
+
+@dataclass(frozen=True)
+class Mobility:
+    """The four end-point values g(+-1) (<= 0 means satisfied) and verdicts."""
+
+    in_plus: float
+    in_minus: float
+    out_plus: float
+    out_minus: float
+
+    @property
+    def input_is_crank(self) -> bool:
+        return self.in_plus <= 0 and self.in_minus <= 0
+
+    @property
+    def output_is_crank(self) -> bool:
+        return self.out_plus <= 0 and self.out_minus <= 0
+
+
+def mobility(k) -> Mobility:
+    """Mobility conditions for k = (k1, k2, k3, k4)."""
+    vals = _kernels.mobility()(tuple(float(t) for t in k))
+    return Mobility(*(float(v) for v in vals))
+
+
+def full_rotation(k, which: str = "input", n: int = 7201) -> bool:
+    """Simulate a full turn of the input (or output): True iff every one of
+    n equally spaced configurations assembles (a check of :func:`mobility`)."""
+    t = np.linspace(-np.pi, np.pi, n)
+    br = output_angles(t, k) if which == "input" else input_angles(t, k)
+    return bool(np.all(br.ok))
