@@ -1,5 +1,18 @@
-"""Focal six-bar equivalent of the steering four-bar (paper Sec. 3)."""
+"""Focal six-bar equivalent of the steering four-bar (paper Sec. 3).
 
+Synthesis (eqs. 19a-20), position analysis driven by SF, the general form
+(eqs. 21-29) and transmission quality (eq. 30).  See
+:mod:`kinsym.focal.derivation` for the sympy derivation behind every kernel.
+"""
+
+from kinsym.focal.api import focal, fourbar_from_json, summarize
+from kinsym.focal.general import (
+    GeneralFocal,
+    equilateral_example,
+    general_io_check,
+    general_joints,
+    generalize,
+)
 from kinsym.focal.position import (
     IOCheck,
     SixBarState,
@@ -20,22 +33,44 @@ from kinsym.focal.synthesis import (
     paper_example,
     synthesize,
 )
+from kinsym.focal.transmission import (
+    QualityCurve,
+    gamma_range,
+    general_quality,
+    quality,
+    quality_curve,
+    transmission_angles,
+)
 
 __all__ = [
     "PAPER_EXAMPLE",
     "STEERING_RANGE_DEG",
     "FocalSixBar",
     "FourBar",
+    "GeneralFocal",
     "IOCheck",
+    "QualityCurve",
     "SixBarState",
+    "equilateral_example",
+    "focal",
+    "fourbar_from_json",
     "fourbar_from_lengths",
     "fourbar_sigma2",
     "gamma_from_phi1",
+    "gamma_range",
+    "general_io_check",
+    "general_joints",
+    "general_quality",
+    "generalize",
     "io_check",
     "joints",
     "lambda_roots",
     "mobility_range",
     "paper_example",
+    "quality",
+    "quality_curve",
     "reference",
+    "summarize",
     "synthesize",
+    "transmission_angles",
 ]
