@@ -20,6 +20,7 @@ SUBCOMMANDS = {
     "fourbar": "kinsym.fourbar.cli",
     "focal": "kinsym.focal.cli",
     "spherical": "kinsym.spherical.cli",
+    "reproduce": "kinsym.report.cli",
 }
 
 
