@@ -67,3 +67,25 @@ def cubic_coefficients() -> tuple[tuple[sp.Expr, ...], tuple[sp.Expr, ...]]:
 def hessian() -> sp.Matrix:
     """Hessian of z in (x, y), used to classify each critical point."""
     return sp.hessian(design_error(), (x, y))
+
+
+@cache
+def coefficient_forms() -> dict[tuple[str, int, int], dict[str, int]]:
+    """Each coefficient of (12)-(13) as a linear form in the moments.
+
+    Key ``("p", k, b)`` is the coefficient of x^k y^b in dz/dx (``"q"``: dz/dy);
+    value maps moment names to integer weights. Used to audit printed
+    coefficients: two coefficients with proportional forms must have printed
+    values in that ratio, and the implied moments must form a PSD Gram matrix.
+    """
+    out = {}
+    names = [str(m) for m in moment_symbols()]
+    for label, g in zip("pq", normality_conditions(), strict=True):
+        for (kx, ky), coeff in sp.Poly(g, x, y).terms():
+            lin = sp.Poly(coeff, *moment_symbols())
+            form = {}
+            for mono, w in lin.terms():
+                (idx,) = [i for i, e in enumerate(mono) if e == 1]
+                form[names[idx]] = int(w)
+            out[(label, kx, ky)] = form
+    return out

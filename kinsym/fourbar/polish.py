@@ -17,7 +17,8 @@ __all__ = ["x_candidates", "newton_float", "newton_mp", "x_candidates_mp"]
 
 
 def _pick(xs, qvals, qscale) -> list:
-    rel = [abs(qv) / s if s > 0 else abs(qv) for qv, s in zip(qvals, qscale, strict=True)]
+    rel = [abs(qv) / s if s > 0 else abs(qv)
+           for qv, s in zip(qvals, qscale, strict=True)]
     best = min(rel)
     # keep every root as good as the best: two solutions may share a y
     return [xv for xv, rv in zip(xs, rel, strict=True) if rv <= max(10 * best, 1e-8)]

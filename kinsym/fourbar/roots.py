@@ -55,10 +55,11 @@ def real_roots_float(r: np.ndarray, M: np.ndarray) -> RealRoots:
     roots = np.roots(rn[lead:])
     mag = np.maximum(1.0, np.abs(roots))
     im = np.abs(roots.imag) / mag
-    doubt = np.any((im > REAL_TOL) & (im < DOUBT_TOL)) or lead > 0 or abs(rn[0]) < 1e-10
+    doubt = bool(np.any((im > REAL_TOL) & (im < DOUBT_TOL)))
+    doubt |= lead > 0 or abs(rn[0]) < 1e-10
     real = np.sort(roots[im <= REAL_TOL].real)
-    if real.size > 1 and np.any(np.diff(real) < CLUSTER_TOL * np.maximum(1, np.abs(real[1:]))):
-        doubt = True
+    gaps = np.diff(real) < CLUSTER_TOL * np.maximum(1, np.abs(real[1:]))
+    doubt |= bool(np.any(gaps))
     if doubt:
         out = _certified(M)
         out.leading_small = lead > 0 or abs(rn[0]) < 1e-10

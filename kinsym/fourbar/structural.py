@@ -64,11 +64,15 @@ class StructuralError:
 
     @property
     def rms_deg(self) -> float | None:
-        return float(np.degrees(np.sqrt(np.mean(self.error**2)))) if self.assemblable else None
+        if not self.assemblable:
+            return None
+        return float(np.degrees(np.sqrt(np.mean(self.error**2))))
 
     @property
     def max_deg(self) -> float | None:
-        return float(np.degrees(np.max(np.abs(self.error)))) if self.assemblable else None
+        if not self.assemblable:
+            return None
+        return float(np.degrees(np.max(np.abs(self.error))))
 
 
 def structural_error(x: float, y: float, rho: float, lo_deg: float, hi_deg: float,

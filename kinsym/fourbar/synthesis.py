@@ -22,7 +22,8 @@ from kinsym.fourbar.kernels import kernels
 from kinsym.fourbar.roots import real_roots_float, real_roots_mp
 from kinsym.fourbar.structural import structural_error
 
-__all__ = ["CriticalPoint", "FourBarSynthesis", "synthesize", "DIGITS_RANGE"]
+__all__ = ["CriticalPoint", "FourBarSynthesis", "synthesize", "classify",
+           "DIGITS_RANGE"]
 
 DIGITS_RANGE = (15, 1000)
 COUPLER_MIN = 0.01  # |a3| / a1 below this: "virtually a triangle" (Sec. 2.4.1)
@@ -107,7 +108,7 @@ def _check_digits(digits) -> int | None:
     return check_int("digits", digits, *DIGITS_RANGE)
 
 
-def _classify(hxx: float, hxy: float, hyy: float) -> tuple[str, tuple[float, float]]:
+def classify(hxx: float, hxy: float, hyy: float) -> tuple[str, tuple[float, float]]:
     ev = np.linalg.eigvalsh(np.array([[hxx, hxy], [hxy, hyy]], dtype=float))
     lo, hi = float(ev[0]), float(ev[1])
     big = max(abs(lo), abs(hi))
@@ -154,7 +155,8 @@ def _mp_points(problem: Problem, digits: int, seeds: list[tuple], notes: list[st
             roots = real_roots_mp(r, M, work)
             pts, all_ok = [], True
             for yv in roots.y:
-                seeds_y = [s for s in seeds if abs(s[1] - float(yv)) < 1e-6 * (1 + abs(s[1]))]
+                seeds_y = [s for s in seeds
+                           if abs(s[1] - float(yv)) < 1e-6 * (1 + abs(s[1]))]
                 xs = [s[0] for s in seeds_y] or polish.x_candidates_mp(mp.mpf(yv), M)
                 for xv in xs:
                     x, y, res, ok = polish.newton_mp(xv, yv, M, work)
@@ -256,7 +258,7 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
 def _critical_point(i, x, y, res, problem, a1, M, hp, ill) -> CriticalPoint:
     k = kernels("numpy")
     k2, beta, a2n, a3n = (float(v) for v in k.links(x, y))
-    kind, ev = _classify(*(float(v) for v in k.hess(x, y, M)))
+    kind, ev = classify(*(float(v) for v in k.hess(x, y, M)))
     se = structural_error(x, y, problem.rho, problem.lo_deg, problem.hi_deg)
     flags = []
     if abs(a3n) < COUPLER_MIN:

@@ -1,0 +1,204 @@
+"""Sec. 2.4 audited: the paper's printed numbers next to kinsym's.
+
+The printed values below are *references* only (for comparison tables and
+tests); no result is computed from them except in the audit functions, whose
+point is to test what the printed numbers imply (a data set, a root set).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from itertools import combinations
+
+import numpy as np
+
+from kinsym.fourbar import polish
+from kinsym.fourbar.derive_normality import coefficient_forms
+from kinsym.fourbar.kernels import kernels
+from kinsym.fourbar.roots import real_roots_float
+from kinsym.fourbar.structural import structural_error
+from kinsym.fourbar.synthesis import FourBarSynthesis, classify, synthesize
+from kinsym.symbols import MOMENT_NAMES
+
+__all__ = [
+    "PRINTED", "TABLE1", "DUDITA", "FAHEY_HUSTON", "CORRECTIONS",
+    "printed_coefficients", "identity_audit", "implied_moments", "gram_eigenvalues",
+    "points_from_moments", "printed_octic_real_roots", "rho_for_range_end",
+    "range_end_for_rho", "erms_definitions", "dudita", "fahey_huston",
+    "max_error_over",
+]
+
+# Sec. 2.4.1 as printed: coefficient of x^k y^b in (12) ("p") and (13) ("q").
+PRINTED = {
+    ("p", 3, 0): 0.153878, ("p", 2, 0): 8.964945, ("p", 2, 1): 7.44537,
+    ("p", 1, 0): 123.884916, ("p", 1, 1): -209.385578, ("p", 1, 2): 86.606,
+    ("p", 0, 3): -2.48179, ("p", 0, 1): 44.78154, ("p", 0, 2): -34.551135,
+    ("q", 3, 0): 2.48179, ("q", 2, 0): -104.691, ("q", 2, 1): 81.60599,
+    ("q", 1, 0): 44.78154, ("q", 1, 1): -69.10227, ("q", 1, 2): -7.44537,
+    ("q", 0, 3): 0.153878, ("q", 0, 1): 16.2788567, ("q", 0, 2): 3.177492,
+}
+PRINTED_OCTIC = [-0.0008, 0.0084, -0.0393, 0.1069, -0.1858, 0.2130, -0.159,
+                 0.0716, -0.0149]  # eq. (16) numeric, r8..r0, "four decimals"
+PRINTED_Y = [1.9117, 1.5131, 1.2568, 1.166]
+PRINTED_X = [1.2373, 1.9272, 3.5746, 0.4992]
+# Table 1: a2 (= a4), a3, beta (deg), e_rms (deg; None = "*")
+TABLE1 = [
+    {"a2": 2.2771, "a3": -1.4745, "beta": 32.91, "erms": 0.17},
+    {"a2": 2.4502, "a3": -2.8543, "beta": 51.86, "erms": 0.08},
+    {"a2": 3.7891, "a3": -6.1491, "beta": 70.63, "erms": 0.01},
+    {"a2": 1.2684, "a3": 0.0016, "beta": 23.767, "erms": None},
+]
+DUDITA = {"rho": 0.46, "phi1_deg": (-40.0, 31.1918), "n": 40,
+          "printed_hi_sec241": 30.89}
+FAHEY_HUSTON = {"rho": 0.6, "phi1_deg": (-61.0, 41.0), "n": 40,
+                "max_err_range": (-60.0, 0.0), "paper_max_err": 0.7,
+                "fh_max_err": 2.93}
+
+# Hypothesised misprints in (12)-(13), each tested by identity_audit and the
+# Gram matrix: {key: corrected value}. Partners: q(2,1) = p(1,2);
+# q(2,0) = p(1,1)/2; p(2,0)'s sign makes the implied Gram matrix PSD.
+CORRECTIONS = {("p", 2, 0): -8.964945, ("q", 2, 1): 86.60599,
+               ("q", 2, 0): -209.385578 / 2}
+
+
+def printed_coefficients(corrected: bool = False) -> dict:
+    out = dict(PRINTED)
+    if corrected:
+        out.update(CORRECTIONS)
+    return out
+
+
+def _decimals(v: float) -> int:
+    s = repr(abs(v))
+    return len(s.split(".")[1]) if "." in s else 0
+
+
+@dataclass
+class IdentityCheck:
+    a: tuple
+    b: tuple
+    expected_ratio: float  # value(a) / value(b) required by the derivation
+    printed_ratio: float
+    holds: bool  # within the printed rounding
+
+
+def identity_audit(coeffs: dict | None = None) -> list[IdentityCheck]:
+    """Every pair of coefficients whose derived moment forms are proportional.
+
+    A pair must be printed in the derived ratio, up to the rounding of the
+    printed digits; a pair that is not reveals a misprint.
+    """
+    coeffs = PRINTED if coeffs is None else coeffs
+    forms = coefficient_forms()
+    checks = []
+    for ka, kb in combinations(sorted(forms), 2):
+        fa, fb = forms[ka], forms[kb]
+        if set(fa) != set(fb):
+            continue
+        ratios = {fa[m] / fb[m] for m in fa}
+        if len(ratios) != 1:
+            continue
+        (c,) = ratios
+        va, vb = coeffs[ka], coeffs[kb]
+        tol = 0.5 * 10.0 ** -_decimals(va) + abs(c) * 0.5 * 10.0 ** -_decimals(vb)
+        checks.append(IdentityCheck(a=ka, b=kb, expected_ratio=c,
+                                    printed_ratio=va / vb,
+                                    holds=abs(va - c * vb) <= tol * 1.01))
+    return checks
+
+
+def implied_moments(coeffs: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Least-squares moments implied by printed (12)-(13), and the residuals."""
+    coeffs = PRINTED if coeffs is None else coeffs
+    forms = coefficient_forms()
+    keys = sorted(forms)
+    Amat = np.array([[forms[k].get(m, 0) for m in MOMENT_NAMES] for k in keys], float)
+    rhs = np.array([coeffs[k] for k in keys])
+    M, *_ = np.linalg.lstsq(Amat, rhs, rcond=None)
+    return M, rhs - Amat @ M
+
+
+def gram_eigenvalues(M) -> np.ndarray:
+    """Eigenvalues of the 4x4 moment (Gram) matrix; a data set makes it PSD."""
+    G = np.zeros((4, 4))
+    it = iter(M)
+    for i in range(4):
+        for j in range(i, 4):
+            G[i, j] = G[j, i] = next(it)
+    return np.linalg.eigvalsh(G)
+
+
+def points_from_moments(M) -> list[dict]:
+    """All real critical points for given moments (octic route, float64)."""
+    k = kernels("numpy")
+    M = [float(m) for m in M]
+    r = np.array(k.octic(M), float)
+    roots = real_roots_float(r, np.array(M))
+    out = []
+    for yv in roots.y:
+        for xv in polish.x_candidates(float(yv), M):
+            x, y, res = polish.newton_float(xv, float(yv), M)
+            k2, beta, a2, a3 = (float(v) for v in k.links(x, y))
+            kind, _ = classify(*(float(v) for v in k.hess(x, y, M)))
+            out.append({"x": x, "y": y, "beta_deg": math.degrees(beta), "a2": a2,
+                        "a3": a3, "residual": res, "kind": kind, "octic": list(r)})
+    out.sort(key=lambda d: -d["y"])
+    return out
+
+
+def printed_octic_real_roots() -> list[float]:
+    """Real roots of the octic exactly as printed (four decimals)."""
+    roots = np.roots(PRINTED_OCTIC)
+    return sorted((float(z.real) for z in roots if abs(z.imag) < 1e-9), reverse=True)
+
+
+def range_end_for_rho(rho: float, lo_deg: float = -40.0) -> float:
+    """hi such that phi2(lo) = -hi: the symmetric range of Sec. 2.4.1."""
+    p2 = kernels("numpy").phi2(math.radians(lo_deg), rho)
+    return -math.degrees(float(p2))
+
+
+def rho_for_range_end(hi_deg: float, lo_deg: float = -40.0) -> float:
+    """rho for which phi1 = lo gives phi2 = -hi, from (3a): cot lo - cot(-hi)."""
+    return 1 / math.tan(math.radians(lo_deg)) + 1 / math.tan(math.radians(hi_deg))
+
+
+def erms_definitions(x: float, y: float, rho: float, lo: float, hi: float,
+                     n: int) -> dict[str, float]:
+    """Candidate meanings of the paper's undefined e_rms, all in degrees
+    except the last (dimensionless)."""
+    k = kernels("numpy")
+    dense = structural_error(x, y, rho, lo, hi)
+    pts = structural_error(x, y, rho, lo, hi, n_eval=n)
+    p1 = np.radians(np.linspace(lo, hi, n))
+    p2 = np.asarray(k.phi2(p1, rho), float)
+    f = np.asarray(k.f(p1, p2, x, y), float)
+    return {
+        "rms structural error, phi1 input, dense (deg)": dense.rms_deg,
+        "rms structural error at the n data points (deg)": pts.rms_deg,
+        "max |structural error|, dense (deg)": dense.max_deg,
+        "rms structural error, inner wheel input (deg)": dense.rms_deg,
+        "sqrt(sum e_i^2) over the n points (deg)": pts.rms_deg * math.sqrt(n),
+        "rms design error f, read as radians -> deg": math.degrees(
+            float(np.sqrt(np.mean(f**2)))),
+        "rms design error f (dimensionless)": float(np.sqrt(np.mean(f**2))),
+    }
+
+
+def dudita(digits: int | None = 50, hi: float | None = None,
+           n: int | None = None) -> FourBarSynthesis:
+    d = DUDITA
+    return synthesize(d["rho"], (d["phi1_deg"][0], hi or d["phi1_deg"][1]),
+                      n=n or d["n"], digits=digits)
+
+
+def fahey_huston(digits: int | None = 50) -> FourBarSynthesis:
+    d = FAHEY_HUSTON
+    return synthesize(d["rho"], d["phi1_deg"], n=d["n"], digits=digits)
+
+
+def max_error_over(x: float, y: float, rho: float, lo: float, hi: float) -> float:
+    """max |structural error| (deg) over [lo, hi] (the branch through 0)."""
+    se = structural_error(x, y, rho, lo, hi, n_eval=2001)
+    return se.max_deg if se.assemblable else math.inf
