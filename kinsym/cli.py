@@ -20,6 +20,8 @@ SUBCOMMANDS = {
     "fourbar": "kinsym.fourbar.cli",
     "focal": "kinsym.focal.cli",
     "spherical": "kinsym.spherical.cli",
+    "design": "kinsym.design.cli",
+    "chart": "kinsym.charts.cli",
     "reproduce": "kinsym.report.cli",
 }
 
