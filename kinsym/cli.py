@@ -39,7 +39,9 @@ def _modules() -> dict:
         try:
             mods[name] = importlib.import_module(path)
         except ModuleNotFoundError as exc:
-            if exc.name != path:  # a real import failure inside the module
+            # skip only a subcommand whose package is absent, never hide a
+            # real import failure inside an existing module
+            if not (exc.name and (path == exc.name or path.startswith(exc.name + "."))):
                 raise
     return mods
 
