@@ -168,6 +168,13 @@ def comparisons() -> list[Comparison]:
                     "assemblable)" for c, v in zip(fh.critical_points, a["fh_max"],
                                                    strict=True))
         + " deg; none is 0.7: unexplained (n is not given in the paper)"))
+    rows.append(Comparison(
+        "2.4.2", "Fahey & Huston's own max structural error (deg) vs kinsym's global "
+        "optimum over [-60, 0] deg", "Sec. 2.4.2 (from [2])",
+        paper.FAHEY_HUSTON["fh_max_err"], a["fh_max"][g], digits=2,
+        note="a different linkage (Fahey & Huston's local optimum, whose "
+        "dimensions the paper does not give); the comparison only confirms the "
+        "paper's claim that the global optimum is much better"))
     return rows
 
 
