@@ -64,13 +64,6 @@ def transmission():
 
 
 @cache
-def stand_in():
-    s = d.stand_in_fourbar()
-    m, p, r, s_, sig, _psi = s["symbols"]
-    return _lam((sig, (m, p, r, s_)), [s["A"], s["B"], s["C"]])
-
-
-@cache
 def inverse_k():
     inv = d.inverse_k()
     return _lam(((d.k1, d.k2, d.k4), d.alpha1),

@@ -16,7 +16,6 @@ Step 5: eq. (34) as A cos(Ga) + B sin(Ga) + C = 0 (position analysis) and the
 same in Th; the real-root discriminants give the mobility (crank) conditions.
 Step 6: transmission angle mu at the coupler-output joint V (Sutherland-Roth
 index = |sin mu|) and its closed-form mean of sin^2 over an input interval.
-Step 7 (stand-in only): the planar four-bar A-P-F-S of the focal six-bar.
 """
 
 from __future__ import annotations
@@ -32,7 +31,7 @@ __all__ = [
     "Th", "Ga", "kappa", "R_sym", "eps",
     "vehicle", "unit_vectors", "io_equation", "k_definitions", "printed_k",
     "planar_limit", "position_coefficients", "mobility", "transmission",
-    "stand_in_fourbar", "inverse_k", "regressors",
+    "inverse_k", "regressors",
 ]
 
 alpha1, alpha2, alpha3, alpha4 = sp.symbols("alpha1:5", positive=True)
@@ -198,24 +197,6 @@ def transmission() -> dict[str, sp.Expr]:
     mean_sin2 = sp.simplify(sp.integrate(1 - cos_mu**2, (Th, ta, tb)) / (tb - ta))
     return {"u_w": u_w, "v_w": v_w, "cos_mu": cos_mu, "quality": mean_sin2,
             "t_a": ta, "t_b": tb}
-
-
-@cache
-def stand_in_fourbar() -> dict[str, sp.Expr]:
-    """Step 7 (stand-in for kinsym.focal): four-bar A-P-F-S, A = 0, S = (s, 0),
-    P = m(cos sigma1, sin sigma1), F = S + r(cos psi, sin psi), |F - P| = p,
-    as A cos(psi) + B sin(psi) + C = 0."""
-    m, p, r, s, sig, psi = sp.symbols("m p r s sigma1 psi", real=True)
-    P = sp.Matrix([m * sp.cos(sig), m * sp.sin(sig)])
-    Fp = sp.Matrix([s + r * sp.cos(psi), r * sp.sin(psi)])
-    clos = sp.expand(((Fp - P).T * (Fp - P))[0] - p**2)
-    clos = sp.expand(clos.subs(sp.sin(psi) ** 2, 1 - sp.cos(psi) ** 2)
-                     .subs(sp.sin(sig) ** 2, 1 - sp.cos(sig) ** 2))
-    A = clos.coeff(sp.cos(psi))
-    B = clos.coeff(sp.sin(psi))
-    C = sp.expand(clos - A * sp.cos(psi) - B * sp.sin(psi))
-    return {"A": A, "B": B, "C": C, "closure": clos,
-            "symbols": (m, p, r, s, sig, psi)}
 
 
 @cache

@@ -36,19 +36,12 @@ K_PAPER = 0.4313  # k of eq. (33) [1/(m rad)], Sec. 4.2
 
 
 def default_gamma_source() -> tuple[str, Callable[[np.ndarray], np.ndarray]]:
-    """(name, gamma(phi1)): kinsym.focal's six-bar if available, else the stand-in."""
-    try:
-        from kinsym import focal
+    """(name, gamma(phi1)): the driving-link rotation of kinsym.focal's six-bar."""
+    from kinsym import focal
 
-        g, ex = focal.gamma_from_phi1, focal.paper_example
-    except (ImportError, AttributeError):
-        from kinsym.spherical import sixbar_standin as sb
-
-        six = sb.StandInSixBar()
-        return "stand-in (kinsym.spherical.sixbar_standin)", (
-            lambda ph: sb.gamma_from_phi1(six, ph))
-    six = ex()
-    return "kinsym.focal.paper_example()", (lambda ph: g(six, ph))
+    six = focal.paper_example()
+    return "kinsym.focal.paper_example()", (
+        lambda ph: focal.gamma_from_phi1(six, ph))
 
 
 def gamma_source_name() -> str:
