@@ -1,0 +1,29 @@
+"""``kinsym reproduce``: run every notebook and write build/REPORT.md (.html)."""
+
+from __future__ import annotations
+
+import sys
+
+from kinsym.report.reproduce import add_arguments, reproduce
+
+__all__ = ["register", "run"]
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "reproduce", help="execute the notebooks and write the reproduction report",
+        description="Execute notebooks/NN-*.ipynb in order (copies in OUT/notebooks, "
+        "figures in OUT/figures) and write OUT/REPORT.md and OUT/REPORT.html: every "
+        "paper number side by side with kinsym's, errata, unexplained differences. "
+        "Exit code 1 if a notebook fails.")
+    add_arguments(p)
+    p.set_defaults(run=run)
+
+
+def run(args) -> str:
+    res = reproduce(args.out, args.notebooks, report_only=args.report_only,
+                    progress=lambda *a, **k: print(*a, **k, file=sys.stderr))
+    if not res.ok:  # the summary is the whole answer; the exit code says it failed
+        print(res.summary())
+        raise SystemExit(1)
+    return res.summary()

@@ -1,0 +1,224 @@
+"""``make reproduce``: execute every notebook, then build the report.
+
+The committed notebooks are read, never written: executed copies go to
+``out_dir``/notebooks and figures (KINSYM_SAVE_FIGS=1) to ``out_dir``/figures.
+A failing cell fails the run with one line naming notebook and cell; the
+remaining notebooks still run and the report is still written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import sys
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from kinsym.errors import InputError
+from kinsym.report import build
+
+__all__ = ["NotebookRun", "ReproduceResult", "find_notebooks", "run_notebook",
+           "reproduce", "main", "add_arguments"]
+
+CELL_TIMEOUT = 600  # s per cell; each notebook is meant to run in < 60 s
+KERNEL = "python3"  # jupyter_client maps its "python" argv to sys.executable
+_NAME = re.compile(r"^\d\d-.*\.ipynb$")
+
+
+@dataclass
+class NotebookRun:
+    name: str
+    source: Path
+    output: Path
+    ok: bool = False
+    seconds: float = 0.0
+    code_cells: int = 0
+    cells_run: int = 0
+    error: str = ""  # one line: notebook, cell, exception
+    written: bool = False
+
+
+@dataclass
+class ReproduceResult:
+    notebooks: list[NotebookRun] = field(default_factory=list)
+    report: build.ReportResult | None = None
+    seconds: float = 0.0
+    report_error: str = ""
+    executed: bool = True
+
+    @property
+    def failures(self) -> list[NotebookRun]:
+        return [r for r in self.notebooks if not r.ok]
+
+    @property
+    def ok(self) -> bool:
+        return not self.failures and self.report is not None
+
+    def summary(self) -> str:
+        L = []
+        for r in self.failures:
+            L.append(f"FAILED {r.error}")
+        n = len(self.notebooks)
+        L.append(f"notebooks: {n - len(self.failures)}/{n} ok" if self.executed
+                 else "notebooks: not executed (--report-only)")
+        if self.report is not None:
+            c = self.report.counts
+            L.append(f"report: {self.report.markdown} ({c['match']} match, "
+                     f"{c['close']} close, {c['differs']} differs, "
+                     f"{len(self.report.unexplained)} UNEXPLAINED); "
+                     f"html: {self.report.html}")
+            L += [f"section {s.number}: {s.status}: {s.error}"
+                  for s in self.report.sections if s.status != "ok"]
+        else:
+            L.append(f"report FAILED: {self.report_error}")
+        L.append(f"total {self.seconds:.1f} s: {'ok' if self.ok else 'FAILED'}")
+        return "\n".join(L)
+
+
+def find_notebooks(notebooks_dir: str | os.PathLike) -> list[Path]:
+    """``NN-*.ipynb`` in ``notebooks_dir``, in order; InputError if no such dir."""
+    d = Path(notebooks_dir)
+    if not d.is_dir():
+        raise InputError(f"notebooks={str(d)!r} is not a directory; allowed: the "
+                         "folder holding the NN-*.ipynb notebooks")
+    return sorted(p for p in d.iterdir() if _NAME.match(p.name))
+
+
+def _one_line(text: str, limit: int = 200) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def run_notebook(src: Path, dst: Path, fig_dir: Path, *,
+                 progress: Callable = print, timeout: int = CELL_TIMEOUT
+                 ) -> NotebookRun:
+    """Execute ``src`` (kernel cwd = its folder) and write the result to ``dst``.
+
+    ``progress`` is print-like: it receives ``end=""``/``flush=True`` for dots.
+    """
+    import nbformat
+    from nbclient import NotebookClient
+    from nbclient.exceptions import CellExecutionError
+
+    if dst.resolve() == src.resolve():  # never overwrite a committed notebook
+        raise InputError(f"dst={str(dst)!r} is the source notebook; allowed: "
+                         "any other path")
+    run = NotebookRun(src.name, src, dst)
+    nb = nbformat.read(src, as_version=4)
+    run.code_cells = sum(c.cell_type == "code" and bool(c.source.strip())
+                         for c in nb.cells)
+    current = {"index": -1}
+
+    def on_start(cell, cell_index, **_):
+        current["index"] = cell_index
+
+    def on_executed(cell, cell_index, execute_reply, **_):
+        run.cells_run += 1
+        failed = execute_reply["content"].get("status") == "error"
+        progress("E" if failed else ".", end="", flush=True)
+
+    client = NotebookClient(
+        nb, kernel_name=KERNEL, timeout=timeout, startup_timeout=120,
+        # silence the kernel app's start-up chatter (e.g. the TCP warning);
+        # cell output, warnings and tracebacks are unaffected
+        extra_arguments=["--IPKernelApp.log_level=ERROR"],
+        resources={"metadata": {"path": str(src.parent.resolve())}},
+        on_cell_start=on_start, on_cell_executed=on_executed)
+    t0 = time.perf_counter()
+    env = {"KINSYM_SAVE_FIGS": "1", "KINSYM_FIG_DIR": str(fig_dir.resolve())}
+    # The kernel inherits os.environ; drop a batch MPLBACKEND=Agg so the
+    # executed copies keep their inline figures.
+    saved = {k: os.environ.get(k) for k in (*env, "MPLBACKEND")}
+    os.environ.update(env)
+    os.environ.pop("MPLBACKEND", None)
+    try:
+        client.execute()
+        run.ok = True
+    except CellExecutionError as exc:
+        i = current["index"]
+        run.error = (f"{src.name}: cell {i + 1} of {len(nb.cells)} failed: "
+                     f"{exc.ename}: {_one_line(exc.evalue)}")
+    except Exception as exc:  # timeout, dead kernel, missing kernel
+        i = current["index"]
+        where = f"cell {i + 1} of {len(nb.cells)}" if i >= 0 else "kernel start"
+        run.error = (f"{src.name}: {where}: {type(exc).__name__}: "
+                     f"{_one_line(exc)}")
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+        run.seconds = time.perf_counter() - t0
+    dst.parent.mkdir(parents=True, exist_ok=True)
+    nbformat.write(nb, dst)
+    run.written = True
+    return run
+
+
+def reproduce(out_dir: str | os.PathLike = "build",
+              notebooks_dir: str | os.PathLike = "notebooks",
+              progress: Callable = print, *, report_only: bool = False,
+              timeout: int = CELL_TIMEOUT) -> ReproduceResult:
+    """Execute notebooks/NN-*.ipynb in order into ``out_dir``, then write the
+    report (``out_dir``/REPORT.md, REPORT.html). Never raises on a failing cell:
+    inspect ``result.ok`` / ``result.failures``."""
+    t0 = time.perf_counter()
+    out = Path(out_dir).resolve()
+    res = ReproduceResult()
+    runs = None
+    res.executed = not report_only
+    if not report_only:
+        nbs = find_notebooks(notebooks_dir)
+        if (out / "notebooks") == Path(notebooks_dir).resolve():
+            raise InputError(f"out={str(out_dir)!r} would write into the committed "
+                             f"notebooks {str(notebooks_dir)!r}; allowed: any folder "
+                             "whose notebooks/ is not that one")
+        runs = res.notebooks
+        for k, src in enumerate(nbs, 1):
+            progress(f"[{k}/{len(nbs)}] {src.name} ...")
+            progress("    ", end="", flush=True)
+            r = run_notebook(src, out / "notebooks" / src.name, out / "figures",
+                             progress=progress, timeout=timeout)
+            progress("")
+            status = "ok" if r.ok else "FAILED"
+            progress(f"[{k}/{len(nbs)}] {src.name}: {status}, {r.cells_run}/"
+                     f"{r.code_cells} cells, {r.seconds:.1f} s")
+            if not r.ok:
+                progress(f"    FAILED {r.error}")
+            runs.append(r)
+    progress("building report ...")
+    try:
+        res.report = build.write_report(out, runs=runs, progress=progress)
+    except Exception as exc:  # the notebooks' results are still on disk
+        res.report_error = f"{type(exc).__name__}: {_one_line(exc)}"
+    res.seconds = time.perf_counter() - t0
+    return res
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--out", default="build", metavar="DIR",
+                   help="output folder for notebooks/, figures/ and REPORT.md "
+                   "(a path; default build)")
+    p.add_argument("--notebooks", default="notebooks", metavar="DIR",
+                   help="folder with the NN-*.ipynb notebooks (a path; default "
+                   "notebooks)")
+    p.add_argument("--report-only", action="store_true",
+                   help="skip notebook execution; only build the report (no units)")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of scripts/reproduce.py: 0 on success, 1 on any failure."""
+    p = argparse.ArgumentParser(prog="reproduce", description=__doc__)
+    add_arguments(p)
+    args = p.parse_args(argv)
+    try:
+        res = reproduce(args.out, args.notebooks, report_only=args.report_only)
+    except InputError as exc:
+        print(f"reproduce: error: {exc}", file=sys.stderr)
+        return 2
+    print(res.summary())
+    return 0 if res.ok else 1

@@ -1,0 +1,159 @@
+"""The reproduction report and ``make reproduce`` on synthetic inputs."""
+
+from __future__ import annotations
+
+import sys
+
+import matplotlib
+import nbformat
+import pytest
+
+from kinsym import cli
+from kinsym.report import build
+from kinsym.report import reproduce as rp
+from kinsym.report.records import Comparison, Erratum
+
+matplotlib.use("Agg")
+
+
+def _sections() -> list[build.Section]:
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots()
+    ax.plot([0, 1], [0, 1])
+    a = build.Section("2", "fake.a", "First", assumptions=["rho = 0.46 assumed"])
+    a.comparisons = [
+        Comparison("2", "x match", "Table 1", 1.2373, 1.23731, 4),
+        Comparison("2", "y off by 2 %", "eq. (12)", 100.0, 102.0, 1),  # no note
+        Comparison("2", "z off, explained", "p. 5", 10.0, 11.0, 1, note="see E1"),
+        Comparison("2", "w off, honest", "Table 1", 0.17, 0.06, 2,
+                   note="unexplained: e_rms undefined"),
+    ]
+    a.errata = [Erratum("E1", "eq. (18)", "cos", "sin", "Table 1 check", "2")]
+    a.figures = [("tiny_fig", fig)]
+    b = build.Section("3", "fake.b", "Second")
+    b.comparisons = [Comparison("3", "|q| | pipe", "Sec. 3", 0.83, 0.8287, 2)]
+    b.errata = [Erratum("E-F1", "eq. (23)", "B", "D", "rotation about d", "3")]
+    c = build.Section("4", "fake.c", "Third", status="missing",
+                      error="module fake.c does not exist yet")
+    return [a, b, c]
+
+
+@pytest.fixture
+def fake_sections(monkeypatch):
+    monkeypatch.setattr(build, "collect_sections", _sections)
+
+
+def test_flags_and_counts():
+    a = _sections()[0]
+    flags = [build.is_unexplained(c) for c in a.comparisons]
+    assert flags == [False, True, False, False]
+    assert [build.needs_explanation(c) for c in a.comparisons] == [
+        False, True, True, True]
+    assert build.admits_unexplained(a.comparisons[3])
+
+
+def test_report_markdown_and_html(tmp_path, fake_sections):
+    res = build.write_report(tmp_path)
+    md = res.markdown.read_text()
+    assert [c.quantity for c in res.unexplained] == ["y off by 2 %"]
+    row = next(L for L in md.splitlines() if L.startswith("| y off by 2 %"))
+    assert row.rstrip().endswith("| **UNEXPLAINED** |")
+    assert "| 100.0 | 102.000 |" in row  # paper as printed, kinsym 2 more digits
+    # Errata chapter lists every erratum of every section, with anchors.
+    errata = md.split("## Errata", 1)[1].split("## Unexplained", 1)[0]
+    for eid in ("E1", "E-F1"):
+        assert f"### {eid}:" in errata
+    assert "[E1](#erratum-e1)" in md  # the note links its erratum
+    assert "**Section missing**" in md
+    unexpl = md.split("## Unexplained differences", 1)[1]
+    assert "y off by 2 %" in unexpl and "z off, explained" in unexpl
+    assert "x match" not in unexpl
+    assert "\\|q\\| \\| pipe" in md  # pipes escaped inside table cells
+    assert (tmp_path / "figures" / "tiny_fig.png").is_file()
+    assert (tmp_path / "figures" / "tiny_fig.svg").is_file()
+    assert "![tiny_fig](figures/tiny_fig.png)" in md
+    html = res.html.read_text()
+    assert "<table>" in html and "<strong>UNEXPLAINED</strong>" in html
+    assert "<td>|q| | pipe</td>" in html
+
+
+def test_html_fallback_without_markdown(monkeypatch):
+    monkeypatch.setitem(sys.modules, "markdown", None)  # import raises
+    md = build.render_markdown(_sections()[:2])
+    html = build.markdown_to_html(md)
+    assert "<table>" in html and "<strong>UNEXPLAINED</strong>" in html
+    assert "<td>|q| | pipe</td>" in html
+    assert '<a href="#erratum-e1">E1</a>' in html
+
+
+def test_collect_sections_guarded():
+    secs = build.collect_sections([("9", "kinsym.no_such_report", "Nine"),
+                                   ("8", "kinsym.errors", "Eight")])
+    assert [s.status for s in secs] == ["missing", "error"]
+    assert "comparisons() is not defined" in secs[1].error
+
+
+def test_cli_report_only(tmp_path, fake_sections, capsys):
+    assert cli.main(["reproduce", "--report-only", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "not executed (--report-only)" in out and "1 UNEXPLAINED" in out
+    assert (tmp_path / "REPORT.md").is_file() and (tmp_path / "REPORT.html").is_file()
+
+
+def test_cli_missing_notebooks_dir(tmp_path, capsys):
+    code = cli.main(["reproduce", "--notebooks", str(tmp_path / "nope"),
+                     "--out", str(tmp_path / "out")])
+    assert code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "notebooks=" in err[0]
+
+
+def _notebook(path, *sources):
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_markdown_cell("# A tiny section")]
+    nb.cells += [nbformat.v4.new_code_cell(s) for s in sources]
+    nbformat.write(nb, path)
+    return path.read_bytes()
+
+
+def test_reproduce_executes_into_out_dir(tmp_path, fake_sections):
+    nbs = tmp_path / "notebooks"
+    nbs.mkdir()
+    ok = _notebook(nbs / "01-tiny.ipynb",
+                   "from kinsym.plotting.style import new_axes, finish\n"
+                   "fig, ax = new_axes()\nax.plot([0, 1], [1, 0])\n"
+                   "finish(fig, ax, 'nb_tiny');",
+                   "import os\nprint(os.getcwd())")
+    bad = _notebook(nbs / "02-broken.ipynb", "x = 1", "assert x == 2, 'wrong x'",
+                    "y = 3")
+    (nbs / "scratch.ipynb").write_bytes(ok)  # not NN-*: ignored
+    lines = []
+    out = tmp_path / "out"
+    res = rp.reproduce(out, nbs, progress=lambda *a, **k: lines.append(a))
+    assert [r.name for r in res.notebooks] == ["01-tiny.ipynb", "02-broken.ipynb"]
+    first, second = res.notebooks
+    assert first.ok and first.cells_run == 2
+    assert not second.ok and not res.ok and res.failures == [second]
+    assert second.error.startswith(
+        "02-broken.ipynb: cell 3 of 4 failed: AssertionError")
+    assert "wrong x" in second.error
+    # Executed copies land in out/notebooks; the committed ones are untouched.
+    assert (nbs / "01-tiny.ipynb").read_bytes() == ok
+    assert (nbs / "02-broken.ipynb").read_bytes() == bad
+    run = nbformat.read(out / "notebooks" / "01-tiny.ipynb", as_version=4)
+    printed = run.cells[2].outputs[0]["text"].strip()
+    assert printed == str(nbs.resolve())  # kernel cwd = notebooks folder
+    assert nbformat.read(out / "notebooks" / "02-broken.ipynb", as_version=4)
+    assert (out / "figures" / "nb_tiny.png").is_file()
+    assert (out / "figures" / "nb_tiny.svg").is_file()
+    assert (out / "REPORT.md").is_file() and "FAILED" in (out / "REPORT.md").read_text()
+    assert any("01-tiny.ipynb: ok" in str(a) for a in lines)
+    assert "FAILED 02-broken.ipynb: cell 3" in res.summary()
+
+
+def test_refuses_to_write_into_notebooks(tmp_path):
+    nbs = tmp_path / "notebooks"
+    nbs.mkdir()
+    with pytest.raises(rp.InputError, match="committed"):
+        rp.reproduce(tmp_path, nbs, progress=lambda *a, **k: None)
