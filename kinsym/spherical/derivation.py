@@ -186,6 +186,17 @@ def mobility() -> dict[str, sp.Expr]:
 
 @cache
 def transmission() -> dict[str, sp.Expr]:
+    """Step 6 (see :func:`_derive_transmission`), cached on disk: the symbolic
+    integral takes seconds."""
+    import sys
+
+    from kinsym.cache import cached_expressions
+
+    return cached_expressions("spherical-transmission", _derive_transmission,
+                              (sys.modules[__name__],))
+
+
+def _derive_transmission() -> dict[str, sp.Expr]:
     """Step 6: cos(mu) at V from (v x u).(v x w) = u.w - (v.w)(u.v) (Lagrange),
     with u.v = cos(alpha3) (closure) and v.w = cos(alpha4); and the closed-form
     mean of sin^2(mu) over Th in [t_a, t_b]."""
