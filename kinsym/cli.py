@@ -33,9 +33,11 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"kinsym: error: {message}\n")
 
 
-def _modules() -> dict:
+def _modules(only: str | None = None) -> dict:
     mods = {}
     for name, path in SUBCOMMANDS.items():
+        if only is not None and name != only:
+            continue
         try:
             mods[name] = importlib.import_module(path)
         except ModuleNotFoundError as exc:
@@ -46,13 +48,15 @@ def _modules() -> dict:
     return mods
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The full parser, or (``only``) one subcommand's: a broken or slow module
+    of another subcommand then cannot affect it."""
     parser = _Parser(
         prog="kinsym",
         description="Kinematic synthesis of steering mechanisms (Yao & Angeles).",
     )
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for mod in _modules().values():
+    for mod in _modules(only).values():
         mod.register(sub)
     return parser
 
@@ -70,7 +74,9 @@ def _check_no_nan(obj, where: str = "result") -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    only = argv[0] if argv and argv[0] in SUBCOMMANDS else None
+    parser = build_parser(only)
     args = parser.parse_args(argv)
     try:
         out = args.run(args)

@@ -14,10 +14,9 @@ __all__ = ["TITLE", "assumptions", "comparisons", "errata", "figures", "analysis
 
 TITLE = "Sec. 2 — the steering four-bar"
 
-NOTE_DATA = ("kinsym's own data set (n = 40, uniform in phi1 over [-40, 31.1918] "
-             "deg, rho = 0.46); the paper's exact point set is not recoverable "
-             "(its printed (12)-(13) fit rho = 0.4598 and a range/n trade-off, "
-             "see notebook 03), so ~1 % differences are expected")
+NOTE_DATA = ("data set (assumption 1): the paper's own point set is not "
+             "recoverable (its (12)-(13) fit rho = 0.4598 and trade range against "
+             "n; notebook 03) — a few % in coefficients, <= 1.5 % in roots and links")
 NOTE_CORR = ("from the paper's own printed (12)-(13), with the three misprints of "
              "E2 corrected, solved by kinsym's octic route")
 NOTE_SCALE = ("the printed coefficients are ~95x a plain 40-point sum: a uniform "
