@@ -10,6 +10,7 @@ import argparse
 import importlib
 import json
 import math
+import os
 import sys
 from collections.abc import Sequence
 
@@ -89,7 +90,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     except NumericalError as exc:
         print(f"kinsym {args.command}: numerical error: {exc}", file=sys.stderr)
         return 2
-    print(out)
+    except Exception as exc:  # a bug, not bad input: still one line, exit 1
+        msg = str(exc).splitlines()[0] if str(exc) else ""
+        print(f"kinsym {args.command}: internal error: {type(exc).__name__}: {msg} "
+              "(please report)", file=sys.stderr)
+        return 1
+    try:
+        print(out)
+        sys.stdout.flush()
+    except BrokenPipeError:  # e.g. piped into head: not an error
+        sys.stdout = open(os.devnull, "w")  # noqa: SIM115
     return 0
 
 
