@@ -275,10 +275,17 @@ def _x_candidates(case: np.ndarray, y: np.ndarray, M: np.ndarray):
 
 
 def _newton(x: np.ndarray, y: np.ndarray, Mk: list) -> tuple:
-    """polish.newton_float on every point at once; converged points freeze."""
+    """Newton on (11a)-(11b) (Jacobian = Hessian kernel) for every point.
+
+    As polish.newton_float, but a point also stops once its step no longer
+    halves: the normality conditions are cancellation-limited (the step
+    stalls near 1e-12 relative after one or two steps), and further steps
+    only move the point around in that noise.
+    """
     k = kernels("numpy")
     x, y = x.copy(), y.copy()
     act = np.ones(x.size, dtype=bool)
+    last = np.full(x.size, np.inf)
     for _ in range(_NEWTON_ITERS):
         idx = np.flatnonzero(act)
         if idx.size == 0:
@@ -294,8 +301,9 @@ def _newton(x: np.ndarray, y: np.ndarray, Mk: list) -> tuple:
             dy = np.where(sing, 0.0, (gx * hxy - gy * hxx) / det)
         xi, yi = xi + dx, yi + dy
         x[idx], y[idx] = xi, yi
-        done = sing | ((np.abs(dx) <= 4e-16 * (1 + np.abs(xi)))
-                       & (np.abs(dy) <= 4e-16 * (1 + np.abs(yi))))
+        size = np.maximum(np.abs(dx) / (1 + np.abs(xi)), np.abs(dy) / (1 + np.abs(yi)))
+        done = sing | (size <= 4e-16) | ((size < 1e-9) & (size > 0.5 * last[idx]))
+        last[idx] = size
         act[idx[done]] = False
     g = _bcast(k.grad(x, y, Mk), x.shape)
     return x, y, np.max(np.abs(g), axis=0)
