@@ -1,0 +1,102 @@
+"""``kinsym chart``: design charts of the optimum steering four-bar."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from kinsym.charts.chart import N_RANGE, QUANTITIES, design_chart, write_csv
+from kinsym.charts.grid import COUNT_MAX, check_values, parse_spec
+from kinsym.errors import InputError
+
+__all__ = ["register", "run", "summary"]
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "chart",
+        help="design charts of the optimum four-bar over (rho, max inner angle)",
+        description="Synthesize the global optimum of Sec. 2.3 on a grid of rho "
+        "and maximum inner-wheel angle m (range lo = -m, hi where phi2 = m) and "
+        "write chart.csv and one PNG per quantity (beta, a2, max_err, rms_err).",
+    )
+    spec = f"START:STOP:COUNT (COUNT 2..{COUNT_MAX}) or one value"
+    p.add_argument("--rho", default="0.3:0.8:101",
+                   help=f"b/a values (dimensionless, eq. 3b), in (0, 10]: {spec} "
+                   "(default 0.3:0.8:101)")
+    p.add_argument("--max-inner", dest="max_inner", default="30:50:41",
+                   help=f"maximum inner-wheel angles in degrees, in (0, 89): {spec} "
+                   "(default 30:50:41)")
+    p.add_argument("--n", default="40",
+                   help=f"data points per cell, uniform in phi1 (count, "
+                   f"{N_RANGE[0]}..{N_RANGE[1]}; default 40)")
+    p.add_argument("--out", default="build/chart",
+                   help="output directory for chart.csv and chart_<quantity>.png "
+                   "(path; default build/chart)")
+    p.add_argument("--json", action="store_true",
+                   help="print paths and counts as JSON")
+    p.set_defaults(run=run)
+
+
+def _n(text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise InputError(f"--n={text!r} is not an integer; allowed: an integer in "
+                         f"[{N_RANGE[0]}, {N_RANGE[1]}]") from None
+
+
+def run(args) -> dict | str:
+    problems, parsed = [], {}
+    for key, name, text in (("rho", "--rho", args.rho),
+                            ("max_inner", "--max-inner", args.max_inner)):
+        try:
+            parsed[key] = parse_spec(name, text)
+        except InputError as exc:
+            problems.append(str(exc))
+    try:
+        n = _n(args.n)
+    except InputError as exc:
+        problems.append(str(exc))
+    if problems:
+        raise InputError("; ".join(problems))
+    check_values(parsed["rho"], parsed["max_inner"], names=("--rho", "--max-inner"))
+    data = design_chart(parsed["rho"], parsed["max_inner"], n)
+    out = Path(args.out)
+    csv_path = write_csv(data, out / "chart.csv")
+    figs = _write_figures(data, out)
+    info = {"csv": str(csv_path), "figures": {q: str(p) for q, p in figs.items()},
+            "grid": list(data.shape), "points": int(data.valid.size),
+            "valid": int(data.valid.sum()), "masked": data.masked_counts(),
+            "n": data.n}
+    return info if args.json else summary(data, info)
+
+
+def _write_figures(data, out: Path) -> dict[str, Path]:
+    import matplotlib.pyplot as plt
+
+    from kinsym.plotting.charts import plot_design_chart
+
+    paths = {}
+    for q in QUANTITIES:
+        fig, _ax = plot_design_chart(data, q)
+        paths[q] = out / f"chart_{q}.png"
+        fig.savefig(paths[q])
+        plt.close(fig)
+    return paths
+
+
+def summary(data, info: dict) -> str:
+    """A few lines: grid, valid cells, value ranges over valid cells, paths."""
+    R, M = data.shape
+    lines = [f"design chart: {R} rho x {M} max-inner = {R * M} cells, n = {data.n}; "
+             f"{info['valid']} valid"]
+    if info["masked"]:
+        lines.append("masked: " + ", ".join(f"{k} {v}"
+                                            for k, v in info["masked"].items()))
+    if info["valid"]:
+        for q, (_field, label) in QUANTITIES.items():
+            v = data.quantity(q)
+            lines.append(f"  {label}: {float(v.min()):.4f} .. {float(v.max()):.4f}")
+    lines.append(f"wrote {info['csv']} and {len(info['figures'])} PNGs in "
+                 f"{Path(info['csv']).parent}")
+    return "\n".join(lines)
