@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from kinsym.errors import InputError
-from kinsym.fourbar import batch, synthesize
+from kinsym.fourbar import batch, synthesize, vectorized
 from kinsym.fourbar.batch import (
     NO_ACCEPTABLE_MINIMUM,
     OK,
@@ -65,7 +65,7 @@ def test_dudita_global_minimum():
 
 def test_every_case_through_exact_isolation(monkeypatch):
     """Doubt band widened to everything: the certified route, same answers."""
-    monkeypatch.setattr(batch, "DOUBT_TOL", np.inf)
+    monkeypatch.setattr(vectorized, "DOUBT_TOL", np.inf)
     rho, lo, hi = _cases(11, 6)
     res = synthesize_batch(rho, lo, hi, 40)
     assert res.certified.all()

@@ -46,23 +46,16 @@ def x_candidates_mp(y, M) -> list:
     return _pick(xs, qv, qs)
 
 
-def newton_float(x: float, y: float, M, iters: int = 30) -> tuple[float, float, float]:
-    """Polish (x, y) on (11a)-(11b) in float64; returns (x, y, residual)."""
-    k = kernels("numpy")
-    v = np.array([x, y], dtype=float)
-    for _ in range(iters):
-        g = np.array(k.grad(v[0], v[1], M), dtype=float)
-        hxx, hxy, hyy = k.hess(v[0], v[1], M)
-        H = np.array([[hxx, hxy], [hxy, hyy]], dtype=float)
-        try:
-            step = np.linalg.solve(H, -g)
-        except np.linalg.LinAlgError:
-            break
-        v = v + step
-        if np.all(np.abs(step) <= 4e-16 * (1 + np.abs(v))):
-            break
-    g = np.array(k.grad(v[0], v[1], M), dtype=float)
-    return float(v[0]), float(v[1]), float(np.max(np.abs(g)))
+def newton_float(x: float, y: float, M) -> tuple[float, float, float]:
+    """Polish one (x, y) on (11a)-(11b) in float64; returns (x, y, residual).
+
+    The same iteration as :func:`kinsym.fourbar.vectorized.newton`.
+    """
+    from kinsym.fourbar.vectorized import newton
+
+    xs, ys, res = newton(np.array([float(x)]), np.array([float(y)]),
+                         [np.array([float(m)]) for m in M])
+    return float(xs[0]), float(ys[0]), float(res[0])
 
 
 def newton_mp(x, y, M, digits: int, iters: int = 60):

@@ -14,13 +14,9 @@ import mpmath as mp
 import numpy as np
 
 from kinsym.fourbar.certify import Certificate, certify_octic
+from kinsym.fourbar.vectorized import real_roots
 
 __all__ = ["RealRoots", "real_roots_float", "real_roots_mp"]
-
-REAL_TOL = 1e-9  # |Im| below this (relative) is rounding of a real root
-DOUBT_TOL = 1e-3  # |Im| below this is in doubt: decide exactly
-CLUSTER_TOL = 1e-5  # real roots closer than this may be a rounded pair
-
 
 @dataclass
 class RealRoots:
@@ -43,28 +39,18 @@ def _certified(M) -> RealRoots:
 def real_roots_float(r: np.ndarray, M: np.ndarray) -> RealRoots:
     """Real roots from float64 coefficients ``r = [r8..r0]``.
 
-    Falls back to certified isolation when any root is nearly real, two real
-    roots nearly coincide, or the leading coefficient nearly vanishes.
+    The decision of :func:`kinsym.fourbar.vectorized.real_roots`: certified
+    isolation takes over when any root is nearly real, two real roots nearly
+    coincide, or the leading coefficient nearly vanishes.
     """
     r = np.asarray(r, dtype=float)
-    scale = np.max(np.abs(r))
-    if not np.isfinite(scale) or scale == 0:
-        return _certified(M)
-    rn = r / scale
-    lead = int(np.argmax(np.abs(rn) > 1e-14))
-    roots = np.roots(rn[lead:])
-    mag = np.maximum(1.0, np.abs(roots))
-    im = np.abs(roots.imag) / mag
-    doubt = bool(np.any((im > REAL_TOL) & (im < DOUBT_TOL)))
-    doubt |= lead > 0 or abs(rn[0]) < 1e-10
-    real = np.sort(roots[im <= REAL_TOL].real)
-    gaps = np.diff(real) < CLUSTER_TOL * np.maximum(1, np.abs(real[1:]))
-    doubt |= bool(np.any(gaps))
-    if doubt:
+    ys, n_real, doubt = real_roots(r[:, None])
+    if doubt[0]:
         out = _certified(M)
-        out.leading_small = lead > 0 or abs(rn[0]) < 1e-10
+        scale = np.max(np.abs(r))
+        out.leading_small = bool(not scale > 0 or abs(r[0]) < 1e-10 * scale)
         return out
-    return RealRoots(y=list(real), method="float")
+    return RealRoots(y=[float(v) for v in ys[0, : n_real[0]]], method="float")
 
 
 def real_roots_mp(r: list, M: list, digits: int) -> RealRoots:

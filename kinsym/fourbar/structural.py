@@ -16,13 +16,19 @@ import numpy as np
 
 from kinsym.fourbar.kernels import kernels
 
-__all__ = ["StructuralError", "output_angle", "structural_error", "N_EVAL"]
+__all__ = ["StructuralError", "output_angle", "structural_error", "structural_many",
+           "N_EVAL"]
 
 N_EVAL = 1001  # dense uniform grid in phi1 for max/rms of the structural error
 
 
+_TWO_PI = 2 * np.pi
+_GRID_BUDGET = 1024 * 1001  # elements per sub-chunk of structural_many
+
+
 def _wrap(a: np.ndarray) -> np.ndarray:
-    return (a + np.pi) % (2 * np.pi) - np.pi
+    """a - 2 pi round(a / 2 pi): into [-pi, pi] (rint is 3x faster than %)."""
+    return a - _TWO_PI * np.rint(a / _TWO_PI)
 
 
 def output_angle(phi1: np.ndarray, x: float, y: float,
@@ -86,3 +92,43 @@ def structural_error(x: float, y: float, rho: float, lo_deg: float, hi_deg: floa
     ok = bool(np.all(np.isfinite(err)))
     return StructuralError(phi1=phi1, error=err, assemblable=ok,
                            min_margin=float(np.nanmin(margin)))
+
+
+def structural_many(x, y, rho, lo, hi, n_eval: int = N_EVAL):
+    """:func:`structural_error` for many linkages at once: (assemblable, rms
+    deg, max deg) arrays; x, y, rho, lo, hi (deg) are per-linkage arrays.
+
+    Same grid, sign rule and margin test as structural.output_angle; the error
+    is wrapped once (wrap(wrap(a) - b) = wrap(a - b)).
+    """
+    from kinsym.fourbar.vectorized import bcast
+
+    k = kernels("numpy")
+    out_ok = np.zeros(x.size, dtype=bool)
+    out_rms, out_max = np.zeros(x.size), np.zeros(x.size)
+    step = max(1, _GRID_BUDGET // n_eval)
+    for s in range(0, x.size, step):
+        sl = slice(s, s + step)
+        xs, ys = x[sl, None], y[sl, None]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            P0, Q0, R0 = bcast(k.pqr(0.0, xs, ys), xs.shape)
+            c0 = np.arctan2(Q0, P0)
+            h0 = np.arccos(np.clip(-R0 / np.hypot(P0, Q0), -1, 1))
+            sign = np.where(np.abs(_wrap(c0 + h0)) <= np.abs(_wrap(c0 - h0)), 1.0, -1.0)
+            phi1 = np.radians(np.linspace(lo[sl], hi[sl], n_eval, axis=1))
+            P, Q, R = (np.broadcast_to(v, phi1.shape) for v in k.pqr(phi1, xs, ys))
+            ratio = np.sqrt(P * P + Q * Q)
+            np.divide(R, ratio, out=ratio)
+            np.negative(ratio, out=ratio)
+            ok = np.all(1.0 - ratio * ratio >= -1e-12, axis=1)  # False for NaN
+            np.clip(ratio, -1, 1, out=ratio)
+            err = np.arccos(ratio, out=ratio)
+            err *= sign
+            err += np.arctan2(Q, P)
+            err -= np.asarray(k.phi2(phi1, rho[sl, None]), dtype=float)
+            err = _wrap(err)
+        err[~ok] = 0.0
+        out_ok[sl] = ok
+        out_rms[sl] = np.degrees(np.sqrt(np.mean(err * err, axis=1)))
+        out_max[sl] = np.degrees(np.max(np.abs(err), axis=1))
+    return out_ok, out_rms, out_max

@@ -15,7 +15,7 @@ import mpmath as mp
 import numpy as np
 
 from kinsym.errors import InputError, NumericalError, check_int, check_positive
-from kinsym.fourbar import polish
+from kinsym.fourbar import polish, vectorized
 from kinsym.fourbar.certify import Certificate, certify_octic
 from kinsym.fourbar.data import Problem, make_problem, moments, moments_mp
 from kinsym.fourbar.kernels import kernels
@@ -27,7 +27,7 @@ __all__ = ["CriticalPoint", "FourBarSynthesis", "synthesize", "classify",
 
 DIGITS_RANGE = (15, 1000)
 COUPLER_MIN = 0.01  # |a3| / a1 below this: "virtually a triangle" (Sec. 2.4.1)
-SAME_POINT = 1e-7
+SAME_POINT = vectorized.SAME_POINT
 
 
 @dataclass
@@ -109,16 +109,10 @@ def _check_digits(digits) -> int | None:
 
 
 def classify(hxx: float, hxy: float, hyy: float) -> tuple[str, tuple[float, float]]:
-    ev = np.linalg.eigvalsh(np.array([[hxx, hxy], [hxy, hyy]], dtype=float))
-    lo, hi = float(ev[0]), float(ev[1])
-    big = max(abs(lo), abs(hi))
-    if big == 0 or min(abs(lo), abs(hi)) <= 1e-10 * big:
-        return "degenerate", (lo, hi)
-    if lo > 0:
-        return "minimum", (lo, hi)
-    if hi < 0:
-        return "maximum", (lo, hi)
-    return "saddle", (lo, hi)
+    """Kind of a critical point and the Hessian's eigenvalues (one point)."""
+    lo, hi = vectorized.eigen2(hxx, hxy, hyy)
+    kind, _ = vectorized.classify(hxx, hxy, hyy)
+    return vectorized.KINDS[int(kind)], (float(lo), float(hi))
 
 
 def _dedupe(points: list[tuple]) -> list[tuple]:
@@ -134,13 +128,16 @@ def _is_origin(x, y) -> bool:
     return abs(x) < 1e-12 and abs(y) < 1e-12
 
 
-def _float_points(M: np.ndarray, ys: list[float]) -> list[tuple[float, float, float]]:
-    pts = []
-    for yv in ys:
-        for xv in polish.x_candidates(float(yv), M):
-            x, y, res = polish.newton_float(xv, float(yv), M)
-            if not _is_origin(x, y):
-                pts.append((x, y, res))
+def _float_points(M, ys) -> list[tuple[float, float, float]]:
+    """x for every real root y, Newton-polished in float64 (all points at once)."""
+    if len(ys) == 0:
+        return []
+    Mc = np.asarray(M, dtype=float)[:, None]
+    y = np.asarray(ys, dtype=float)
+    pc, px, py = vectorized.x_candidates(np.zeros(y.size, dtype=int), y, Mc)
+    px, py, res = vectorized.newton(px, py, [np.full(px.size, m) for m in Mc[:, 0]])
+    pts = [(float(a), float(b), float(c)) for a, b, c in zip(px, py, res, strict=True)
+           if not _is_origin(a, b)]
     return _dedupe(pts)
 
 
@@ -211,9 +208,10 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
     k = kernels("numpy")
     p1, p2 = problem.phi()
     M = moments(p1, p2)
-    r = np.array(k.octic(list(M)), dtype=float)
+    Ml = M.tolist()  # Python floats: the scalar kernels run ~3x faster
+    r = np.array(k.octic(Ml), dtype=float)
     roots = real_roots_float(r, M)
-    pts = _float_points(list(M), roots.y)
+    pts = _float_points(Ml, roots.y)
     notes: list[str] = []
     method = roots.method
     cert = roots.certificate

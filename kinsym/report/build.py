@@ -47,6 +47,10 @@ SECTIONS: tuple[tuple[str, str, str], ...] = (
     ("4", "kinsym.spherical.report",
      "The Synthesis of a Spherical Four-Bar Linkage Coupling the Steering Wheel "
      "with the Steering Mechanism"),
+    ("beyond", "kinsym.refine.report",
+     "Beyond the paper: structural-error optima, convergence with n, minimax"),
+    ("charts", "kinsym.charts.report",
+     "Beyond the paper: design charts over rho and the steering range"),
 )
 
 # The acceptance threshold: differences above this must be explained.
