@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from kinsym.errors import InputError
-from kinsym.fourbar import batch, synthesize, vectorized
+from kinsym.fourbar import synthesize, vectorized
 from kinsym.fourbar.batch import (
     NO_ACCEPTABLE_MINIMUM,
     OK,
