@@ -31,7 +31,10 @@ def to_fmpq(v) -> flint.fmpq:
 
 
 def _mpf_ratio(v) -> tuple[int, int]:
-    man, exp = v.man_exp if hasattr(v, "man_exp") else (int(v), 0)
+    # mpf._mpf_ = (sign, mantissa, exponent, bitcount): exact, sign included
+    # (mpf.man_exp drops the sign)
+    sign, man, exp, _bc = v._mpf_
+    man = -int(man) if sign else int(man)
     return (man * 2**exp, 1) if exp >= 0 else (man, 2**-exp)
 
 

@@ -53,8 +53,28 @@ def real_roots_float(r: np.ndarray, M: np.ndarray) -> RealRoots:
     return RealRoots(y=[float(v) for v in ys[0, : n_real[0]]], method="float")
 
 
-def real_roots_mp(r: list, M: list, digits: int) -> RealRoots:
+def _newton_octic(rn: list, y0, digits: int):
+    """Newton on the octic from a float seed; None if it does not converge."""
+    y = mp.mpf(y0)
+    tol = mp.mpf(10) ** (-digits)
+    for _ in range(100):
+        p, dp = mp.polyval(rn, y, derivative=True)
+        if dp == 0:
+            return None
+        step = p / dp
+        y -= step
+        if abs(step) <= tol * max(1, abs(y)):
+            return y
+    return None
+
+
+def real_roots_mp(r: list, M: list, digits: int, seeds=None) -> RealRoots:
     """Real roots at the current mpmath precision (``digits`` significant).
+
+    With ``seeds`` (the real roots already decided in float64, with their
+    doubt fallback), each is refined by Newton on the high-precision octic;
+    the count is kept only if every seed converges to a distinct root,
+    otherwise the full polynomial solve below decides.
 
     mpmath's polyroots (Durand-Kerner) finds all eight; a root counts as real
     when its imaginary part is below 10^(-digits/2) relative, and any root in
@@ -64,6 +84,14 @@ def real_roots_mp(r: list, M: list, digits: int) -> RealRoots:
     if scale == 0:
         return _certified([float(m) for m in M])
     rn = [c / scale for c in r]
+    if seeds is not None:
+        ys = [_newton_octic(rn, s, digits) for s in seeds]
+        sep = mp.mpf(10) ** (-(digits // 2))
+        if all(v is not None for v in ys):
+            ys.sort()
+            pairs = zip(ys, ys[1:], strict=False)
+            if all(b - a > sep * max(1, abs(b)) for a, b in pairs):
+                return RealRoots(y=ys, method="mpmath (Newton from the float roots)")
     lead = 0
     while abs(rn[lead]) < mp.mpf(10) ** (-digits):
         lead += 1

@@ -20,7 +20,7 @@ from kinsym.fourbar.certify import Certificate, certify_octic
 from kinsym.fourbar.data import Problem, make_problem, moments, moments_mp
 from kinsym.fourbar.kernels import kernels
 from kinsym.fourbar.roots import real_roots_float, real_roots_mp
-from kinsym.fourbar.structural import structural_error
+from kinsym.fourbar.structural import structural_many
 
 __all__ = ["CriticalPoint", "FourBarSynthesis", "synthesize", "classify",
            "DIGITS_RANGE"]
@@ -141,7 +141,8 @@ def _float_points(M, ys) -> list[tuple[float, float, float]]:
     return _dedupe(pts)
 
 
-def _mp_points(problem: Problem, digits: int, seeds: list[tuple], notes: list[str]):
+def _mp_points(problem: Problem, digits: int, seeds: list[tuple], notes: list[str],
+               float_ys: list | None = None):
     """All critical points at ``digits``; precision is raised where in doubt."""
     work = digits
     for _attempt in range(3):
@@ -149,7 +150,7 @@ def _mp_points(problem: Problem, digits: int, seeds: list[tuple], notes: list[st
             p1, p2 = problem.phi_mp()
             M = moments_mp(p1, p2)
             r = kernels("mpmath").octic(M)
-            roots = real_roots_mp(r, M, work)
+            roots = real_roots_mp(r, M, work, seeds=float_ys)
             pts, all_ok = [], True
             for yv in roots.y:
                 seeds_y = [s for s in seeds
@@ -218,8 +219,10 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
     hp: dict[int, tuple[str, str]] = {}
     ill: set[int] = set()
     Mk = list(M)
+    Mcert = Mk
     if digits is not None:
-        mpts, Mmp, rmp, mroots, used = _mp_points(problem, digits, pts, notes)
+        mpts, Mmp, rmp, mroots, used = _mp_points(problem, digits, pts, notes,
+                                                  float_ys=roots.y)
         if len(mpts) != len(pts):
             notes.append(f"float64 found {len(pts)} critical points, mpmath at "
                          f"{used} digits found {len(mpts)}; the higher precision wins")
@@ -230,8 +233,9 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
                              "counterpart; dropped in favour of the higher precision")
         r = [float(c) for c in rmp]
         Mk = [float(m) for m in Mmp]
+        Mcert = Mmp  # certify the high-precision problem, not its float rounding
         method = mroots.method
-        cert = mroots.certificate or cert
+        cert = mroots.certificate
         pts = []
         for i, (x, y, res, ok) in enumerate(mpts):
             pts.append((float(x), float(y), float(res)))
@@ -239,12 +243,13 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
             if not ok:
                 ill.add(i)
     if certify and cert is None:
-        cert = certify_octic(Mk)
+        cert = certify_octic(Mcert)
     if cert is not None and cert.n_real != len({round(p[1], 9) for p in pts}):
         raise NumericalError(
             f"certificate proves {cert.n_real} real roots of the octic but "
             f"{len({round(p[1], 9) for p in pts})} distinct y were polished")
-    cps = [_critical_point(i, x, y, res, problem, a1, Mk, hp, ill)
+    se = _structural(pts, problem)
+    cps = [_critical_point(i, x, y, res, a1, Mk, hp, ill, se[i])
            for i, (x, y, res) in enumerate(pts)]
     cps.sort(key=lambda c: c.z)
     return FourBarSynthesis(problem=problem, digits=digits, octic=list(map(float, r)),
@@ -253,17 +258,30 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
                             notes=notes)
 
 
-def _critical_point(i, x, y, res, problem, a1, M, hp, ill) -> CriticalPoint:
+def _structural(pts: list[tuple], problem: Problem) -> list[tuple]:
+    """(assemblable, rms deg, max deg) of every point's linkage, in one pass."""
+    if not pts:
+        return []
+    x = np.array([p[0] for p in pts])
+    y = np.array([p[1] for p in pts])
+    full = np.ones_like(x)
+    ok, rms, mx = structural_many(x, y, problem.rho * full, problem.lo_deg * full,
+                                  problem.hi_deg * full)
+    return [(bool(o), float(r) if o else None, float(m) if o else None)
+            for o, r, m in zip(ok, rms, mx, strict=True)]
+
+
+def _critical_point(i, x, y, res, a1, M, hp, ill, se) -> CriticalPoint:
     k = kernels("numpy")
     k2, beta, a2n, a3n = (float(v) for v in k.links(x, y))
     kind, ev = classify(*(float(v) for v in k.hess(x, y, M)))
-    se = structural_error(x, y, problem.rho, problem.lo_deg, problem.hi_deg)
+    se_ok, se_rms, se_max = se
     flags = []
     if abs(a3n) < COUPLER_MIN:
         flags.append("near_zero_coupler")
     if a3n < 0:
         flags.append("crossed")
-    if not se.assemblable:
+    if not se_ok:
         flags.append("not_assemblable_over_range")
     if abs(x) < 1e-6:
         flags.append("x_near_zero_parallelogram")
@@ -271,12 +289,12 @@ def _critical_point(i, x, y, res, problem, a1, M, hp, ill) -> CriticalPoint:
         flags.append("y_near_zero_aligned")
     if i in ill:
         flags.append("ill_conditioned")
-    assemblable = se.assemblable and abs(a3n) >= COUPLER_MIN and abs(x) >= 1e-6 \
+    assemblable = se_ok and abs(a3n) >= COUPLER_MIN and abs(x) >= 1e-6 \
         and abs(y) >= 1e-6
     xs, ys = hp.get(i, (None, None))
     return CriticalPoint(
         x=x, y=y, k2=k2, beta_deg=math.degrees(beta), a1=a1, a2=a1 * a2n,
         a3=a1 * a3n, a4=a1 * a2n, kind=kind, z=float(k.z(x, y, M)), residual=res,
-        structural_error_rms_deg=se.rms_deg, structural_error_max_deg=se.max_deg,
+        structural_error_rms_deg=se_rms, structural_error_max_deg=se_max,
         assemblable=assemblable, hessian_eigenvalues=ev, flags=flags,
         x_hp=xs, y_hp=ys)
