@@ -1,0 +1,63 @@
+"""The steering range from the maximum inner-wheel angle (sympy only).
+
+Steps, from the steering condition (3a) S(phi1, phi2) = 0 as derived in
+:func:`kinsym.fourbar.derive_steering.steering_condition`:
+
+1. Symmetry: S(-phi2, -phi1) = S(phi1, phi2) identically, so if (phi1, phi2)
+   satisfies (3a) so does (-phi2, -phi1): the left turn is the mirror image
+   of the right turn with the wheels' roles swapped.
+2. Inner wheel: for phi1 > 0 (a right turn, Sec. 4.1) cot(phi2) = cot(phi1)
+   - rho < cot(phi1), so phi2 > phi1: wheel 2 (at D) is the inner one. On a
+   left turn (phi1 < 0) wheel 1 is inner, by step 1.
+3. phi1 from phi2: (3a) is linear in tan(phi1); solving it gives
+   phi1 = atan2(sin phi2, cos phi2 + rho sin phi2), i.e. cot(phi1) =
+   cot(phi2) + rho.
+4. Range for a maximum inner angle delta: hi = phi1(phi2 = delta) from step 3;
+   lo = -delta (step 1: the left-turn end is (phi1, phi2) = (-delta, -hi)).
+"""
+
+from __future__ import annotations
+
+from functools import cache
+
+import sympy as sp
+
+from kinsym import cache as _cache
+from kinsym import symbols
+from kinsym.fourbar import derive_steering
+from kinsym.symbols import a, b, phi1, phi2
+
+__all__ = ["derive_range", "range_expressions", "symmetry_residual", "delta"]
+
+delta = sp.Symbol("delta", positive=True)  # maximum inner-wheel angle (rad)
+
+
+def symmetry_residual() -> sp.Expr:
+    """S(-phi2, -phi1) - S(phi1, phi2), simplified: 0 (step 1)."""
+    S = derive_steering.steering_condition()
+    mirrored = S.subs({phi1: -phi2, phi2: -phi1}, simultaneous=True)
+    return sp.simplify(sp.expand_trig(mirrored - S))
+
+
+def derive_range() -> dict[str, sp.Expr]:
+    """Steps 3-4 (no cache): phi1 of phi2, and the range ends for delta."""
+    S = sp.expand_trig(derive_steering.steering_condition())
+    T = sp.Symbol("T", real=True)  # tan(phi1)
+    lin = sp.expand(S.subs(sp.sin(phi1), T * sp.cos(phi1)) / sp.cos(phi1))
+    (t_sol,) = sp.solve(lin, T)
+    num, den = sp.fraction(sp.together(t_sol))
+    if sp.simplify(den.subs(phi2, 0)) < 0:  # keep phi1 = 0 at phi2 = 0
+        num, den = -num, -den
+    phi1_of_phi2 = sp.atan2(num, den)
+    return {"phi1_of_phi2": phi1_of_phi2, "tan_phi1": t_sol,
+            "hi": phi1_of_phi2.subs(phi2, delta), "lo": -delta,
+            "rho_of_vehicle": b / a}
+
+
+@cache
+def range_expressions() -> dict[str, sp.Expr]:
+    from kinsym.design import derive as this
+
+    return _cache.cached_expressions("design-range", derive_range,
+                                     (symbols, derive_steering, this))
+

@@ -1,0 +1,356 @@
+"""Vehicle-level design: from wheelbase, track and maximum inner-wheel angle to a
+steering four-bar, its focal six-bar and its spherical drive.
+
+Pipeline (each step a kinsym call; the rules are stated in ``RULES``):
+
+1. rho = track / wheelbase (eq. 3b; the track is the kingpin track b) and
+   a1 = b (m); range lo = -delta, hi = phi1(phi2 = delta) (:mod:`.derive`).
+2. :func:`kinsym.fourbar.synthesize`: every critical point of z (eq. 10a).
+3. Candidates: each assemblable minimum of z, plus its rms-structural optimum
+   and the minimax refinement of that (:mod:`kinsym.refine`).
+4. Each candidate's focal six-bar (Sec. 3) with s = a1/2, lambda root chosen
+   by the better transmission quality min(Q_l, Q_r) (eq. 30).
+5. Recommendation: least max structural error among candidates whose built
+   mechanism (the six-bar, ground included; the four-bar if no six-bar
+   exists) has balance <= BALANCE_MAX; if none, the best balance.
+6. Spherical drive (Sec. 4) from the recommended six-bar's gamma(phi1), on
+   this vehicle and range, k set for an overall 2:1 reduction.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import sympy as sp
+
+from kinsym.design.derive import delta, range_expressions
+from kinsym.errors import (
+    InputError,
+    NumericalError,
+    check_int,
+    check_interval,
+    check_positive,
+    collect,
+)
+from kinsym.focal import FocalSixBar, FourBar, fourbar_from_lengths, gamma_from_phi1
+from kinsym.focal import synthesize as focal_synthesize
+from kinsym.focal.position import io_check
+from kinsym.focal.transmission import quality
+from kinsym.fourbar import FourBarSynthesis, synthesize
+from kinsym.fourbar.data import RHO_MAX
+from kinsym.fourbar.structural import structural_error
+from kinsym.refine import minimax, structural_optimum
+from kinsym.spherical import SynthesisResult, Vehicle, curvature, io_pairs
+from kinsym.spherical import optimize_offsets as spherical_offsets
+from kinsym.spherical import synthesize as spherical_synthesize
+from kinsym.symbols import rho
+
+__all__ = ["VehicleDesign", "Candidate", "design_vehicle", "phi1_range_deg",
+           "BALANCE_MAX", "REDUCTION", "RULES", "MAX_INNER_RANGE", "ROOTS"]
+
+BALANCE_MAX = 5.0  # longest / shortest link of the built mechanism
+REDUCTION = 2.0  # N of the N:1 drive (Sec. 1)
+MAX_INNER_RANGE = (0.0, 89.0)  # deg, open interval
+RULES = [
+    "rho = track / wheelbase (eq. 3b); 'track' is the kingpin track b, and "
+    "a1 = AD = b in metres",
+    "range: lo = -max_inner, hi = phi1 where the inner wheel phi2 = max_inner "
+    "(cot phi1 = cot phi2 + rho); left end by the symmetry (phi1, phi2) -> "
+    "(-phi2, -phi1) of eq. (3a)",
+    "data set: n points uniform in phi1, ends included (as Sec. 2.4.1)",
+    "candidates: assemblable minima of z, their rms structural optima and the "
+    "minimax refinement of those",
+    "focal six-bar: s = a1/2; of the two lambda roots the one with the larger "
+    "min(Q_l, Q_r) (eq. 30) is built",
+    f"recommended: least max structural error among candidates whose built "
+    f"mechanism (six-bar incl. ground AS, SD, AD; else the four-bar incl. a1) "
+    f"has balance <= {BALANCE_MAX:g}; if none, the best balance",
+    f"spherical drive: gamma(phi1) of the recommended six-bar; k = "
+    f"(kappa_hi - kappa_lo) / ({REDUCTION:g} (gamma_hi - gamma_lo)) for an "
+    f"overall {REDUCTION:g}:1 reduction; offsets theta0 = 50, gamma0 = -80, "
+    "alpha1 = 45 deg (Table 2) unless optimize_offsets",
+    "structural error evaluated on 1001 points uniform in phi1",
+]
+
+
+def _range_kernel():
+    e = range_expressions()
+    return sp.lambdify((delta, rho), e["hi"], modules="math")
+
+
+def phi1_range_deg(rho_value: float, max_inner_deg: float) -> tuple[float, float]:
+    """(lo, hi) in degrees of phi1 for the maximum inner-wheel angle (derived)."""
+    d = math.radians(max_inner_deg)
+    return -float(max_inner_deg), math.degrees(_range_kernel()(d, rho_value))
+
+
+@dataclass
+class Candidate:
+    """One linkage considered for the vehicle (lengths m, angles deg)."""
+
+    label: str
+    x: float
+    y: float
+    beta_deg: float
+    a1: float
+    a2: float
+    a3: float
+    rms_deg: float
+    max_deg: float
+    fourbar_balance: float
+    sixbar: FocalSixBar | None = None
+    sixbar_quality: tuple[float, float] | None = None
+    sixbar_note: str = ""
+
+    @property
+    def built_balance(self) -> float:
+        return self.sixbar.balance() if self.sixbar is not None \
+            else self.fourbar_balance
+
+    def to_dict(self) -> dict:
+        d = {k: getattr(self, k) for k in ("label", "x", "y", "beta_deg", "a1", "a2",
+                                            "a3", "rms_deg", "max_deg",
+                                            "fourbar_balance", "built_balance")}
+        d["a4"] = self.a2
+        if self.sixbar is not None:
+            sb = self.sixbar
+            d["sixbar"] = {"s": sb.s, "lambda": sb.lambda_, "lambdas": list(sb.lambdas),
+                           **sb.lengths(), "balance": sb.balance(),
+                           "Q_l": self.sixbar_quality[0], "Q_r": self.sixbar_quality[1]}
+        else:
+            d["sixbar"] = None
+        d["sixbar_note"] = self.sixbar_note
+        return d
+
+
+@dataclass
+class VehicleDesign:
+    """Everything :func:`design_vehicle` decided, with the numbers behind it."""
+
+    wheelbase: float
+    track: float
+    max_inner_deg: float
+    rho: float
+    phi1_deg: tuple[float, float]
+    n: int
+    synthesis: FourBarSynthesis
+    candidates: list[Candidate]
+    recommended: int
+    fourbar: FourBar
+    spherical: SynthesisResult | None
+    spherical_k: float | None
+    io_deviation_deg: float
+    alternative: dict | None = None  # the other lambda root and its drive
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def choice(self) -> Candidate:
+        return self.candidates[self.recommended]
+
+    @property
+    def sixbar(self) -> FocalSixBar | None:
+        return self.choice.sixbar
+
+    def to_dict(self) -> dict:
+        c = self.choice
+        out = {
+            "input": {"wheelbase_m": self.wheelbase, "track_m": self.track,
+                      "max_inner_deg": self.max_inner_deg, "n": self.n},
+            "rho": self.rho, "a1_m": self.track,
+            "phi1_range_deg": list(self.phi1_deg),
+            "phi2_range_deg": [-self.phi1_deg[1], -self.phi1_deg[0]],
+            "critical_points": len(self.synthesis.critical_points),
+            "candidates": [k.to_dict() for k in self.candidates],
+            "recommended_index": self.recommended,
+            "recommended": c.to_dict(),
+            "fourbar": {"a1": c.a1, "a2": c.a2, "a3": c.a3, "a4": c.a2,
+                        "beta_deg": c.beta_deg, "crossed": c.a3 < 0,
+                        "balance": c.fourbar_balance},
+            "sixbar": c.to_dict()["sixbar"],
+            "sixbar_vs_fourbar_io_deviation_deg": self.io_deviation_deg,
+            "spherical": (None if self.spherical is None else
+                          {**self.spherical.to_dict(), "k": self.spherical_k}),
+            "other_root": self.alternative,
+            "rules": RULES,
+            "notes": self.notes,
+        }
+        return out
+
+
+def _check(wheelbase, track, max_inner_deg, n):
+    wb, tr, mi, n = collect([
+        (check_positive, "wheelbase", wheelbase),
+        (check_positive, "track", track),
+        (check_interval, "max_inner", max_inner_deg, *MAX_INNER_RANGE),
+        (check_int, "n", n, 5, 100_000),
+    ])
+    if tr >= RHO_MAX * wb:
+        raise InputError(f"track={tr!r} is out of range; allowed: 0 < track < "
+                         f"{RHO_MAX:g} * wheelbase = {RHO_MAX * wb:g} m")
+    return wb, tr, mi, n
+
+
+def _candidate(label, x, y, rho_v, rng, a1) -> Candidate | None:
+    se = structural_error(x, y, rho_v, *rng)
+    if not se.assemblable:
+        return None
+    fb = _fourbar_links(x, y, a1)
+    beta, a2, a3 = fb
+    L = (a1, a2, abs(a3))
+    return Candidate(label, x, y, beta, a1, a2, a3, se.rms_deg, se.max_deg,
+                     max(L) / min(L))
+
+
+def _fourbar_links(x: float, y: float, a1: float) -> tuple[float, float, float]:
+    from kinsym.fourbar.kernels import kernels
+
+    _k2, beta, a2n, a3n = (float(v) for v in kernels("numpy").links(x, y))
+    return math.degrees(beta), a1 * a2n, a1 * a3n
+
+
+ROOTS = ("quality", "short", "long")
+
+
+def _attach_sixbar(c: Candidate, rng, root: str = "quality") -> None:
+    try:
+        fb = fourbar_from_lengths(c.a2, c.a2, abs(c.a3), c.a1, beta_deg=c.beta_deg,
+                                  crossed=c.a3 < 0)
+    except InputError as exc:
+        c.sixbar_note = f"no focal four-bar: {exc}"
+        return
+    best = None
+    for r in (("short", "long") if root == "quality" else (root,)):
+        try:
+            sb = focal_synthesize(fb, c.a1 / 2, root=r)
+            q = quality(sb, rng)
+        except (InputError, NumericalError) as exc:
+            c.sixbar_note += f"{r} root: {exc}; "
+            continue
+        if best is None or min(q) > min(best[1]):
+            best = (sb, q, r)
+    if best is not None:
+        c.sixbar, c.sixbar_quality = best[0], best[1]
+        why = " (larger min(Q_l, Q_r))" if root == "quality" else " (as asked)"
+        c.sixbar_note += f"lambda root '{best[2]}'{why}"
+
+
+def design_vehicle(wheelbase: float, track: float, max_inner_deg: float, *,
+                   n: int = 40, refine: bool = True, spherical: bool = True,
+                   optimize_offsets: bool = False,
+                   root: str = "quality") -> VehicleDesign:
+    """Design the steering linkage of a vehicle (see the module docstring).
+
+    Parameters
+    ----------
+    wheelbase : a (m), > 0.        track : kingpin track b (m), 0 < b < 10 a.
+    max_inner_deg : maximum inner-wheel angle (deg), in (0, 89).
+    n : data points for the design error (>= 5).
+    refine : add the rms-structural and minimax refinements as candidates.
+    spherical : synthesize the spherical drive (Sec. 4).
+    optimize_offsets : search the drive's offsets (Table 3) instead of Table 2's.
+    root : six-bar lambda root: "quality" (larger min(Q_l, Q_r)), "short"
+        (larger lambda, the paper's) or "long".
+    """
+    wb, tr, mi, n = _check(wheelbase, track, max_inner_deg, n)
+    if root not in ROOTS:
+        raise InputError(f"root={root!r} is not allowed; allowed: "
+                         + ", ".join(ROOTS))
+    rho_v = tr / wb
+    rng = phi1_range_deg(rho_v, mi)
+    res = synthesize(rho_v, rng, n, digits=None, a1=tr)
+    notes: list[str] = []
+    cands: list[Candidate] = []
+    for i, cp in enumerate(res.critical_points):
+        if cp.kind != "minimum" or not cp.assemblable:
+            continue
+        c = _candidate(f"z minimum #{i}", cp.x, cp.y, rho_v, rng, tr)
+        if c is None:
+            continue
+        cands.append(c)
+        if refine:
+            opt = structural_optimum(cp.x, cp.y, rho_v, rng, a1=tr, start_index=i)
+            if opt.converged:
+                c2 = _candidate(f"rms optimum from #{i}", opt.x, opt.y, rho_v, rng, tr)
+                if c2 is not None:
+                    cands.append(c2)
+                    mm = minimax(opt.x, opt.y, rho_v, rng, a1=tr)
+                    if mm.converged:
+                        c3 = _candidate(f"minimax from #{i}", mm.x, mm.y, rho_v, rng,
+                                        tr)
+                        if c3 is not None:
+                            cands.append(c3)
+            else:
+                notes.append(f"rms refinement from #{i}: {opt.status}")
+    if not cands:
+        raise InputError(
+            f"no assemblable steering four-bar minimizes the design error for "
+            f"rho={rho_v:.4g} over phi1 in [{rng[0]:.4g}, {rng[1]:.4g}] deg; "
+            "allowed: a smaller max_inner or another track/wheelbase")
+    for c in cands:
+        _attach_sixbar(c, rng, root)
+    ok = [i for i, c in enumerate(cands) if c.built_balance <= BALANCE_MAX]
+    if ok:
+        rec = min(ok, key=lambda i: cands[i].max_deg)
+    else:
+        rec = min(range(len(cands)), key=lambda i: cands[i].built_balance)
+        notes.append(f"no candidate has balance <= {BALANCE_MAX:g}; the best "
+                     "balance is recommended")
+    c = cands[rec]
+    fb = fourbar_from_lengths(c.a2, c.a2, abs(c.a3), c.a1, beta_deg=c.beta_deg,
+                              crossed=c.a3 < 0)
+    dev = io_check(c.sixbar, rng).max_io_deviation_deg if c.sixbar else 0.0
+    sph, k, alt = None, None, None
+    if spherical and c.sixbar is not None:
+        sph, k = _spherical(c.sixbar, rho_v, tr, rng, optimize_offsets)
+        alt = _other_root(c, rng, rho_v, tr)
+        if alt and "error" not in alt and alt["drive_max_error_deg"] < \
+                0.5 * sph.max_error_deg:
+            notes.append(
+                f"trade-off: the other lambda root ({alt['lambda']:.4f}) has a "
+                f"lower six-bar quality (min Q {min(alt['Q_l'], alt['Q_r']):.3f}) "
+                f"but its smaller gamma sweep gives a drive max error of "
+                f"{alt['drive_max_error_deg']:.3f} deg instead of "
+                f"{sph.max_error_deg:.3f} deg (Table-2 offsets); choose it with "
+                "root='short'/'long' (CLI --root)")
+    elif spherical:
+        notes.append("no focal six-bar for the recommended linkage: no drive")
+    return VehicleDesign(wheelbase=wb, track=tr, max_inner_deg=mi, rho=rho_v,
+                         phi1_deg=rng, n=n, synthesis=res, candidates=cands,
+                         recommended=rec, fourbar=fb, spherical=sph, spherical_k=k,
+                         io_deviation_deg=float(dev), alternative=alt,
+                         notes=notes)
+
+
+def _other_root(c: Candidate, rng, rho_v, tr) -> dict | None:
+    """The six-bar from the other lambda root and its drive (Table-2 offsets),
+    so the trade-off between six-bar quality and drive error is visible."""
+    sb = c.sixbar
+    other = 1 - sb.lambdas.index(sb.lambda_)
+    try:
+        ob = focal_synthesize(sb.fourbar, sb.s, root=other)
+        q = quality(ob, rng)
+        drive, k = _spherical(ob, rho_v, tr, rng, False)
+    except (InputError, NumericalError) as exc:
+        return {"lambda": sb.lambdas[other], "error": str(exc)}
+    g = np.degrees(gamma_from_phi1(ob, np.radians(np.array(rng))))
+    return {"lambda": ob.lambda_, **ob.lengths(), "balance": ob.balance(),
+            "Q_l": q[0], "Q_r": q[1], "gamma_range_deg": sorted(map(float, g)),
+            "drive_k": k, "drive_max_error_deg": drive.max_error_deg,
+            "drive_rms_error_deg": drive.rms_error_deg,
+            "drive_quality": drive.quality}
+
+
+def _spherical(sb: FocalSixBar, rho_v, tr, rng, optimize):
+    veh = Vehicle(rho=rho_v, b=tr)
+    ends = np.radians(np.array(rng))
+    g = np.asarray(gamma_from_phi1(sb, ends), dtype=float)
+    kap = curvature(ends, veh)
+    k = float((kap[1] - kap[0]) / (REDUCTION * abs(g[1] - g[0])))
+    pairs = io_pairs(40, k, vehicle=veh, phi1_range_deg=rng,
+                     gamma_of_phi1=lambda ph: gamma_from_phi1(sb, ph))
+    if optimize:
+        return spherical_offsets(pairs, step_deg=60.0)[0], k
+    return spherical_synthesize(pairs=pairs), k
+
