@@ -23,8 +23,9 @@ def register(subparsers) -> None:
                    help="maximum inner-wheel angle (deg), in (0, 89)")
     p.add_argument("--n", type=int, default=40,
                    help="data points of the design error (dimensionless, >= 5)")
-    p.add_argument("--root", choices=ROOTS, default="quality",
-                   help="six-bar lambda root (dimensionless choice): quality = "
+    p.add_argument("--root", choices=ROOTS, default="chain",
+                   help="six-bar lambda root (no units): chain = the one whose "
+                   "spherical drive has the smaller max error (default), quality = "
                    "larger min(Q_l, Q_r), short = larger lambda (paper), long")
     p.add_argument("--no-refine", action="store_true",
                    help="only the design-error minima as candidates (no units)")

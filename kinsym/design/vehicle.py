@@ -210,7 +210,7 @@ def _fourbar_links(x: float, y: float, a1: float) -> tuple[float, float, float]:
     return math.degrees(beta), a1 * a2n, a1 * a3n
 
 
-ROOTS = ("quality", "short", "long")
+ROOTS = ("chain", "quality", "short", "long")
 
 
 def _attach_sixbar(c: Candidate, rng, root: str = "quality") -> None:
@@ -239,7 +239,7 @@ def _attach_sixbar(c: Candidate, rng, root: str = "quality") -> None:
 def design_vehicle(wheelbase: float, track: float, max_inner_deg: float, *,
                    n: int = 40, refine: bool = True, spherical: bool = True,
                    optimize_offsets: bool = False,
-                   root: str = "quality") -> VehicleDesign:
+                   root: str = "chain") -> VehicleDesign:
     """Design the steering linkage of a vehicle (see the module docstring).
 
     Parameters
@@ -250,13 +250,31 @@ def design_vehicle(wheelbase: float, track: float, max_inner_deg: float, *,
     refine : add the rms-structural and minimax refinements as candidates.
     spherical : synthesize the spherical drive (Sec. 4).
     optimize_offsets : search the drive's offsets (Table 3) instead of Table 2's.
-    root : six-bar lambda root: "quality" (larger min(Q_l, Q_r)), "short"
+    root : six-bar lambda root: "chain" (default: both roots are carried
+        through to the spherical drive and the one with the smaller drive max
+        error wins, the whole chain being what the vehicle sees), "quality"
+        (larger min(Q_l, Q_r)), "short"
         (larger lambda, the paper's) or "long".
     """
     wb, tr, mi, n = _check(wheelbase, track, max_inner_deg, n)
     if root not in ROOTS:
         raise InputError(f"root={root!r} is not allowed; allowed: "
                          + ", ".join(ROOTS))
+    if root == "chain" and spherical:
+        kw = dict(n=n, refine=refine, spherical=True,
+                  optimize_offsets=optimize_offsets)
+        both = [design_vehicle(wheelbase, track, max_inner_deg, root=r, **kw)
+                for r in ("short", "long")]
+        err = [d.spherical.max_error_deg if d.spherical is not None else np.inf
+               for d in both]
+        best = both[int(np.argmin(err))]
+        best.notes.append(
+            "six-bar root chosen for the whole chain: drive max error "
+            f"{err[0]:.3f} deg with the short root vs {err[1]:.3f} deg with the "
+            "long root (CLI --root to override)")
+        return best
+    if root == "chain":
+        root = "quality"
     rho_v = tr / wb
     rng = phi1_range_deg(rho_v, mi)
     res = synthesize(rho_v, rng, n, digits=None, a1=tr)
