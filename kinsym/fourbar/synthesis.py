@@ -211,7 +211,16 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
     M = moments(p1, p2)
     Ml = M.tolist()  # Python floats: the scalar kernels run ~3x faster
     r = np.array(k.octic(Ml), dtype=float)
-    roots = real_roots_float(r, M)
+    try:
+        roots = real_roots_float(r, M)
+    except NumericalError as exc:
+        raise NumericalError(
+            f"{exc}; data: rho={problem.rho:g}, phi1 in [{problem.lo_deg:g}, "
+            f"{problem.hi_deg:g}] deg, n={problem.n} (a rho this small makes the "
+            "wheels turn alike, phi2 = phi1, and leaves nothing to fit)"
+            if problem.rho < 1e-3 else f"{exc}; data: rho={problem.rho:g}, "
+            f"phi1 in [{problem.lo_deg:g}, {problem.hi_deg:g}] deg, n={problem.n}"
+        ) from None
     pts = _float_points(Ml, roots.y)
     notes: list[str] = []
     method = roots.method
@@ -249,7 +258,8 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
             f"certificate proves {cert.n_real} real roots of the octic but "
             f"{len({round(p[1], 9) for p in pts})} distinct y were polished")
     se = _structural(pts, problem)
-    cps = [_critical_point(i, x, y, res, a1, Mk, hp, ill, se[i])
+    zs = _design_errors(pts, p1, p2)
+    cps = [_critical_point(i, x, y, res, a1, Mk, hp, ill, se[i], zs[i])
            for i, (x, y, res) in enumerate(pts)]
     cps.sort(key=lambda c: c.z)
     return FourBarSynthesis(problem=problem, digits=digits, octic=list(map(float, r)),
@@ -271,7 +281,15 @@ def _structural(pts: list[tuple], problem: Problem) -> list[tuple]:
             for o, r, m in zip(ok, rms, mx, strict=True)]
 
 
-def _critical_point(i, x, y, res, a1, M, hp, ill, se) -> CriticalPoint:
+def _design_errors(pts: list[tuple], p1: np.ndarray, p2: np.ndarray) -> list[float]:
+    """z = 1/2 sum f_i^2 from the data themselves: the moment form of z is exact
+    algebra but cancels in float64 near z = 0 (it can even come out < 0)."""
+    f = kernels("numpy").f
+    return [0.5 * float(np.sum(np.asarray(f(p1, p2, x, y), dtype=float) ** 2))
+            for x, y, _ in pts]
+
+
+def _critical_point(i, x, y, res, a1, M, hp, ill, se, z) -> CriticalPoint:
     k = kernels("numpy")
     k2, beta, a2n, a3n = (float(v) for v in k.links(x, y))
     kind, ev = classify(*(float(v) for v in k.hess(x, y, M)))
@@ -294,7 +312,7 @@ def _critical_point(i, x, y, res, a1, M, hp, ill, se) -> CriticalPoint:
     xs, ys = hp.get(i, (None, None))
     return CriticalPoint(
         x=x, y=y, k2=k2, beta_deg=math.degrees(beta), a1=a1, a2=a1 * a2n,
-        a3=a1 * a3n, a4=a1 * a2n, kind=kind, z=float(k.z(x, y, M)), residual=res,
+        a3=a1 * a3n, a4=a1 * a2n, kind=kind, z=z, residual=res,
         structural_error_rms_deg=se_rms, structural_error_max_deg=se_max,
         assemblable=assemblable, hessian_eigenvalues=ev, flags=flags,
         x_hp=xs, y_hp=ys)
