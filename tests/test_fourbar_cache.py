@@ -1,0 +1,136 @@
+"""The on-disk expression cache: cached == fresh, location, corruption, and
+no derivation (no sympy algebra) on the warm numeric path."""
+
+from __future__ import annotations
+
+import json
+import textwrap
+
+import pytest
+import sympy as sp
+
+import kinsym
+from kinsym import cache
+from kinsym.fourbar import derivation
+
+
+def _tiny_derive(counter: list):
+    def derive():
+        counter.append(1)
+        xs = sp.Symbol("x", real=True)
+        return {"e": sp.Rational(3, 7) * xs**2 + sp.sqrt(2), "k": sp.atan2(xs, 1)}
+
+    return derive
+
+
+def test_cache_dir_env_gets_a_file_and_second_call_loads(tmp_path, monkeypatch):
+    monkeypatch.setenv("KINSYM_CACHE_DIR", str(tmp_path))
+    monkeypatch.delenv("KINSYM_NO_CACHE", raising=False)
+    assert cache.cache_dir() == tmp_path
+    calls: list = []
+    first = cache.cached_expressions("tiny", _tiny_derive(calls), (cache,))
+    files = list(tmp_path.glob("tiny-*.json"))
+    assert len(files) == 1 and len(calls) == 1
+    second = cache.cached_expressions("tiny", _tiny_derive(calls), (cache,))
+    assert len(calls) == 1  # loaded, not derived
+    assert second == first
+    assert all(second[k].assumptions0 == first[k].assumptions0 for k in first)
+
+
+def test_no_cache_env_always_derives(tmp_path, monkeypatch):
+    monkeypatch.setenv("KINSYM_CACHE_DIR", str(tmp_path))
+    monkeypatch.setenv("KINSYM_NO_CACHE", "1")
+    assert not cache.enabled()
+    calls: list = []
+    cache.cached_expressions("tiny", _tiny_derive(calls), (cache,))
+    cache.cached_expressions("tiny", _tiny_derive(calls), (cache,))
+    assert len(calls) == 2 and not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("damage", ["truncate", "garbage", "no_exprs", "bad_srepr"])
+def test_corrupted_cache_file_is_rederived(tmp_path, monkeypatch, damage):
+    monkeypatch.setenv("KINSYM_CACHE_DIR", str(tmp_path))
+    monkeypatch.delenv("KINSYM_NO_CACHE", raising=False)
+    calls: list = []
+    good = cache.cached_expressions("tiny", _tiny_derive(calls), (cache,))
+    (path,) = tmp_path.glob("tiny-*.json")
+    text = path.read_text()
+    path.write_text({"truncate": text[: len(text) // 2],
+                     "garbage": "\x00\xff not json",
+                     "no_exprs": json.dumps({"key": "x"}),
+                     "bad_srepr": json.dumps({"exprs": {"e": "Symbol(",
+                                                        "k": "NoSuchThing(1)"}}),
+                     }[damage])
+    again = cache.cached_expressions("tiny", _tiny_derive(calls), (cache,))
+    assert len(calls) == 2 and again == good
+    assert json.loads(path.read_text())["exprs"]  # overwritten with a good file
+
+
+def test_cache_key_depends_on_name_source_and_versions(monkeypatch):
+    k1 = cache.cache_key("fourbar", derivation._MODULES)
+    assert k1 == cache.cache_key("fourbar", derivation._MODULES)
+    assert k1 != cache.cache_key("other", derivation._MODULES)
+    assert k1 != cache.cache_key("fourbar", derivation._MODULES[:-1])
+    monkeypatch.setattr(kinsym, "__version__", "999")
+    assert k1 != cache.cache_key("fourbar", derivation._MODULES)
+
+
+def test_cached_bundle_equals_fresh_derivation(tmp_path, monkeypatch):
+    monkeypatch.setenv("KINSYM_CACHE_DIR", str(tmp_path))
+    monkeypatch.delenv("KINSYM_NO_CACHE", raising=False)
+    cache.cached_expressions("fourbar", derivation.derive_all, derivation._MODULES)
+
+    def boom():
+        raise AssertionError("should load from disk")
+
+    loaded = cache.cached_expressions("fourbar", boom, derivation._MODULES)
+    monkeypatch.setenv("KINSYM_NO_CACHE", "1")
+    fresh = derivation.derive_all()
+    assert set(loaded) == set(fresh)
+    for key, expr in fresh.items():
+        assert loaded[key] == expr or sp.simplify(loaded[key] - expr) == 0, key
+    # the in-process bundle (whatever its origin) is the same too
+    assert set(derivation.bundle()) == set(fresh)
+    assert all(derivation.bundle()[k] == fresh[k] for k in ("r0", "r8", "z", "a3"))
+
+
+_WARM = ("from kinsym.fourbar import synthesize; "
+         "synthesize(0.46, digits=50, certify=True)")
+
+_NO_DERIVATION = textwrap.dedent("""
+    import sys
+    import kinsym
+    assert "sympy" not in sys.modules, "import kinsym pulled in sympy"
+    from kinsym.fourbar import derivation, kernels
+
+    def boom(*args, **kwargs):
+        raise AssertionError("derivation called with a warm cache")
+
+    derivation.derive_all = boom
+    kernels._derive_octic_cse = boom
+    from kinsym.fourbar import synthesize
+    first = synthesize(0.46, digits=None)
+    synthesize(0.46, digits=50, certify=True)  # builds the mpmath/exact kernels
+
+    import sympy
+    names = ("simplify", "solve", "trigsimp", "expand", "expand_trig", "factor",
+             "cse", "lambdify", "nsimplify", "Poly", "diff", "hessian")
+    for name in names:
+        setattr(sympy, name, boom)
+    again = synthesize(0.46, digits=None)
+    synthesize(0.46, digits=50, certify=True)
+    synthesize(0.6, phi1_deg=(-61.0, 41.0), n=25, digits=None)
+    assert [c.y for c in again.critical_points] == [c.y for c in first.critical_points]
+    print("OK", len(first.critical_points))
+""")
+
+
+def test_warm_cache_makes_no_derivation_and_no_sympy_calls(tmp_path, kinsym_proc):
+    env = {"KINSYM_CACHE_DIR": str(tmp_path), "KINSYM_NO_CACHE": ""}
+    warm = kinsym_proc(["-c", _WARM], env=env)
+    assert warm.returncode == 0, warm.stderr
+    assert {p.name.split("-")[0] for p in tmp_path.glob("*.json")} >= {"fourbar",
+                                                                      "octic"}
+    res = kinsym_proc(["-c", _NO_DERIVATION], env=env)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.startswith("OK 4")
