@@ -11,6 +11,7 @@ import importlib
 import json
 import math
 import os
+import re
 import sys
 from collections.abc import Sequence
 
@@ -30,8 +31,15 @@ SUBCOMMANDS = {
 class _Parser(argparse.ArgumentParser):
     """argparse that reports usage errors as one line and exit code 2."""
 
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        # read -1e-3 as a number, not as an option (argparse only knows -1, -.5)
+        self._negative_number_matcher = re.compile(
+            r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|nan)$", re.IGNORECASE)
+
     def error(self, message: str):  # noqa: D401
-        self.exit(2, f"kinsym: error: {message}\n")
+        one_line = " ".join(message.split())  # arguments may hold newlines
+        self.exit(2, f"kinsym: error: {one_line}\n")
 
 
 def _modules(only: str | None = None) -> dict:
@@ -84,6 +92,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         if isinstance(out, dict):
             _check_no_nan(out)
             out = json.dumps(out, indent=2)
+        elif re.search(r"(?<![A-Za-z_])(nan|inf)(?![A-Za-z_])", str(out), re.I):
+            raise NumericalError("the result holds a non-finite number; refusing "
+                                 "to print it")
     except InputError as exc:
         print(f"kinsym {args.command}: error: {exc}", file=sys.stderr)
         return 2

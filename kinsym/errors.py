@@ -34,7 +34,10 @@ def _fmt(value: object) -> str:
 
 
 def _as_real(name: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, Real):
+    if isinstance(value, bool):  # True is an int in Python, not a length
+        raise InputError(
+            f"{name}={value!r} is a boolean; allowed: a finite real number")
+    if not isinstance(value, Real):
         try:
             value = float(value)  # accepts numpy scalars, mpf, Fraction, str
         except (TypeError, ValueError):

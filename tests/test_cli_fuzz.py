@@ -17,8 +17,8 @@ GARBAGE = ["", " ", "0", "-0", "1", "-1", "2", "3", "0.5", "-0.5", "1e400", "-1e
            "0x10", "1_000", "None", "true", "3.5", "-3", "40", "1" * 400,
            "\u0661\u0662", "\uff10.5", "\u00bd", "\U0001f4a5", "\u00e9t\u00e9",
            "--", "-", "--json", "%s%n", "1e3", "9" * 30]
-# huge finite a1 overflows lengths to inf: a known bug (test_fourbar_cli xfail)
-A1_VALUES = ["1", "0.5", "2.5", "0", "-1", "nan", "inf", "abc", "", "1e-320"]
+A1_VALUES = ["1", "0.5", "2.5", "0", "-1", "nan", "inf", "abc", "", "1e-320",
+             "1e308", "1e6", "1e7"]
 
 SPECS = {
     "fourbar": {"--rho": 1, "--phi1": 2, "--n": 1, "--digits": 1, "--a1": 1,

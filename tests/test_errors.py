@@ -44,9 +44,6 @@ def test_check_finite_rejects(value):
         check_finite("v", value)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: errors._as_real singles out bool but "
-                   "then float(True) == 1.0 passes, so booleans are numbers "
-                   "(synthesize(rho=True) runs with rho=1)")
 def test_check_finite_rejects_bool():
     with pytest.raises(InputError):
         check_finite("rho", True)
@@ -157,9 +154,6 @@ def test_synthesize_accepts_integral_types():
         assert [c.y for c in got.critical_points] == [c.y for c in ref.critical_points]
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: a1 has no upper bound; a1=1e308 "
-                   "returns a2 = a4 = inf (synthesis._critical_point multiplies "
-                   "a1 * a2n) instead of raising InputError or staying finite")
 def test_huge_a1_never_returns_inf():
     try:
         res = synthesize(0.46, digits=None, a1=1e308)

@@ -132,18 +132,12 @@ def test_python_m_equals_console_script(kinsym_proc):
     assert json.loads(a.stdout) == json.loads(b.stdout)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: the table path of kinsym fourbar "
-                   "prints inf (a2, a3 overflow for --a1 1e308) with exit 0; only "
-                   "dict results are checked for non-finite values (cli.main)")
 def test_table_never_prints_inf(cli):
     code, out, _ = cli(["fourbar", "--rho", "0.46", "--digits", "none",
                         "--a1", "1e308"])
     assert code == 2 or ("inf" not in out.lower() and "nan" not in out.lower())
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: argparse's 'unrecognized arguments' "
-                   "message joins the raw arguments, so one containing a newline "
-                   "gives a multi-line stderr (cli._Parser.error does not escape)")
 def test_usage_error_with_newline_is_one_line(cli):
     code, _, err = cli(["fourbar", "--rho", "0.46", "a\nb"])
     assert code == 2

@@ -94,11 +94,6 @@ def test_mp_path_residuals_at_50_digits(prob):
 NARROW = [(0.46, (-5.1, 5.6), 62), (0.4, (-6.0, 6.1), 95), (0.5, (-3.0, 3.0), 3)]
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: for narrow ranges (|phi1| < ~10 deg) "
-                   "the float path returns non-critical points (relative "
-                   "residual 1e-6..1e-2, e.g. a spurious minimum (6.1606, 1.1642) "
-                   "at rho=0.46, (-5.1, 5.6), n=62) with no flag; digits=50 "
-                   "finds the true set")
 @pytest.mark.parametrize("rho, rng_deg, n", NARROW)
 def test_narrow_range_float_path_matches_mp(rho, rng_deg, n):
     fast = synthesize(rho, rng_deg, n, digits=None)

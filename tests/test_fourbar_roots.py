@@ -66,8 +66,14 @@ def test_clustered_roots_counts_agree(merge_rho, side, rel):
     r = np.array(kernels("numpy").octic(M), dtype=float)
     got = real_roots_float(r, M)
     assert len(got.y) == cert.n_real
-    res = synthesize(rho, RANGE, N, digits=None)
-    assert len({round(c.y, 9) for c in res.critical_points}) == cert.n_real
+    res = synthesize(rho, RANGE, N, digits=None, certify=True)
+    # synthesize may raise precision next to the merge (its float residuals
+    # stall there); it then solves the high-precision data set, whose own
+    # certificate it must match -- and the float one when it stays in float64
+    assert len({round(c.y, 9) for c in res.critical_points}) == \
+        res.certificate.n_real
+    if res.digits is None:
+        assert res.certificate.n_real == cert.n_real
     if side == "four" and rel == 0.0:
         # the regression case really is clustered
         ys = sorted(0.5 * (lo + hi) for lo, hi, _ in cert.intervals)

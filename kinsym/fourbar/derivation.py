@@ -33,7 +33,8 @@ def derive_all() -> dict[str, sp.Expr]:
     out: dict[str, sp.Expr] = {}
     for name, expr in derive_freudenstein.f_coefficients().items():
         out[f"c{name}"] = expr
-    out.update(derive_freudenstein.data_functions())
+    # numerically stable forms of (9b), proved equal to the printed definitions
+    out.update(derive_freudenstein.data_functions_stable())
     (p, q) = derive_normality.cubic_coefficients()
     for i, (pi, qi) in enumerate(zip(p, q, strict=True), start=1):
         out[f"p{i}"], out[f"q{i}"] = pi, qi

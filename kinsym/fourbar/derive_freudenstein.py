@@ -43,6 +43,7 @@ __all__ = [
     "a3_straight_ahead",
     "sigma_of_phi",
     "data_functions",
+    "data_functions_stable",
     "f_xy",
     "f_coefficients",
 ]
@@ -111,6 +112,27 @@ def data_functions() -> dict[str, sp.Expr]:
         "C": sp.sin(phi2) - sp.sin(phi1),
         "D": 2 * sp.sin(phi1 - phi2),
     }
+
+
+def data_functions_stable() -> dict[str, sp.Expr]:
+    """A, B, C, D of eq. (9b) in product form, proved equal to the definitions.
+
+    ``1 - cos(u)`` loses all its digits in float64 when u is small (a narrow
+    steering range); ``2 sin(u/2)^2`` keeps them. Each identity is checked by
+    simplification here, so the numeric kernels evaluate the same functions.
+    """
+    half = sp.Rational(1, 2)
+    stable = {
+        "A": 2 * sp.sin(half * (phi1 - phi2)) ** 2,
+        "B": 2 * sp.sin(half * phi1) ** 2 + 2 * sp.sin(half * phi2) ** 2,
+        "C": 2 * sp.cos(half * (phi1 + phi2)) * sp.sin(half * (phi2 - phi1)),
+        "D": 2 * sp.sin(phi1 - phi2),
+    }
+    for name, expr in data_functions().items():
+        diff = sp.expand_trig(sp.expand(stable[name] - expr, trig=True))
+        if sp.simplify(diff) != 0:
+            raise ArithmeticError(f"stable form of {name} differs from eq. (9b)")
+    return stable
 
 
 @cache

@@ -23,9 +23,12 @@ from kinsym.fourbar.roots import real_roots_float, real_roots_mp
 from kinsym.fourbar.structural import structural_many
 
 __all__ = ["CriticalPoint", "FourBarSynthesis", "synthesize", "classify",
-           "DIGITS_RANGE"]
+           "relative_residual", "DIGITS_RANGE", "A1_MAX"]
 
 DIGITS_RANGE = (15, 1000)
+A1_MAX = 1e6  # metres: lengths stay finite and printable
+FLOAT_REL_TOL = 1e-8  # float64 points above this relative residual: escalate
+ESCALATION_DIGITS = 30
 COUPLER_MIN = 0.01  # |a3| / a1 below this: "virtually a triangle" (Sec. 2.4.1)
 SAME_POINT = vectorized.SAME_POINT
 
@@ -64,7 +67,8 @@ class FourBarSynthesis:
     """Result of :func:`synthesize`; ``to_dict()`` is the CLI's JSON."""
 
     problem: Problem
-    digits: int | None
+    digits: int | None  # precision actually used (None: float64)
+    requested_digits: int | None
     octic: list[float]  # r8..r0, highest degree first
     critical_points: list[CriticalPoint]
     root_method: str
@@ -84,7 +88,8 @@ class FourBarSynthesis:
         p = self.problem
         out = {
             "input": {"rho": p.rho, "phi1_deg": [p.lo_deg, p.hi_deg], "n": p.n,
-                      "digits": self.digits, "a1": self.critical_points[0].a1
+                      "digits": self.requested_digits,
+                      "a1": self.critical_points[0].a1
                       if self.critical_points else None,
                       "data_convention": "n points uniform in phi1 over [lo, hi], "
                       "ends included; phi2 from the steering condition (3a)"},
@@ -113,6 +118,12 @@ def classify(hxx: float, hxy: float, hyy: float) -> tuple[str, tuple[float, floa
     lo, hi = vectorized.eigen2(hxx, hxy, hyy)
     kind, _ = vectorized.classify(hxx, hxy, hyy)
     return vectorized.KINDS[int(kind)], (float(lo), float(hi))
+
+
+def relative_residual(x: float, y: float, residual: float, M) -> float:
+    """|grad z| relative to the size of its terms, max|M| (1 + |x| + |y|)^3."""
+    scale = max(abs(float(m)) for m in M) * (1 + abs(x) + abs(y)) ** 3
+    return float(residual) / scale if scale > 0 else float(residual)
 
 
 def _dedupe(points: list[tuple]) -> list[tuple]:
@@ -201,6 +212,9 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
         problems.append(str(exc))
     try:
         a1 = check_positive("a1", a1)
+        if a1 > A1_MAX:
+            raise InputError(f"a1={a1!r} is out of range; allowed: 0 < a1 <= "
+                             f"{A1_MAX:g} (metres)")
     except InputError as exc:
         problems.append(str(exc))
     if problems:
@@ -223,6 +237,14 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
         ) from None
     pts = _float_points(Ml, roots.y)
     notes: list[str] = []
+    requested = digits
+    bad = [p for p in pts if relative_residual(p[0], p[1], p[2], Ml) > FLOAT_REL_TOL]
+    if digits is None and bad:
+        # float64 could not make these points critical points: raise precision
+        digits = ESCALATION_DIGITS
+        notes.append(f"float64 left {len(bad)} point(s) with relative residual > "
+                     f"{FLOAT_REL_TOL:g} (ill-conditioned data); precision raised "
+                     f"to {digits} digits, which decides the result")
     method = roots.method
     cert = roots.certificate
     hp: dict[int, tuple[str, str]] = {}
@@ -262,7 +284,8 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
     cps = [_critical_point(i, x, y, res, a1, Mk, hp, ill, se[i], zs[i])
            for i, (x, y, res) in enumerate(pts)]
     cps.sort(key=lambda c: c.z)
-    return FourBarSynthesis(problem=problem, digits=digits, octic=list(map(float, r)),
+    return FourBarSynthesis(problem=problem, digits=digits, requested_digits=requested,
+                            octic=list(map(float, r)),
                             critical_points=cps, root_method=method,
                             moments=[float(m) for m in Mk], certificate=cert,
                             notes=notes)

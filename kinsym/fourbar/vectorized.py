@@ -21,7 +21,9 @@ __all__ = ["REAL_TOL", "DOUBT_TOL", "CLUSTER_TOL", "SAME_POINT", "KINDS", "bcast
 
 REAL_TOL = 1e-9  # |Im| below this (relative) is rounding of a real root
 DOUBT_TOL = 1e-3  # |Im| below this is in doubt: decide exactly
-CLUSTER_TOL = 1e-5  # real roots closer than this may be a rounded pair
+CLUSTER_TOL = 1e-3  # real roots closer than this (relative) may be a rounded complex
+# pair: the float octic coefficients carry the cancellation of their formulas,
+# so a near-double root can split by ~1e-4 (seen next to a root merge)
 SAME_POINT = 1e-7  # two polished points closer than this (relative) are one
 NEWTON_ITERS = 30  # converged points stop early (see newton)
 KINDS = ("minimum", "saddle", "maximum", "degenerate")
