@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
 
-.PHONY: setup test test-unit test-notebooks reproduce lab bench lint clean
+.PHONY: setup test test-steps reproduce lab bench lint clean
 
 setup: $(STAMP)
 
@@ -18,12 +18,15 @@ $(STAMP): pyproject.toml constraints.txt
 	touch $(STAMP)
 
 test: $(STAMP)
+	$(PY) scripts/timed.py test -- $(MAKE) --no-print-directory test-steps
+
+test-steps:
 	$(PY) -m ruff check kinsym tests scripts benchmarks
 	$(PY) -m pytest tests
-	$(PY) -m pytest -p no:randomly --nbval-lax --nbval-current-env notebooks
+	$(PY) -m pytest --nbval-lax --nbval-current-env notebooks
 
 reproduce: $(STAMP)
-	$(PY) scripts/reproduce.py
+	$(PY) scripts/timed.py reproduce -- $(PY) scripts/reproduce.py
 
 lab: $(STAMP)
 	$(VENV)/bin/jupyter lab notebooks $$([ "$$(id -u)" = 0 ] && echo --allow-root)

@@ -105,28 +105,38 @@ def case_a(rep: dict, reps: int) -> dict:
 
 def breakdown(reps: int) -> dict:
     """Where the fast path spends its time (the profile behind the gaps)."""
+    from kinsym.fourbar import vectorized
+    from kinsym.fourbar.structural import structural_many
+
     k = kernels("numpy")
     problem = make_problem(RHO, RANGE, N)
     p1, p2 = problem.phi()
     M = moments(p1, p2)
-    Ml = list(M)
+    Ml = M.tolist()
     r = np.array(k.octic(Ml), dtype=float)
     ys = real_roots_float(r, M).y
     pts = synthesis._float_points(Ml, ys)
-    from kinsym.fourbar import polish
-
-    x0 = polish.x_candidates(float(ys[0]), Ml)[0]
+    Mc = M[:, None]
+    y = np.asarray(ys)
+    pc, px, py = vectorized.x_candidates(np.zeros(y.size, dtype=int), y, Mc)
+    Mk = [np.full(px.size, m) for m in Ml]
+    xs = np.array([q[0] for q in pts])
+    yv = np.array([q[1] for q in pts])
+    one = np.ones_like(xs)
     m = {
         "phi (data set, eq. 3a)": lambda: problem.phi(),
         "moments (eq. 10 via 9b)": lambda: moments(p1, p2),
-        OCTIC_NP: lambda: k.octic(Ml),
-        OCTIC_PY: lambda: k.octic(M.tolist()),
-        "real_roots_float (np.roots + doubt logic)": lambda: real_roots_float(r, M),
-        "x_candidates, one root y": lambda: polish.x_candidates(float(ys[0]), Ml),
-        "newton_float, one point": lambda: polish.newton_float(x0, float(ys[0]), Ml),
-        "grad kernel, one call": lambda: k.grad(x0, float(ys[0]), Ml),
-        "np.linalg.solve 2x2, one call": lambda: np.linalg.solve(np.eye(2), np.ones(2)),
+        OCTIC_NP: lambda: k.octic(list(M)),
+        OCTIC_PY: lambda: k.octic(Ml),
+        "real_roots_float (companion eigvals + doubt logic)":
+            lambda: real_roots_float(r, M),
+        "x_candidates, all roots (3x3 companions)":
+            lambda: vectorized.x_candidates(np.zeros(y.size, dtype=int), y, Mc),
+        "newton, all points (vectorized)": lambda: vectorized.newton(px, py, Mk),
+        "grad kernel, one call": lambda: k.grad(px, py, Mk),
         "_float_points, all roots": lambda: synthesis._float_points(Ml, ys),
+        "structural error, all points (N_EVAL grid)":
+            lambda: structural_many(xs, yv, RHO * one, RANGE[0] * one, RANGE[1] * one),
         "structural_error, one point (N_EVAL grid)":
             lambda: structural_error(pts[0][0], pts[0][1], RHO, *RANGE),
     }
@@ -138,11 +148,6 @@ def breakdown(reps: int) -> dict:
         synthesize(RHO, RANGE, N, digits=None)
     prof.disable()
     st = pstats.Stats(prof)
-    calls = {}
-    for (fname, _line, func), (_cc, nc, _tt, _ct, _callers) in st.stats.items():
-        calls[(Path(fname).name, func)] = calls.get((Path(fname).name, func), 0) + nc
-    newton = calls.get(("polish.py", "newton_float"), 0)
-    solves = calls.get(("_linalg.py", "solve"), 0)
     top = sorted(st.stats.items(), key=lambda kv: -kv[1][2])[:10]
     synthesize(RHO, RANGE, N, digits=50)  # mpmath kernels built outside
     prof_b = cProfile.Profile()
@@ -156,7 +161,6 @@ def breakdown(reps: int) -> dict:
                 {"function": f"{Path(f).name}:{ln}({fn})", "calls": v[1],
                  "cumtime_per_synthesis_s": v[3] / 3} for (f, ln, fn), v in top_b],
             "pieces_s": out, "critical_points": len(pts),
-            "newton_iterations_per_point": solves / newton if newton else None,
             "profile_top_tottime": [
                 {"function": f"{Path(f).name}:{ln}({fn})", "calls": v[1],
                  "tottime_per_synthesis_s": v[2] / 50} for (f, ln, fn), v in top]}
@@ -251,8 +255,23 @@ def run_all(args) -> dict:
             cases["h"][target] = {"wall_s": time.perf_counter() - t0,
                                   "exit_code": cp.returncode}
     else:
-        cases["h"]["status"] = "not measured in this run (use --full)"
+        # the latest wall times recorded by the Makefile (scripts/timed.py)
+        rec = _recorded_walltimes()
+        for target in ("reproduce", "test"):
+            if target in rec:
+                cases["h"][target] = {**rec[target], "recorded": True}
+        if not rec:
+            cases["h"]["status"] = ("not measured: run make test / make reproduce "
+                                    "first, or benchmarks/run.py --full")
     return rep
+
+
+def _recorded_walltimes() -> dict:
+    path = ROOT / "build" / "walltimes.json"
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return {}
 
 
 # ---------------------------------------------------------------------- report
@@ -287,14 +306,15 @@ def judge(rep: dict) -> list[tuple[str, str, str, bool | None]]:
          cold is not None and fresh is not None and cold <= 2 and fresh <= 1.5),
     ]
     h = c["h"]
-    if "reproduce" in h:
+    if "reproduce" in h and "test" in h:
         r, t = h["reproduce"], h["test"]
         out.append(("h", TARGETS["h"], f"reproduce {fmt_time(r['wall_s'])} (exit "
                     f"{r['exit_code']}), test {fmt_time(t['wall_s'])} (exit "
                     f"{t['exit_code']})", r["wall_s"] <= 180 and t["wall_s"] <= 600
                     and r["exit_code"] == 0 and t["exit_code"] == 0))
     else:
-        out.append(("h", TARGETS["h"], h["status"], None))
+        out.append(("h", TARGETS["h"], h.get("status", "only one of the two "
+                                             "recorded yet"), None))
     return out
 
 
@@ -378,10 +398,13 @@ def markdown(rep: dict, verdicts) -> str:
     h = c["h"]
     for t in ("reproduce", "test"):
         if t in h:
+            when = (f", recorded by the Makefile at {h[t]['finished']}"
+                    if h[t].get("recorded") else "")
             L.append(f"| (h) make {t} | {fmt_time(h[t]['wall_s'])} | - | - | 1 | "
-                     f"exit {h[t]['exit_code']} |")
+                     f"exit {h[t]['exit_code']}{when} |")
         else:
-            L.append(f"| (h) make {t} | - | - | - | - | {h['status']} |")
+            L.append(f"| (h) make {t} | - | - | - | - | "
+                     f"{h.get('status', 'not recorded yet')} |")
     L += ["", "## Targets", "", "| case | target | measured | verdict |",
           "|---|---|---|---|"]
     for case, target, meas, ok in verdicts:
@@ -402,9 +425,7 @@ def markdown(rep: dict, verdicts) -> str:
           "| piece | median |", "|---|---|"]
     for name, s in bd["pieces_s"].items():
         L.append(f"| {name} | {fmt_time(s)} |")
-    L += ["", f"Newton iterations per critical point in synthesize: "
-          f"{bd['newton_iterations_per_point']:.1f} (of at most 30); critical points: "
-          f"{bd['critical_points']}.", "",
+    L += ["", f"Critical points: {bd['critical_points']}.", "",
           "cProfile of synthesize(digits=None), top own time per synthesis:", "",
           "| function | calls/50 | own time per synthesis |", "|---|---|---|"]
     for p in bd["profile_top_tottime"]:
@@ -426,38 +447,40 @@ def gaps(rep: dict, verdicts) -> list[str]:
     missed = {v[0] for v in verdicts if v[3] is False}
     out = []
     if "a" in missed:
-        npts, it = bd["critical_points"], bd["newton_iterations_per_point"]
         out += [
-            f"- (a) {fmt_time(c['a_full']['median_s'])} vs 150 us. Newton: "
-            f"{it:.0f} iterations per point x {npts} points x "
-            f"({fmt_time(pcs['grad kernel, one call'])} grad + hess + "
-            f"{fmt_time(pcs['np.linalg.solve 2x2, one call'])} np.linalg.solve) = "
-            f"{fmt_time(pcs['_float_points, all roots'])} in _float_points. "
-            "polish.newton_float stops only when the step is <= 4e-16 (1 + |v|); "
-            "the normality conditions are cancellation-limited (eq. 11, ill-"
-            "conditioned as the paper says), the step stalls near 1e-12 after 1-2 "
-            "iterations and the loop runs to its cap. Structural error: "
-            f"{fmt_time(pcs['structural_error, one point (N_EVAL grid)'])} per point, "
-            "for every critical point (saddles included). Octic kernel on numpy "
-            f"scalars {fmt_time(pcs[OCTIC_NP])} vs {fmt_time(pcs[OCTIC_PY])} on "
-            "Python floats. The remaining floor is Python-call overhead of np.roots "
-            "for the octic and each cubic (tens of us each).",
+            f"- (a) {fmt_time(c['a_full']['median_s'])} for the full fast path "
+            f"({fmt_time(c['a_core']['median_s'])} for the core) vs 150 us. The "
+            "pipeline is vectorized over the critical points, so what is left is "
+            "per-call overhead of ~15 small numpy/lambdify calls: octic kernel "
+            f"{fmt_time(pcs[OCTIC_PY])}, real-root decision "
+            f"{fmt_time(pcs['real_roots_float (companion eigvals + doubt logic)'])}, "
+            "back-substitution "
+            f"{fmt_time(pcs['x_candidates, all roots (3x3 companions)'])}, Newton "
+            f"{fmt_time(pcs['newton, all points (vectorized)'])}, structural error "
+            f"{fmt_time(pcs['structural error, all points (N_EVAL grid)'])} "
+            "(1001-point exact loop closure for every critical point, part of "
+            "every result). Reaching 150 us would need a compiled kernel or "
+            "dropping checks (doubt logic, residual test), which the design "
+            "forbids. Against (c) kinsym is "
+            f"{c['c']['median_s'] / c['a_full']['median_s']:.0f}x faster and finds "
+            "every critical point, saddles included.",
         ]
     if "b" in missed:
-        out.append(f"- (b) {fmt_time(c['b']['median_s'])}: mpmath polishing at 50 "
-                   "digits: the float fast path runs first (with its Newton cost), "
-                   "then moments, octic, polyroots and Newton in mpmath at 60 digits; "
-                   "see the cumulative profile above.")
+        out.append(f"- (b) {fmt_time(c['b']['median_s'])}: the float fast path "
+                   "runs first, then the data, moments and octic at 60 digits, "
+                   "Newton on the octic from the float roots and on (11) for every "
+                   "point; see the cumulative profile above.")
     if "d0" in missed:
         out.append(f"- (d0) {fmt_time(c['d0']['median_s'])}: exact octic from the "
                    "rational moments plus flint isolation.")
     if "e" in missed:
         out.append("- (e) the per-case structural error on structural.N_EVAL = 1001 "
                    "points (two kernels with 6 transcendental calls per point, plus "
-                   "arctan2/arccos) is about 80% of the batch time (cProfile of "
-                   "synthesize_batch); the rest is 8x8 np.linalg.eigvals "
-                   "(~13 us per case in LAPACK dgeev). The grid is kept at 1001 so "
-                   "the batch equals synthesize.")
+                   "arctan2/arccos) is most of the batch time; the rest is 8x8 "
+                   "np.linalg.eigvals (~13 us per case in LAPACK dgeev). The grid "
+                   "is kept at 1001 so that the batch equals synthesize; a coarser "
+                   "grid or an analytic assemblability test would change the "
+                   "result's definition, so the gap is left standing.")
     if "g" in missed:
         cold = c["g"]["cold"]
         out.append("- (g) from scratch: derive_all "
