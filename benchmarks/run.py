@@ -35,7 +35,7 @@ from kinsym.fourbar.roots import real_roots_float
 from kinsym.fourbar.structural import structural_error
 
 # the Hessian classification of synthesis (public name since 5109e4f)
-_classify = getattr(synthesis, "classify", None) or synthesis._classify
+_classify = synthesis.classify
 ROOT = Path(__file__).resolve().parent.parent
 WORKER = Path(__file__).resolve().parent / "_worker.py"
 RHO, RANGE, N = 0.46, (-40.0, 31.1918), 40  # Dudita's data set (Sec. 2.4.1)
@@ -82,9 +82,9 @@ def core_fast_path(problem, k):
     """(a) core: moments, octic, real roots, x + Newton, kind, link lengths."""
     p1, p2 = problem.phi()
     M = moments(p1, p2)
-    r = np.array(k.octic(list(M)), dtype=float)
+    Ml = M.tolist()
+    r = np.array(k.octic(Ml), dtype=float)
     roots = real_roots_float(r, M)
-    Ml = list(M)
     out = []
     for x, y, _res in synthesis._float_points(Ml, roots.y):
         kind, _ev = _classify(*(float(v) for v in k.hess(x, y, Ml)))
