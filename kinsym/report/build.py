@@ -72,6 +72,8 @@ class Section:
     errata: list[Erratum] = field(default_factory=list)
     assumptions: list[str] = field(default_factory=list)
     figures: list[tuple[str, object]] = field(default_factory=list)
+    # kinsym-only results (no paper value): rows of quantity, value, unit, note
+    summary_table: list[dict] = field(default_factory=list)
     seconds: float = 0.0
 
 
@@ -119,7 +121,8 @@ def collect_sections(specs: Sequence[tuple[str, str, str]] = SECTIONS) -> list[S
             continue
         sec.title = getattr(mod, "TITLE", title)
         for attr, default in (("comparisons", None), ("errata", None),
-                              ("assumptions", []), ("figures", [])):
+                              ("assumptions", []), ("figures", []),
+                              ("summary_table", [])):
             try:
                 got = _call(mod, attr, default)
             except Exception as exc:
@@ -305,6 +308,16 @@ def _section(s: Section, ids: Sequence[str], figs: dict[str, str]) -> list[str]:
     else:
         L.append("(no comparisons)")
     L.append("")
+    if s.summary_table:
+        L += ["### Results (kinsym only: the paper prints no value)", "",
+              "| quantity | value | unit | note |", "|---|---:|---|---|"]
+        for row in s.summary_table:
+            v = row.get("value", "")
+            v = f"{v:.6g}" if isinstance(v, float) else str(v)
+            L.append(f"| {_cell(str(row.get('quantity', '')))} | {_cell(v)} | "
+                     f"{_cell(str(row.get('unit', '')))} | "
+                     f"{_cell(str(row.get('note', '')))} |")
+        L.append("")
     if s.figures:
         L += ["### Figures", ""]
         for name, _ in s.figures:
