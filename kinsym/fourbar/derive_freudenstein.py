@@ -79,12 +79,13 @@ def freudenstein() -> sp.Expr:
     ``2 a2 a4``; an ArithmeticError is raised if the identity failed.
     """
     eq4 = k1 + k2 * sp.cos(sigma2) - k3 * sp.cos(sigma1) - sp.cos(sigma1 - sigma2)
-    diff = sp.expand_trig(eq4.subs(freudenstein_k()) - loop_closure() / (2 * a2 * a4))
-    if sp.simplify(diff) != 0:
+    diff = eq4.subs(freudenstein_k()) - loop_closure() / (2 * a2 * a4)
+    if not _is_zero_trig(sp.together(diff) * 2 * a2 * a4):
         raise ArithmeticError("eq. (4)-(5) do not follow from the loop closure")
     return eq4
 
 
+@cache
 def a3_straight_ahead() -> sp.Expr:
     """Eq. (6): a3 from the symmetric straight-ahead configuration, a2 = a4.
 
@@ -129,8 +130,7 @@ def data_functions_stable() -> dict[str, sp.Expr]:
         "D": 2 * sp.sin(phi1 - phi2),
     }
     for name, expr in data_functions().items():
-        diff = sp.expand_trig(sp.expand(stable[name] - expr, trig=True))
-        if sp.simplify(diff) != 0:
+        if not _is_zero_trig(stable[name] - expr):
             raise ArithmeticError(f"stable form of {name} differs from eq. (9b)")
     return stable
 
@@ -152,11 +152,17 @@ def f_xy() -> sp.Expr:
     return sp.expand(eq)
 
 
+def _is_zero_trig(expr: sp.Expr) -> bool:
+    """Exact zero test for a trigonometric polynomial: written in exponentials
+    it is a Laurent polynomial, which expansion decides."""
+    return sp.expand(sp.expand_trig(expr).rewrite(sp.exp)) == 0
+
+
 def _identify(expr: sp.Expr, basis: dict[str, sp.Expr]) -> dict[str, sp.Rational]:
     """Exact rational weights w with expr == sum(w_J * J); verified symbolically.
 
     The weights are found from a linear system at random rational sample
-    angles and then *proved* by simplification of the difference to zero.
+    angles and then *proved* exactly: the difference vanishes identically.
     """
     names = list(basis)
     w = sp.symbols(f"w0:{len(names)}")
@@ -173,7 +179,7 @@ def _identify(expr: sp.Expr, basis: dict[str, sp.Expr]) -> dict[str, sp.Rational
     weights = {n: sp.nsimplify(sol[wi], rational=True, tolerance=1e-25)
                for wi, n in zip(w, names, strict=True)}
     combo = sum(weights[n] * basis[n] for n in names)
-    if sp.simplify(sp.expand_trig(combo - expr)) != 0:
+    if not _is_zero_trig(combo - expr):
         raise ArithmeticError(f"cannot express {expr} through {names}")
     return weights
 
@@ -190,7 +196,7 @@ def f_coefficients() -> dict[str, sp.Expr]:
     poly = sp.Poly(f_xy(), x, y)
     coeffs = dict.fromkeys(basis, sp.Integer(0))
     for monom, trig in poly.terms():
-        weights = _identify(sp.simplify(trig), basis)
+        weights = _identify(trig, basis)
         for n, wn in weights.items():
             coeffs[n] += wn * x ** monom[0] * y ** monom[1]
     return {n: sp.expand(c) for n, c in coeffs.items()}

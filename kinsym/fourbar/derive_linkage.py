@@ -53,4 +53,4 @@ def output_angle_form() -> dict[str, sp.Expr]:
     P = poly.coeff_monomial(c)
     Q = poly.coeff_monomial(s)
     R = poly.coeff_monomial(1)
-    return {"P": sp.simplify(P), "Q": sp.simplify(Q), "R": sp.simplify(R)}
+    return {"P": sp.expand(P), "Q": sp.expand(Q), "R": sp.expand(R)}
