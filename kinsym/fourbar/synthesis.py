@@ -193,7 +193,9 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
     rho : b/a, kingpin track over wheelbase (eq. 3b), 0 < rho <= 10.
     phi1_deg : (lo, hi) range of phi1 in degrees, -90 < lo < 0 < hi < acot(rho).
     n : number of data points (>= 3), uniform in phi1, ends included.
-    digits : mpmath precision for polishing (15..1000); None = float64 fast path.
+    digits : mpmath precision for polishing (15..1000); None = float64 fast path,
+        which raises precision to 30 digits by itself (and says so in
+        ``notes``) when a float64 point's relative residual exceeds 1e-8.
     a1 : kingpin distance AD in metres (> 0); link lengths scale with it.
     certify : also prove the real-root count by exact isolation (flint).
 
