@@ -7,8 +7,10 @@ batch with its peak memory) run in subprocesses of benchmarks/_worker.py.
 
     .venv/bin/python benchmarks/run.py [--full] [--quick] [--out DIR]
 
---full also times `make reproduce` and `make test` (slow); --quick uses
-fewer repeats (development only; the targets are judged on a default run).
+Case (h) quotes the wall times of `make reproduce` and `make test` that the
+Makefile recorded last (build/walltimes.json) and runs the missing ones;
+--full re-times both; --quick uses fewer repeats and skips (h)
+(development only; the targets are judged on a default run).
 """
 
 from __future__ import annotations
@@ -246,23 +248,22 @@ def run_all(args) -> dict:
     fresh = [_sub(["fresh"]) for _ in range(runs)]
     cases["g"] = {"label": "(g) cold start", "cold": cold, "fresh": fresh}
     cases["h"] = {"label": "(h) make reproduce / make test"}
-    if args.full:
-        for target in ("reproduce", "test"):
+    rec = {} if args.full else _recorded_walltimes()
+    todo = [t for t in ("reproduce", "test") if t not in rec]
+    if todo and not args.quick:
+        for target in todo:
             print(f"(h) make {target} ...", flush=True)
             t0 = time.perf_counter()
             cp = subprocess.run(["make", target], cwd=ROOT, capture_output=True,
                                 text=True)
             cases["h"][target] = {"wall_s": time.perf_counter() - t0,
                                   "exit_code": cp.returncode}
-    else:
-        # the latest wall times recorded by the Makefile (scripts/timed.py)
-        rec = _recorded_walltimes()
-        for target in ("reproduce", "test"):
-            if target in rec:
-                cases["h"][target] = {**rec[target], "recorded": True}
-        if not rec:
-            cases["h"]["status"] = ("not measured: run make test / make reproduce "
-                                    "first, or benchmarks/run.py --full")
+    # otherwise the latest wall times recorded by the Makefile (scripts/timed.py)
+    for target in ("reproduce", "test"):
+        if target in rec:
+            cases["h"][target] = {**rec[target], "recorded": True}
+    if args.quick and todo:
+        cases["h"]["status"] = "not measured with --quick"
     return rep
 
 
