@@ -13,12 +13,12 @@ from itertools import combinations
 
 import numpy as np
 
-from kinsym.fourbar import polish
+from kinsym.fourbar import synthesis
 from kinsym.fourbar.derive_normality import coefficient_forms
 from kinsym.fourbar.kernels import kernels
 from kinsym.fourbar.roots import real_roots_float
 from kinsym.fourbar.structural import structural_error
-from kinsym.fourbar.synthesis import FourBarSynthesis, classify, synthesize
+from kinsym.fourbar.synthesis import FourBarSynthesis, synthesize
 from kinsym.symbols import MOMENT_NAMES
 
 __all__ = [
@@ -136,13 +136,12 @@ def points_from_moments(M) -> list[dict]:
     r = np.array(k.octic(M), float)
     roots = real_roots_float(r, np.array(M))
     out = []
-    for yv in roots.y:
-        for xv in polish.x_candidates(float(yv), M):
-            x, y, res = polish.newton_float(xv, float(yv), M)
-            k2, beta, a2, a3 = (float(v) for v in k.links(x, y))
-            kind, _ = classify(*(float(v) for v in k.hess(x, y, M)))
-            out.append({"x": x, "y": y, "beta_deg": math.degrees(beta), "a2": a2,
-                        "a3": a3, "residual": res, "kind": kind, "octic": list(r)})
+    # the same back-substitution and polish as synthesize (origin excluded)
+    for x, y, res in synthesis._float_points(M, roots.y):
+        k2, beta, a2, a3 = (float(v) for v in k.links(x, y))
+        kind, _ = synthesis.classify(*(float(v) for v in k.hess(x, y, M)))
+        out.append({"x": x, "y": y, "beta_deg": math.degrees(beta), "a2": a2,
+                    "a3": a3, "residual": res, "kind": kind, "octic": list(r)})
     out.sort(key=lambda d: -d["y"])
     return out
 
