@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 import sympy as sp
 
 from kinsym.fourbar.certify import certify_octic
@@ -58,3 +59,26 @@ def test_octic_root_at_y0_and_a_double_origin_are_reported():
     assert cert.bezout["accounted"] is None  # not claimed when the origin is double
     for p in points_from_moments(M):
         assert all(math.isfinite(p[k]) for k in ("x", "y", "beta_deg", "a2", "a3"))
+
+
+# Found by a random sweep: for small rho the float64 evaluation of r8..r0
+# cancels ~7 digits and a cluster of three real roots looked like one real
+# root and a complex pair (|Im| ~ 1 % of the root), outside every tolerance band.
+HIDDEN_CLUSTER = [(0.06179372356008809, (-14.399425262861078, 15.747997979523529), 3),
+                  (0.11225030556474054, (-6.140549704180405, 6.417865233375356), 10)]
+
+
+@pytest.mark.parametrize("rho, rng_deg, n", HIDDEN_CLUSTER)
+def test_hidden_real_cluster_is_found_by_every_path(rho, rng_deg, n):
+    from kinsym.fourbar import synthesize
+    from kinsym.fourbar.batch import synthesize_batch
+
+    fast = synthesize(rho, rng_deg, n, digits=None)
+    ref = synthesize(rho, rng_deg, n, digits=30, certify=True)
+    assert ref.certificate.n_real == 4
+    key = sorted((round(c.x, 6), round(c.y, 6)) for c in ref.critical_points)
+    assert sorted((round(c.x, 6), round(c.y, 6)) for c in fast.critical_points) == key
+    batch = synthesize_batch(rho, rng_deg[0], rng_deg[1], n=n)
+    assert batch.n_real[0] == 4
+    g = ref.critical_points[ref.global_minimum]
+    assert batch.valid[0] and abs(batch.x[0] - g.x) <= 1e-6 * (1 + abs(g.x))

@@ -37,6 +37,7 @@ from kinsym.fourbar.vectorized import (
     certified_roots,
     classify,
     dedupe,
+    extended_octic,
     newton,
     real_roots,
     x_candidates,
@@ -185,7 +186,12 @@ def _solve_chunk(rho, lo, hi, n, n_eval) -> dict[str, np.ndarray]:
     c = rho.size
     M = _moments(rho, lo, hi, n)
     r = bcast(k.octic(list(M)), (c,))
-    ys, n_real, doubt = real_roots(r)
+    # the octic's formulas cancel (up to ~1e7 for small rho): evaluate them in
+    # extended precision too; its roots are used, and a case whose extended
+    # value is itself uncertain goes to exact isolation
+    r_ext, ext_doubt = extended_octic(M, r)
+    ys, n_real, doubt = real_roots(r_ext)
+    doubt |= ext_doubt
     failed = np.zeros(c, dtype=bool)
     if doubt.any():
         ys = certified_roots(M, doubt, ys, n_real, failed)

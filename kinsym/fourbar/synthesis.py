@@ -152,16 +152,25 @@ def _float_points(M, ys) -> list[tuple[float, float, float]]:
     return _dedupe(pts)
 
 
-def _mp_points(problem: Problem, digits: int, seeds: list[tuple], notes: list[str],
-               float_ys: list | None = None):
-    """All critical points at ``digits``; precision is raised where in doubt."""
+def _mp_points(problem: Problem, digits: int, seeds: list[tuple], notes: list[str]):
+    """All critical points at ``digits``; precision is raised where in doubt.
+
+    The real roots of the high-precision octic are counted by exact isolation
+    of its (exactly converted) moments and refined by Newton from the isolating
+    intervals; the float64 points only seed x.
+    """
     work = digits
     for _attempt in range(3):
         with mp.workdps(work + 10):
             p1, p2 = problem.phi_mp()
             M = moments_mp(p1, p2)
             r = kernels("mpmath").octic(M)
-            roots = real_roots_mp(r, M, work, seeds=float_ys)
+            cert = certify_octic(M)
+            mids = [0.5 * (lo + hi) for lo, hi, _ in cert.intervals]
+            roots = real_roots_mp(r, M, work, seeds=mids)
+            if len(roots.y) != cert.n_real:  # Newton merged two seeds: full solve
+                roots = real_roots_mp(r, M, work)
+            roots.certificate = cert
             pts, all_ok = [], True
             for yv in roots.y:
                 seeds_y = [s for s in seeds
@@ -237,25 +246,37 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
             if problem.rho < 1e-3 else f"{exc}; data: rho={problem.rho:g}, "
             f"phi1 in [{problem.lo_deg:g}, {problem.hi_deg:g}] deg, n={problem.n}"
         ) from None
-    pts = _float_points(Ml, roots.y)
     notes: list[str] = []
     requested = digits
-    bad = [p for p in pts if relative_residual(p[0], p[1], p[2], Ml) > FLOAT_REL_TOL]
-    if digits is None and bad:
-        # float64 could not make these points critical points: raise precision
-        digits = ESCALATION_DIGITS
-        notes.append(f"float64 left {len(bad)} point(s) with relative residual > "
-                     f"{FLOAT_REL_TOL:g} (ill-conditioned data); precision raised "
-                     f"to {digits} digits, which decides the result")
     method = roots.method
     cert = roots.certificate
+    ys = roots.y
+    if digits is None:
+        # the real-root count is always proved exactly (~2 ms): float64 alone can
+        # turn a cluster of real roots into a complex pair (seen for small rho)
+        cert = cert or certify_octic(Ml)
+        ys = [0.5 * (lo + hi) for lo, hi, _ in cert.intervals]
+        if len(roots.y) != cert.n_real:
+            notes.append(f"float64 saw {len(roots.y)} real roots of the octic, "
+                         f"exact isolation proves {cert.n_real}; the certified roots "
+                         "are used")
+        method = "certified (exact isolation)"
+    pts = _float_points(Ml, ys)
+    bad = [p for p in pts if relative_residual(p[0], p[1], p[2], Ml) > FLOAT_REL_TOL]
+    n_found = len({round(p[1], 9) for p in pts})
+    if digits is None and (bad or n_found != cert.n_real):
+        # float64 could not polish every root into a critical point: raise precision
+        digits = ESCALATION_DIGITS
+        why = (f"{len(bad)} point(s) with relative residual > {FLOAT_REL_TOL:g}"
+               if bad else f"{n_found} distinct points for {cert.n_real} real roots")
+        notes.append(f"float64 left {why} (ill-conditioned data); precision raised "
+                     f"to {digits} digits, which decides the result")
     hp: dict[int, tuple[str, str]] = {}
     ill: set[int] = set()
     Mk = list(M)
     Mcert = Mk
     if digits is not None:
-        mpts, Mmp, rmp, mroots, used = _mp_points(problem, digits, pts, notes,
-                                                  float_ys=roots.y)
+        mpts, Mmp, rmp, mroots, used = _mp_points(problem, digits, pts, notes)
         if len(mpts) != len(pts):
             notes.append(f"float64 found {len(pts)} critical points, mpmath at "
                          f"{used} digits found {len(mpts)}; the higher precision wins")

@@ -16,8 +16,8 @@ from kinsym.fourbar.certify import certify_octic
 from kinsym.fourbar.kernels import kernels
 
 __all__ = ["REAL_TOL", "DOUBT_TOL", "CLUSTER_TOL", "SAME_POINT", "KINDS", "bcast",
-           "real_roots", "certified_roots", "horner", "x_candidates", "newton",
-           "dedupe", "eigen2", "classify"]
+           "real_roots", "extended_octic", "certified_roots", "horner",
+           "x_candidates", "newton", "dedupe", "eigen2", "classify"]
 
 REAL_TOL = 1e-9  # |Im| below this (relative) is rounding of a real root
 DOUBT_TOL = 1e-3  # |Im| below this is in doubt: decide exactly
@@ -33,6 +33,31 @@ _FLINT_LOCK = threading.Lock()  # FLINT's precision is a process-wide setting
 def bcast(vals, shape) -> np.ndarray:
     return np.array([np.broadcast_to(np.asarray(v, dtype=float), shape) for v in vals])
 
+
+
+_EXT_EPS = float(np.finfo(np.longdouble).eps)
+EXT_TOL = 1e-10  # relative error of the extended octic above which: exact isolation
+
+
+def extended_octic(M: np.ndarray, r64: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The octic (columns = cases) from the moments in extended precision.
+
+    The lambdified formulas for r8..r0 cancel, up to ~1e7 for small rho, so
+    float64 can lose their last 7 digits and hide a real cluster as a complex
+    pair. Long double (64-bit mantissa on x86) keeps ~3 more; the gap to the
+    float64 value estimates the error, and a case whose extended value may
+    still be off by more than EXT_TOL is flagged (doubt). Where long double
+    is plain double, every case with a float64 error estimate is flagged.
+    """
+    k = kernels("numpy")
+    r_ext = bcast(k.octic(list(np.asarray(M, dtype=np.longdouble))), (M.shape[1],))
+    scale = np.max(np.abs(r_ext), axis=0)
+    err64 = np.max(np.abs(np.asarray(r64, dtype=np.longdouble) - r_ext), axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rel = np.asarray(err64 / scale, dtype=float)
+    gain = max(_EXT_EPS / np.finfo(float).eps, 1e-30)  # 2^-11 on x86
+    doubt = ~(rel * gain <= EXT_TOL) if gain < 1 else ~(rel <= EXT_TOL)
+    return np.asarray(r_ext, dtype=float), doubt
 
 
 def real_roots(r: np.ndarray):
