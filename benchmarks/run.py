@@ -450,8 +450,11 @@ def gaps(rep: dict, verdicts) -> list[str]:
     if "a" in missed:
         out += [
             f"- (a) {fmt_time(c['a_full']['median_s'])} for the full fast path "
-            f"({fmt_time(c['a_core']['median_s'])} for the core) vs 150 us. The "
-            "pipeline is vectorized over the critical points, so what is left is "
+            f"({fmt_time(c['a_core']['median_s'])} for the core, which skips the "
+            "exact root-count certificate) vs 150 us. Every synthesize proves its "
+            f"real-root count exactly ({fmt_time(c['d0']['median_s'])}, case d0): "
+            "float64 alone lost a cluster of real roots for small rho. The rest "
+            "is vectorized over the critical points, so what is left is "
             "per-call overhead of ~15 small numpy/lambdify calls: octic kernel "
             f"{fmt_time(pcs[OCTIC_PY])}, real-root decision "
             f"{fmt_time(pcs['real_roots_float (companion eigvals + doubt logic)'])}, "

@@ -206,7 +206,8 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
         which raises precision to 30 digits by itself (and says so in
         ``notes``) when a float64 point's relative residual exceeds 1e-8.
     a1 : kingpin distance AD in metres (> 0); link lengths scale with it.
-    certify : also prove the real-root count by exact isolation (flint).
+    certify : attach the certificate to the result. The real-root count is
+        proved by exact isolation (flint) on every call either way.
 
     Returns
     -------
