@@ -71,10 +71,10 @@ def _newton_octic(rn: list, y0, digits: int):
 def real_roots_mp(r: list, M: list, digits: int, seeds=None) -> RealRoots:
     """Real roots at the current mpmath precision (``digits`` significant).
 
-    With ``seeds`` (the real roots already decided in float64, with their
-    doubt fallback), each is refined by Newton on the high-precision octic;
-    the count is kept only if every seed converges to a distinct root,
-    otherwise the full polynomial solve below decides.
+    With ``seeds`` (the midpoints of the exact isolating intervals), each is
+    refined by Newton on the high-precision octic; the result is kept only if
+    every seed converges to a distinct root, otherwise the full polynomial
+    solve below decides.
 
     mpmath's polyroots (Durand-Kerner) finds all eight; a root counts as real
     when its imaginary part is below 10^(-digits/2) relative, and any root in
@@ -91,7 +91,7 @@ def real_roots_mp(r: list, M: list, digits: int, seeds=None) -> RealRoots:
             ys.sort()
             pairs = zip(ys, ys[1:], strict=False)
             if all(b - a > sep * max(1, abs(b)) for a, b in pairs):
-                return RealRoots(y=ys, method="mpmath (Newton from the float roots)")
+                return RealRoots(y=ys, method="mpmath (Newton from the seeds)")
     lead = 0
     while abs(rn[lead]) < mp.mpf(10) ** (-digits):
         lead += 1
