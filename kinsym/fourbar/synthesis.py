@@ -171,6 +171,7 @@ def _mp_points(problem: Problem, digits: int, seeds: list[tuple], notes: list[st
             if len(roots.y) != cert.n_real:  # Newton merged two seeds: full solve
                 roots = real_roots_mp(r, M, work)
             roots.certificate = cert
+            roots.method = f"certified (exact isolation), refined by {roots.method}"
             pts, all_ok = [], True
             for yv in roots.y:
                 seeds_y = [s for s in seeds
