@@ -55,11 +55,21 @@ def check_finite(name: str, value: object) -> float:
     return v
 
 
-def check_positive(name: str, value: object, *, upper: float | None = None) -> float:
-    """A finite real in (0, upper) (upper open), or (0, inf) when upper is None."""
+def check_positive(name: str, value: object, *, upper: float | None = None,
+                   upper_closed: bool = False) -> float:
+    """A finite real in (0, upper) ((0, upper] when ``upper_closed``), or
+    (0, inf) when upper is None."""
     v = check_finite(name, value)
-    if v <= 0 or (upper is not None and v >= upper):
-        allowed = f"0 < {name} < {upper:g}" if upper is not None else f"{name} > 0"
+    above = upper is not None and (v > upper if upper_closed else v >= upper)
+    if v <= 0 or above:
+        if upper is None:
+            allowed = f"{name} > 0"
+        elif not upper_closed:
+            allowed = f"0 < {name} < {upper:g}"
+        elif v <= 0:
+            allowed = f"{name} > 0 (and {name} <= {upper:g})"
+        else:
+            allowed = f"0 < {name} <= {upper:g}"
         raise InputError(f"{name}={_fmt(value)} is out of range; allowed: {allowed}")
     return v
 

@@ -14,7 +14,6 @@ import numpy as np
 
 from kinsym.errors import (
     InputError,
-    check_finite,
     check_int,
     check_interval,
     check_positive,
@@ -62,10 +61,7 @@ def make_problem(rho: float, phi1_deg: tuple[float, float], n: int) -> Problem:
     """Validate the inputs, collecting every problem into one InputError."""
     problems = []
     try:
-        rho = check_positive("rho", rho)
-        if rho > RHO_MAX:
-            raise InputError(f"rho={rho!r} is out of range; allowed: 0 < rho <= "
-                             f"{RHO_MAX:g}")
+        rho = check_positive("rho", rho, upper=RHO_MAX, upper_closed=True)
     except InputError as exc:
         problems.append(str(exc))
         rho = None
@@ -96,7 +92,6 @@ def make_problem(rho: float, phi1_deg: tuple[float, float], n: int) -> Problem:
         problems.append(str(exc))
     if problems:
         raise InputError("; ".join(problems))
-    check_finite("rho", rho)
     return Problem(rho=rho, lo_deg=lo, hi_deg=hi, n=n)
 
 

@@ -224,10 +224,7 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
     except InputError as exc:
         problems.append(str(exc))
     try:
-        a1 = check_positive("a1", a1)
-        if a1 > A1_MAX:
-            raise InputError(f"a1={a1!r} is out of range; allowed: 0 < a1 <= "
-                             f"{A1_MAX:g} (metres)")
+        a1 = check_positive("a1", a1, upper=A1_MAX, upper_closed=True)
     except InputError as exc:
         problems.append(str(exc))
     if problems:
