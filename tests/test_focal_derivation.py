@@ -1,12 +1,57 @@
-"""Symbolic identities of the focal six-bar derivation (eqs. 19a-20)."""
+"""Sec. 3 derivation: validated on the fresh and cached paths, and compared
+with the printed eqs. (19a), (20) (references only)."""
 
+import dataclasses
+
+import pytest
 import sympy as sp
 
 from kinsym.focal import derivation as der
+from kinsym.focal import derive_focal
+
+
+@pytest.fixture(scope="module")
+def fresh():
+    obj = der._derive()
+    obj.validate()
+    return obj
+
+
+def test_cached_equals_fresh_and_both_validate(fresh, tmp_path, monkeypatch):
+    monkeypatch.setenv("KINSYM_CACHE_DIR", str(tmp_path))
+    monkeypatch.delenv("KINSYM_NO_CACHE", raising=False)
+    der.derivation.cache_clear()
+    try:
+        written = der.derivation()  # derives, writes the cache, validates
+        assert list(tmp_path.glob("focal-*.json"))
+        der.derivation.cache_clear()
+        loaded = der.derivation()  # loads from disk, validates
+    finally:
+        der.derivation.cache_clear()
+    loaded.validate()
+    for obj in (written, loaded):
+        assert obj.exprs() == fresh.exprs()
+
+
+def test_no_cache_path_validates(monkeypatch):
+    monkeypatch.setenv("KINSYM_NO_CACHE", "1")
+    der.derivation.cache_clear()
+    try:
+        der.derivation().validate()
+    finally:
+        der.derivation.cache_clear()
+
+
+def test_a_broken_identity_is_named(fresh):
+    eq = dataclasses.replace(fresh.equivalent, r2=fresh.equivalent.r2 + der.d)
+    with pytest.raises(ArithmeticError, match=r"\|SF\| = r"):
+        eq.validate()
+    bad = dataclasses.replace(fresh, sin_beta=fresh.sin_beta * 2)
+    assert bad.failures() == ["FocalDerivation.eq. (6)"]
 
 
 def test_19a_is_the_coefficient_matching():
-    derived = set(sp.expand(e) for e in der.conditions_19a().values())
+    derived = [sp.expand(e) for e in der.conditions_19a().values()]
     printed = [sp.expand(e) for e in der.printed_19a()]
     # each printed ratio is one derived coefficient up to a nonzero factor in d
     for pe in printed:
@@ -16,20 +61,9 @@ def test_19a_is_the_coefficient_matching():
 
 def test_19b_and_20_follow_from_constant_SF():
     sol = der.sf_conditions()
-    assert sol["residual"] == 0
     s_ = sol["s"]
     assert sp.simplify(s_ / (der.d - s_) - der.m * der.p / (der.n * der.q)) == 0
     assert sp.simplify(sol["r2"] - der.printed_20()) == 0
-
-
-def test_focal_point_closes_triangle():
-    F = der.focal_point()
-    # on the focal curve g = 0, |F - P| = p: check at a numeric point of the curve
-    P = der.m * der.u
-    num = sp.numer(sp.together(der._abs2(P - F) - der.p**2))
-    g = der.focal_closure()
-    assert sp.simplify(sp.cancel(num / sp.expand(g * der.u * der.v))).free_symbols <= {
-        der.p, der.q, der.u, der.v}
 
 
 def test_quadratic_in_lambda():
@@ -41,23 +75,33 @@ def test_quadratic_in_lambda():
     assert sp.simplify(poly.as_expr() - expected) == 0
 
 
-def test_lengths_satisfy_19a_19b():
-    L = der.link_lengths()
+def test_lengths_satisfy_printed_19a_19b(fresh):
+    e = fresh.equivalent
     vals = {der.a: sp.Rational(24502, 10000), der.b: sp.Rational(24502, 10000),
             der.c: sp.Rational(28543, 10000), der.d: 1, der.s: sp.Rational(1, 2)}
     mu = vals[der.s] / (1 - vals[der.s])
-    for root in der.lambda_roots():
+    for root in e.lambda_roots:
         lam = sp.N(root.subs(der.mu, mu).subs(vals), 40)
-        sub = {k: sp.N(v.subs(der.lambda_, lam).subs(vals), 40) for k, v in L.items()}
-        m, n, p, q = sub["m"], sub["n"], sub["p"], sub["q"]
-        for e in der.printed_19a():
-            val = e.subs({der.m: m, der.n: n, der.p: p, der.q: q,
-                          der.lambda_: lam}).subs(vals)
+        sub = {k: sp.N(x.subs(der.lambda_, lam).subs(vals), 40)
+               for k, x in e.links().items()}
+        for pe in der.printed_19a():
+            val = pe.subs(sub).subs(der.lambda_, lam).subs(vals)
             assert abs(sp.N(val, 30)) < 1e-25
-        assert abs(m * p / (n * q) - mu) < 1e-25
+        assert abs(sub[der.m] * sub[der.p] / (sub[der.n] * sub[der.q]) - mu) < 1e-25
+        r = sp.N(e.r.subs(der.lambda_, lam).subs(vals), 40)
+        assert abs(r**2 - der.printed_20().subs(sub).subs(vals)) < 1e-25
 
 
 def test_equilateral_condition():
     e = der.equilateral_condition()
     assert e["varphi1"] == sp.pi / 6
     assert sp.simplify(e["mu_g_value"] - 2 / sp.sqrt(3)) == 0
+
+
+def test_eq6_matches_section_2():
+    sb = der.derivation().sin_beta
+    assert sp.simplify(sb - (der.d - der.a3) / (2 * der.a)) == 0
+
+
+def test_harmonics_cover_the_printed_ratios():
+    assert len(derive_focal.HARMONICS) == len(der.printed_19a())

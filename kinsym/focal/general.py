@@ -3,8 +3,8 @@
 A spiral similarity about A (stretch ``mu_g``, rotation ``varphi1``) maps the
 left four-bar APFS to AP'F'S' (eqs. 22, 24-26); the one about D (factor
 ``nu e^{i varphi2}``) maps DQFS to DQ'F''S' (eqs. 27-29) and must send S to
-the same S', which fixes nu and varphi2 (derivation Step 6).  Eq. (23)'s
-"BQFS ~ BQ'F''S'" is read with B = D (the right pivot): see the errata.
+the same S', which fixes nu and varphi2 (:mod:`kinsym.focal.derive_general`).
+Eq. (23)'s "BQFS ~ BQ'F''S'" is read with B = D (the right pivot): see the errata.
 The driving link becomes the ternary link S'F'F''.
 
 ``mu_g`` is the paper's second use of the letter mu (eq. 21), unrelated to
@@ -17,23 +17,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import cache
 
 import numpy as np
-import sympy as sp
 
 from kinsym.errors import NumericalError, check_finite, check_positive
-from kinsym.focal import derivation as der
+from kinsym.focal.kernels import kernels
 from kinsym.focal.position import (
+    STEERING_RANGE_DEG,
     _e,
     _wrap,
-    dyad_angle,
-    fourbar_sigma2,
     gamma_from_phi1,
     joints,
     reference,
 )
-from kinsym.focal.synthesis import STEERING_RANGE_DEG, FocalSixBar
+from kinsym.focal.synthesis import FocalSixBar
+from kinsym.linkage import dyad_angle
 
 __all__ = [
     "GeneralFocal",
@@ -42,20 +40,6 @@ __all__ = [
     "general_joints",
     "general_io_check",
 ]
-
-
-@cache
-def _z2_kernel():
-    g = der.general_maps()
-    return sp.lambdify((g["mu_g"], g["varphi1"], der.s, der.d), g["z2"],
-                       modules="numpy", cse=True)
-
-
-@cache
-def _equilateral():
-    e = der.equilateral_condition()
-    return float(e["varphi1"]), sp.lambdify(sp.Symbol("varphi1", real=True),
-                                            e["mu_g"], modules="numpy")
 
 
 @dataclass(frozen=True)
@@ -91,7 +75,7 @@ def generalize(sixbar: FocalSixBar, mu_g: float, varphi1_rad: float) -> GeneralF
     varphi1_rad = check_finite("varphi1", varphi1_rad)
     ref = reference(sixbar)
     z1 = mu_g * complex(math.cos(varphi1_rad), math.sin(varphi1_rad))
-    z2 = complex(_z2_kernel()(mu_g, varphi1_rad, sixbar.s, sixbar.d))
+    z2 = complex(kernels().z2(mu_g, varphi1_rad, sixbar.s, sixbar.d))
     d = sixbar.d
     S1 = z1 * sixbar.s
     if abs((d + z2 * (sixbar.s - d)) - S1) > 1e-12 * max(1.0, d):
@@ -104,11 +88,12 @@ def generalize(sixbar: FocalSixBar, mu_g: float, varphi1_rad: float) -> GeneralF
 def equilateral_example(sixbar: FocalSixBar) -> GeneralFocal:
     """Sec. 3.2's example: S' on the perpendicular bisector of AD and
     S'F' = S'F'' = F'F'' (needs s = d/2): varphi1 = 30 deg, mu_g = 1/cos(30 deg)
-    (derived in :func:`kinsym.focal.derivation.equilateral_condition`)."""
+    (derived in :mod:`kinsym.focal.derive_general`)."""
     if not math.isclose(sixbar.s, sixbar.d / 2, rel_tol=1e-12):
         raise NumericalError("the equilateral example needs s = d/2")
-    ph, mu_of = _equilateral()
-    return generalize(sixbar, float(mu_of(ph)), ph)
+    K = kernels()
+    ph = K.equilateral_varphi1
+    return generalize(sixbar, float(K.equilateral_mu(ph)), ph)
 
 
 def _branches(gf: GeneralFocal) -> tuple[int, int]:
@@ -159,7 +144,7 @@ def general_io_check(gf: GeneralFocal, phi1_deg: tuple[float, float] | None = No
     fb = sb.fourbar
     d1 = np.angle(J["P'"]) - np.angle(gf.P1)  # displacement of AP'
     d2 = np.angle(J["Q'"] - sb.d) - np.angle(gf.Q1 - sb.d)
-    s2, ok = fourbar_sigma2(fb, fb.sigma1_0 + d1)
+    s2, ok = fb.sigma2(fb.sigma1_0 + d1)
     if not np.all(ok):
         raise NumericalError("the four-bar cannot assemble over the general motion")
     dev = np.abs(_wrap(d2 - (s2 - fb.sigma2_0)))

@@ -5,7 +5,7 @@ above AD (y > 0).  Angles are counter-clockwise from the direction A -> D.
 Driving SF by its angle puts F on a circle about S; P then closes the left
 dyad A-P-F (circles |P| = m, |P - F| = p) and Q the right dyad D-Q-F
 (|Q - D| = n, |Q - F| = q), each on one of two assembly branches
-(``eps = +-1`` of :func:`dyad_angle`).  The working branches are those
+(``eps = +-1`` of :func:`kinsym.linkage.dyad_angle`).  The working branches are those
 through the straight-ahead configuration, found by simulation: F is the
 circle intersection that is also at distance q from Q.
 
@@ -17,16 +17,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import cache, lru_cache
+from functools import lru_cache
 
 import numpy as np
-import sympy as sp
 from scipy.optimize import brentq
 
 from kinsym.errors import InputError, NumericalError, check_interval
-from kinsym.focal import derivation as der
+from kinsym.fourbar.paper import DUDITA
+from kinsym.linkage import assembly_margin, dyad_angle
 
 __all__ = [
+    "STEERING_RANGE_DEG",
     "dyad_angle",
     "Reference",
     "reference",
@@ -41,35 +42,8 @@ __all__ = [
     "IOCheck",
 ]
 
-_TOL = 1e-12  # relative slack on |cos| <= 1 at a dead-centre position
-
-
-@cache
-def _dyad_kernel():
-    K1, K2, K3, args = der.dyad_coefficients()
-    return sp.lambdify(args, [K1, K2, K3], modules="numpy", cse=True)
-
-
-def dyad_angle(ox, oy, xx, xy, l, k, eps):
-    """Angle theta of O + l e(theta) with |X - O - l e(theta)| = k (Step 7).
-
-    theta = atan2(K2, K1) + eps * acos(-K3 / hypot(K1, K2)); arrays broadcast.
-    Returns ``(theta, ok)``; ``ok`` is False where the dyad cannot assemble
-    (there theta is the nearest dead-centre value, never NaN).
-    """
-    K1, K2, K3 = _dyad_kernel()(ox, oy, xx, xy, l, k)
-    R = np.hypot(K1, K2)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.where(R > 0, -K3 / np.where(R > 0, R, 1.0), 2.0)
-    ok = np.abs(t) <= 1 + _TOL
-    theta = np.arctan2(K2, K1) + eps * np.arccos(np.clip(t, -1.0, 1.0))
-    return theta, ok
-
-
-def assembly_margin(ox, oy, xx, xy, l, k):
-    """hypot(K1, K2) - |K3| >= 0 iff the dyad assembles (zero: dead centre)."""
-    K1, K2, K3 = _dyad_kernel()(ox, oy, xx, xy, l, k)
-    return np.hypot(K1, K2) - np.abs(K3)
+#: phi1 range (deg) of Sec. 2.4.1 used for every simulation, eq. (7).
+STEERING_RANGE_DEG: tuple[float, float] = tuple(DUDITA["phi1_deg"])
 
 
 def _wrap(x):
@@ -82,20 +56,13 @@ def _e(th):
 
 def phi1_to_sigma1(fourbar, phi1_rad):
     """Eq. (7): sigma1 = pi/2 - (beta + phi1)."""
-    return np.pi / 2 - (fourbar.beta + np.asarray(phi1_rad, dtype=float))
+    return fourbar.sigma1(phi1_rad)
 
 
 def fourbar_sigma2(fourbar, sigma1, *, eps: int | None = None):
-    """The four-bar's own output sigma2(sigma1) by exact loop closure.
-
-    Branch ``eps`` (default: the one through the straight-ahead configuration).
-    Returns ``(sigma2, ok)``.
-    """
-    eps = fourbar.eps if eps is None else eps
-    s1 = np.asarray(sigma1, dtype=float)
-    th, ok = dyad_angle(fourbar.d, 0.0, fourbar.a * np.cos(s1), fourbar.a * np.sin(s1),
-                        fourbar.b, fourbar.c, eps)
-    return th, ok
+    """The four-bar's own output sigma2(sigma1) by exact loop closure
+    (:meth:`kinsym.linkage.FourBar.sigma2`).  Returns ``(sigma2, ok)``."""
+    return fourbar.sigma2(sigma1, eps=eps)
 
 
 @dataclass(frozen=True)
@@ -288,8 +255,6 @@ def io_check(sixbar, phi1_deg: tuple[float, float] | None = None, *, n: int = 80
     its own (exact loop closure, straight-ahead branch), and its sigma2 is
     compared with the six-bar's simulated theta2.
     """
-    from kinsym.focal.synthesis import STEERING_RANGE_DEG
-
     lo, hi = phi1_deg if phi1_deg is not None else STEERING_RANGE_DEG
     check_interval("phi1_lo", lo, -90, hi)
     phis = np.radians(np.linspace(lo, hi, 2001))

@@ -1,8 +1,7 @@
 """Synthesis of the focal six-bar from the four-bar, eqs. (19a)-(20), numerically.
 
-Kernels are lambdified from :mod:`kinsym.focal.derivation`; nothing here
-simplifies.  The four-bar ABCD of Fig. 7 has A = (0, 0), D = (d, 0), AB = a,
-DC = b, BC = c (Sec. 2: a = a2, b = a4, c = |a3|, d = a1); S = (s, 0).
+Kernels come from :mod:`kinsym.focal.kernels`; nothing here simplifies.  The
+four-bar is :class:`kinsym.linkage.FourBar` (Fig. 7); S = (s, 0).
 
 Assumptions stated where the paper leaves them open:
 
@@ -18,13 +17,12 @@ Assumptions stated where the paper leaves them open:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from functools import cache
-
-import sympy as sp
+from dataclasses import dataclass
 
 from kinsym.errors import InputError, NumericalError, check_positive, collect
-from kinsym.focal import derivation as der
+from kinsym.focal.kernels import kernels
+from kinsym.focal.position import STEERING_RANGE_DEG
+from kinsym.linkage import FourBar
 
 __all__ = [
     "FourBar",
@@ -39,93 +37,6 @@ __all__ = [
 
 #: The paper's Sec. 3 example (Table 1, linkage 2) and s (paper values, inputs).
 PAPER_EXAMPLE = {"a": 2.4502, "b": 2.4502, "c": 2.8543, "d": 1.0, "s": 0.5}
-#: phi1 range (deg) of Sec. 2.4.1 used for every simulation, eq. (7).
-STEERING_RANGE_DEG = (-40.0, 31.1918)
-
-
-@cache
-def _kernels():
-    args = (der.a, der.b, der.c, der.d, der.mu)
-    roots = sp.lambdify(args, list(der.lambda_roots()), modules="numpy", cse=True)
-    disc_poly = der.lambda_quadratic()
-    A2, A1, A0 = disc_poly.all_coeffs()
-    disc = sp.lambdify(args, A1**2 - 4 * A2 * A0, modules="numpy", cse=True)
-    L = der.link_lengths()
-    largs = (der.lambda_, der.a, der.b, der.d, der.s)
-    mnpq = sp.lambdify(largs, [L["m"], L["n"], L["p"], L["q"]], modules="numpy",
-                       cse=True)
-    r2 = sp.lambdify((der.m, der.n, der.p, der.q, der.d), der.sf_conditions()["r2"],
-                     modules="numpy", cse=True)
-    dyad = der.dyad_coefficients()
-    return roots, disc, mnpq, r2, dyad
-
-
-def _segments_cross(p1, p2, p3, p4) -> bool:
-    """Do segments p1p2 and p3p4 (complex) intersect in their interiors?"""
-    def orient(a, b, c):
-        return ((b - a).conjugate() * (c - a)).imag
-    o1, o2 = orient(p1, p2, p3), orient(p1, p2, p4)
-    o3, o4 = orient(p3, p4, p1), orient(p3, p4, p2)
-    return o1 * o2 < 0 and o3 * o4 < 0
-
-
-@dataclass(frozen=True)
-class FourBar:
-    """Four-bar ABCD (Fig. 7): A = 0, D = d, AB = a, DC = b, BC = c.
-
-    ``beta`` (rad) fixes the straight-ahead input sigma1_0 = pi/2 - beta
-    (eq. 7); ``sigma2_0`` is the output there on the branch chosen by
-    ``crossed`` (AB and DC intersect as segments).  ``eps`` is that branch's
-    dyad sign (C relative to the line from D to B).
-    """
-
-    a: float
-    b: float
-    c: float
-    d: float
-    beta: float
-    crossed: bool = True
-    sigma2_0: float = field(init=False)
-    eps: int = field(init=False)
-
-    def __post_init__(self) -> None:
-        from kinsym.focal.position import dyad_angle
-
-        s1 = math.pi / 2 - self.beta
-        B = self.a * complex(math.cos(s1), math.sin(s1))
-        found = None
-        for eps in (1, -1):
-            th, ok = dyad_angle(self.d, 0.0, B.real, B.imag, self.b, self.c, eps)
-            if not bool(ok):
-                raise InputError(
-                    f"four-bar a={self.a}, b={self.b}, c={self.c}, d={self.d} cannot "
-                    f"assemble at beta={math.degrees(self.beta):g} deg; allowed: "
-                    "lengths that close the loop at the straight-ahead input")
-            C = self.d + self.b * complex(math.cos(th), math.sin(th))
-            if _segments_cross(0j, B, self.d + 0j, C) == self.crossed:
-                found = (math.remainder(float(th), 2 * math.pi), eps)
-                break
-        if found is None:
-            raise InputError(
-                f"no {'crossed' if self.crossed else 'open'} assembly of the "
-                f"four-bar at beta={math.degrees(self.beta):g} deg; "
-                "allowed: the other assembly")
-        object.__setattr__(self, "sigma2_0", found[0])
-        object.__setattr__(self, "eps", found[1])
-
-    @property
-    def sigma1_0(self) -> float:
-        return math.pi / 2 - self.beta
-
-    @property
-    def a3(self) -> float:
-        """Signed coupler of Sec. 2 (negative when crossed)."""
-        return -self.c if self.crossed else self.c
-
-    def balance(self) -> float:
-        """Dimensional balance: longest / shortest of a, b, c, d."""
-        L = (self.a, self.b, self.c, self.d)
-        return max(L) / min(L)
 
 
 def fourbar_from_lengths(a: float, b: float, c: float, d: float, *,
@@ -143,7 +54,7 @@ def fourbar_from_lengths(a: float, b: float, c: float, d: float, *,
             raise InputError(f"beta is required when a={a} != b={b}; allowed: give "
                              "--beta (deg) or a = b (eq. 6)")
         a3 = -c if crossed else c
-        sb = (d - a3) / (2 * a)
+        sb = float(kernels().sin_beta(a, a3, d))
         if not -1 < sb < 1:
             raise InputError(
                 f"eq. (6) gives sin(beta)=(d - a3)/(2a)={sb:.6g} for a={a}, c={c}, "
@@ -161,13 +72,13 @@ def lambda_roots(
 
     Raises InputError when they are complex (no focal six-bar for this s).
     """
-    roots, disc, *_ = _kernels()
+    K = kernels()
     mu = s / (d - s)
-    D = float(disc(a, b, c, d, mu))
+    D = float(K.discriminant(a, b, c, d, mu))
     if D < 0:
         raise InputError(f"s={s} gives complex lambda (discriminant {D:.6g}); allowed: "
                          "s with a real focal six-bar")
-    l1, l2 = (float(x) for x in roots(a, b, c, d, mu))
+    l1, l2 = (float(x) for x in K.lambda_roots(a, b, c, d, mu))
     return l1, l2
 
 
@@ -211,10 +122,10 @@ class FocalSixBar:
 def synthesize(fourbar: FourBar, s: float, *, root: str | int = "short") -> FocalSixBar:
     """The focal six-bar of ``fourbar`` with pivot S at distance ``s`` from A.
 
-    Eqs. (19a)-(19b) -> quadratic in lambda; m = a/lambda, n = b/lambda,
-    p^2 = mu b^2 (lambda-1)/lambda^2, q^2 = a^2 (lambda-1)/(mu lambda^2),
-    r from eq. (20).  ``root``: "short" (larger lambda), "long" (smaller) or
-    0/1 (index into ``lambdas``).
+    Eqs. (19a)-(19b) -> quadratic in lambda; m, n, p, q from (19a)-(19b) and
+    r from eq. (20), all as derived in :mod:`kinsym.focal.derive_focal`.
+    ``root``: "short" (larger lambda), "long" (smaller) or 0/1 (index into
+    ``lambdas``).
     """
     s = check_positive("s", s, upper=fourbar.d)
     l1, l2 = lambda_roots(fourbar.a, fourbar.b, fourbar.c, fourbar.d, s)
@@ -226,9 +137,9 @@ def synthesize(fourbar: FourBar, s: float, *, root: str | int = "short") -> Foca
     if lam <= 1:
         raise InputError(f"lambda={lam:.6g} <= 1 gives imaginary p, q (s={s}); "
                          "allowed: a root lambda > 1")
-    _, _, mnpq, r2, _ = _kernels()
-    m, n, p, q = (float(x) for x in mnpq(lam, fourbar.a, fourbar.b, fourbar.d, s))
-    rr = float(r2(m, n, p, q, fourbar.d))
+    K = kernels()
+    m, n, p, q = (float(x) for x in K.mnpq(lam, fourbar.a, fourbar.b, fourbar.d, s))
+    rr = float(K.r2(m, n, p, q, fourbar.d))
     if not rr > 0:
         raise NumericalError(f"r^2={rr:.6g} <= 0 for s={s}, lambda={lam:.6g}")
     return FocalSixBar(fourbar, s, lam, (l1, l2), m, n, p, q, math.sqrt(rr))
