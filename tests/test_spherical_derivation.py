@@ -1,24 +1,62 @@
-"""Symbolic identities of the Sec. 4 derivation."""
+"""Sec. 4 derivation: validated on the fresh and cached paths, and compared
+with the printed eqs. (31), (32), (34) and mobility conditions (references)."""
 
+import dataclasses
+
+import pytest
 import sympy as sp
 
 from kinsym.spherical import derivation as d
+from kinsym.spherical import derive_io, derive_vehicle
 from kinsym.symbols import a, b, phi1, rho
+
+
+@pytest.fixture(scope="module")
+def fresh():
+    """The fresh path: KINSYM_NO_CACHE=1 derives and validates."""
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("KINSYM_NO_CACHE", "1")
+        d.derivation.cache_clear()
+        try:
+            return d.derivation()
+        finally:
+            d.derivation.cache_clear()
+
+
+def test_cached_path_validates_and_equals_fresh(fresh, tmp_path, monkeypatch):
+    monkeypatch.setenv("KINSYM_CACHE_DIR", str(tmp_path))
+    monkeypatch.delenv("KINSYM_NO_CACHE", raising=False)
+    monkeypatch.setattr(d, "_derive", lambda: fresh)
+    d.derivation.cache_clear()
+    try:
+        written = d.derivation()  # writes the cache, validates
+        assert len(list(tmp_path.glob("spherical-*.json"))) == 1
+        d.derivation.cache_clear()
+        loaded = d.derivation()  # loads from disk, validates
+    finally:
+        d.derivation.cache_clear()
+    assert loaded is not fresh
+    loaded.validate()
+    for obj in (written, loaded):
+        assert obj.exprs() == fresh.exprs()
+
+
+def test_a_broken_identity_is_named(fresh):
+    io = dataclasses.replace(fresh.io, F=fresh.io.F + d.k1 * sp.cos(d.Ga))
+    with pytest.raises(ArithmeticError, match=r"IOEquation\.F\(k\(alpha\)\)"):
+        io.validate()
+    veh = dataclasses.replace(fresh.vehicle, cot_phi2=fresh.vehicle.cot_phi2 + 1)
+    assert "VehicleRotation.steering condition (eq. 2)" in veh.failures()
+
+
+def test_io_equation_is_the_printed_34(fresh):
+    assert sp.expand(fresh.io.F - derive_io.printed_34()) == 0
 
 
 def test_k_definitions_match_print():
     ks, pk = d.k_definitions(), d.printed_k()
     for n in pk:
         assert sp.simplify(ks[n] - pk[n]) == 0, n
-    e = d.io_equation()
-    assert e["sin_sin"] == 1 and e["other_terms"] == 0
-
-
-def test_io_equation_is_closure_over_sines():
-    e = d.io_equation()
-    ks = d.k_definitions()
-    F_alpha = e["F_k"].subs({getattr(d, n): ks[n] for n in ks})
-    assert sp.simplify(F_alpha - e["F_alpha"]) == 0
 
 
 def test_planar_limit_is_freudenstein():
@@ -40,23 +78,25 @@ def test_mobility_matches_printed_conditions_and_is_convex():
 def test_vehicle_curvature_and_steering_condition():
     v = d.vehicle()
     assert sp.simplify(v["kappa"] * v["R"] - 1) == 0
+    assert sp.simplify(derive_vehicle.printed_31() - v["R"]) == 0
     assert sp.simplify(v["printed_32"] - v["R"]) == 0  # erratum E-S1
     assert sp.simplify(v["printed_32"] - v["kappa"]) != 0
     # (3a): cot(phi1) - cot(phi2) = rho
     assert sp.simplify(1 / sp.tan(phi1) - v["cot_phi2"] - b / a) == 0
     assert rho.is_positive
-    back = v["kappa"].subs(phi1, v["phi1_of_kappa"])
-    assert sp.simplify(back - d.kappa) == 0
 
 
-def test_transmission_angle_spherical_cosine_law():
-    t = d.transmission()
-    assert t["v_w"] == sp.cos(d.alpha4)
+def test_transmission_angle_spherical_cosine_law(fresh):
+    t = fresh.transmission
+    assert t.v_w == sp.cos(d.alpha4)
     # at the assembled configuration u.v = cos(alpha3): cos(mu) in [-1, 1] check
     vals = {d.alpha1: 0.7, d.alpha2: 0.3, d.alpha3: 0.9, d.alpha4: 0.5, d.Th: 1.1}
-    c = float(t["cos_mu"].subs(vals))
+    c = float(t.cos_mu.subs(vals))
     assert -1 <= c <= 1
 
 
-def test_regressors_are_exact():
-    assert d.regressors()["rest"] == 0
+def test_inversion_branch_is_in_0_pi(fresh):
+    inv = fresh.inversion
+    for k4v in (-3.0, -0.1, 0.1, 3.0):
+        al2 = float(inv.alpha2.subs({d.alpha1: 0.8, d.k4: k4v}))
+        assert 0 < al2 < float(sp.pi)

@@ -1,4 +1,4 @@
-"""Offsets with no crank solution (issue 8): a correct answer, flagged, with
+"""Offsets with no crank solution: a correct answer, flagged, with
 the mobility conditions agreeing with a full-rotation simulation."""
 
 from __future__ import annotations

@@ -1,23 +1,13 @@
-"""Numeric joint-axis unit vectors (lambdified from derivation Step 3)."""
+"""Numeric joint-axis unit vectors (Step 1 of :mod:`kinsym.spherical.derive_io`)."""
 
 from __future__ import annotations
 
-from functools import cache
-
 import numpy as np
-import sympy as sp
 
-from kinsym.spherical import derivation as d
+from kinsym.spherical.kernels import kernels
 from kinsym.spherical.position import output_angles, wrap
 
 __all__ = ["axes_at", "check_closure"]
-
-
-@cache
-def _vectors():
-    uv = d.unit_vectors()
-    args = ((d.Th, d.Ga), (d.alpha1, d.alpha2, d.alpha3, d.alpha4))
-    return sp.lambdify(args, [uv[n] for n in ("eT", "eW", "u", "v")], modules="numpy")
 
 
 def axes_at(linkage, Th: float):
@@ -27,7 +17,7 @@ def axes_at(linkage, Th: float):
     ref = linkage.gamma0
     Ga = br.plus[0] if abs(wrap(br.plus[0] - ref)) <= abs(wrap(br.minus[0] - ref)) \
         else br.minus[0]
-    vec = _vectors()((Th, Ga), linkage.alphas)
+    vec = kernels().axes((Th, Ga), linkage.alphas)
     return [np.asarray(x, dtype=float).ravel() for x in vec]
 
 

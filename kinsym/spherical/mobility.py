@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kinsym.spherical import _kernels
+from kinsym.spherical.kernels import kernels
 from kinsym.spherical.position import input_angles, output_angles
 
 __all__ = ["Mobility", "mobility", "full_rotation"]
@@ -42,7 +42,7 @@ class Mobility:
 
 def mobility(k) -> Mobility:
     """Mobility conditions for k = (k1, k2, k3, k4)."""
-    vals = _kernels.mobility()(tuple(float(t) for t in k))
+    vals = kernels().mobility(tuple(float(t) for t in k))
     return Mobility(*(float(v) for v in vals))
 
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from kinsym.errors import NumericalError
-from kinsym.spherical import _kernels
+from kinsym.spherical.kernels import kernels
 
 __all__ = ["Branches", "output_angles", "input_angles", "io_residual", "track_branch",
            "wrap"]
@@ -58,20 +58,20 @@ def _solve(A, B, C, shape) -> Branches:
 def output_angles(Th, k) -> Branches:
     """Both output branches Ga(Th) [rad] of eq. (34) for k = (k1, k2, k3, k4)."""
     Th = np.asarray(Th, dtype=float)
-    A, B, C = _kernels.position()["out"](Th, tuple(k))
+    A, B, C = kernels().out(Th, tuple(k))
     return _solve(A, B, C, Th.shape)
 
 
 def input_angles(Ga, k) -> Branches:
     """Both input branches Th(Ga) [rad] of eq. (34)."""
     Ga = np.asarray(Ga, dtype=float)
-    A, B, C = _kernels.position()["in"](Ga, tuple(k))
+    A, B, C = kernels().inp(Ga, tuple(k))
     return _solve(A, B, C, Ga.shape)
 
 
 def io_residual(Th, Ga, k) -> np.ndarray:
     """F(Th, Ga) of eq. (34)."""
-    return np.asarray(_kernels.position()["F"]((Th, Ga), tuple(k)), dtype=float)
+    return np.asarray(kernels().F((Th, Ga), tuple(k)), dtype=float)
 
 
 def track_branch(Th, k, Ga_ref) -> np.ndarray:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from kinsym.errors import NumericalError, check_interval, collect
-from kinsym.spherical import _kernels
+from kinsym.spherical.kernels import kernels
 from kinsym.spherical.mobility import Mobility, full_rotation, mobility
 from kinsym.spherical.pairs import IOPairs, io_pairs
 from kinsym.spherical.position import track_branch, wrap
@@ -41,12 +41,12 @@ class SphericalLinkage:
     @property
     def k(self) -> tuple[float, float, float, float]:
         """(k1, k2, k3, k4) of eq. (34)."""
-        return tuple(float(v) for v in _kernels.k_of_alpha()(*self.alphas))
+        return tuple(float(v) for v in kernels().k_of_alpha(*self.alphas))
 
 
 def alphas_from_k(k1: float, k2: float, k4: float, alpha1: float):
     """(alpha2, alpha3, alpha4) [rad] in (0, pi); NumericalError if no real alpha3."""
-    a2, a4, c3 = (float(v) for v in _kernels.inverse_k()((k1, k2, k4), alpha1))
+    a2, a4, c3 = (float(v) for v in kernels().inverse((k1, k2, k4), alpha1))
     if abs(c3) > 1:
         raise NumericalError(
             f"no real alpha3: cos(alpha3) = {c3:.6g} is outside [-1, 1]")
@@ -57,7 +57,7 @@ def least_squares_k(pairs: IOPairs, theta0: float, gamma0: float,
                     alpha1: float) -> tuple[np.ndarray, float]:
     """(k1, k2, k4) minimising z of eq. (35) and z itself."""
     Th, Ga = pairs.total_input(theta0), pairs.total_output(gamma0)
-    p1, p2, p4, b0 = _kernels.regressors()((Th, Ga), math.cos(alpha1))
+    p1, p2, p4, b0 = kernels().regressors((Th, Ga), math.cos(alpha1))
     Phi = np.column_stack([np.broadcast_to(p, Th.shape) for p in (p1, p2, p4)])
     sol, *_ = np.linalg.lstsq(Phi, b0, rcond=None)
     res = Phi @ sol - b0
@@ -67,7 +67,7 @@ def least_squares_k(pairs: IOPairs, theta0: float, gamma0: float,
 def transmission_quality(linkage: SphericalLinkage, Th_a: float, Th_b: float) -> float:
     """Mean of sin^2(mu) over Th in [Th_a, Th_b] (closed form, derivation Step 6),
     mu = transmission angle at the coupler-output joint (cf. eq. 30)."""
-    return float(_kernels.transmission()["quality"]((Th_a, Th_b), linkage.alphas))
+    return float(kernels().quality((Th_a, Th_b), linkage.alphas))
 
 
 def structural_error(linkage: SphericalLinkage, pairs: IOPairs) -> np.ndarray:
@@ -118,7 +118,7 @@ def evaluate(linkage: SphericalLinkage, pairs: IOPairs) -> SynthesisResult:
     """Errors, quality and mobility of a given linkage on the given pairs."""
     k = linkage.k
     Th = pairs.total_input(linkage.theta0)
-    F = _kernels.position()["F"]((Th, pairs.total_output(linkage.gamma0)), k)
+    F = kernels().F((Th, pairs.total_output(linkage.gamma0)), k)
     q = transmission_quality(linkage, float(Th.min()), float(Th.max()))
     return SynthesisResult(
         linkage, 0.5 * float(np.sum(np.asarray(F) ** 2)),

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from kinsym.errors import check_interval, check_positive, collect
-from kinsym.spherical import _kernels
+from kinsym.spherical.kernels import kernels
 
 __all__ = ["PHI1_RANGE_DEG", "Vehicle", "turning_radius", "curvature",
            "phi1_from_curvature", "phi2_from_phi1", "theta_range"]
@@ -58,14 +58,14 @@ def turning_radius(phi1, vehicle: Vehicle | None = None) -> np.ndarray:
         from kinsym.errors import InputError
 
         raise InputError(raise_at)
-    return _kernels.vehicle()["R"](arr, v.a, v.b)
+    return kernels().R(arr, v.a, v.b)
 
 
 def curvature(phi1, vehicle: Vehicle | None = None) -> np.ndarray:
     """kappa(phi1) = 1/R = 2 tan(phi1)/(2a - b tan(phi1)) [1/m] (eq. 32, derived)."""
     v = vehicle or Vehicle()
     arr = _checked_phi(phi1)
-    return _kernels.vehicle()["kappa"](arr, v.a, v.b)
+    return kernels().kappa(arr, v.a, v.b)
 
 
 def phi1_from_curvature(kappa, vehicle: Vehicle | None = None) -> np.ndarray:
@@ -74,7 +74,7 @@ def phi1_from_curvature(kappa, vehicle: Vehicle | None = None) -> np.ndarray:
     arr = np.asarray(kappa, dtype=float)
     if np.any(~np.isfinite(arr)) or np.any(arr <= -2 / v.b):
         check_interval("kappa", float(arr.flat[np.argmin(arr)]), -2 / v.b, math.inf)
-    return _kernels.vehicle()["phi1_of_kappa"](arr, v.a, v.b)
+    return kernels().phi1_of_kappa(arr, v.a, v.b)
 
 
 def phi2_from_phi1(phi1, vehicle: Vehicle | None = None) -> np.ndarray:
@@ -83,7 +83,7 @@ def phi2_from_phi1(phi1, vehicle: Vehicle | None = None) -> np.ndarray:
     arr = _checked_phi(phi1)
     out = np.zeros_like(arr)
     nz = arr != 0
-    out[nz] = np.arctan(1.0 / _kernels.vehicle()["cot_phi2"](arr[nz], v.a, v.b))
+    out[nz] = np.arctan(1.0 / kernels().cot_phi2(arr[nz], v.a, v.b))
     return out
 
 
