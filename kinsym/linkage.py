@@ -23,7 +23,7 @@ import sympy as sp
 from kinsym.derived import Derivation, kernel
 from kinsym.errors import InputError
 
-__all__ = ["Dyad", "FourBar", "assembly_margin", "dyad", "dyad_angle"]
+__all__ = ["Dyad", "FourBar", "assembly_margin", "branch_through", "dyad", "dyad_angle"]
 
 _TOL = 1e-12  # relative slack on |cos| <= 1 at a dead-centre position
 _ox, _oy, _xx, _xy, _l, _k, _th = sp.symbols("ox oy xx xy l k theta", real=True)
@@ -93,6 +93,16 @@ def assembly_margin(ox, oy, xx, xy, l, k):
     """hypot(K1, K2) - |K3| >= 0 iff the dyad assembles (zero: dead centre)."""
     K1, K2, K3 = _dyad_kernel()(ox, oy, xx, xy, l, k)
     return np.hypot(K1, K2) - np.abs(K3)
+
+
+def branch_through(ox: float, xx: complex, l: float, k: float,
+                   target: complex) -> int:
+    """The dyad sign eps whose joint O + l e(theta) (O = (ox, 0), end at X)
+    is nearest ``target``: the assembly branch through a known configuration."""
+    def miss(eps: int) -> float:
+        th, _ = dyad_angle(ox, 0.0, xx.real, xx.imag, l, k, eps)
+        return abs(ox + l * complex(math.cos(th), math.sin(th)) - target)
+    return min((1, -1), key=miss)
 
 
 def _segments_cross(p1, p2, p3, p4) -> bool:

@@ -31,7 +31,7 @@ from kinsym.focal.position import (
     reference,
 )
 from kinsym.focal.synthesis import FocalSixBar
-from kinsym.linkage import dyad_angle
+from kinsym.linkage import branch_through, dyad_angle
 
 __all__ = [
     "GeneralFocal",
@@ -96,33 +96,19 @@ def equilateral_example(sixbar: FocalSixBar) -> GeneralFocal:
     return generalize(sixbar, float(K.equilateral_mu(ph)), ph)
 
 
-def _branches(gf: GeneralFocal) -> tuple[int, int]:
-    d = gf.base.d
-    out = []
-    for O, X, T in ((0.0, gf.F1, gf.P1), (d, gf.F2, gf.Q1)):
-        best = None
-        for e in (1, -1):
-            l, k = abs(T - O), abs(X - T)
-            th, _ = dyad_angle(O, 0.0, X.real, X.imag, l, k, e)
-            err = abs(O + l * complex(math.cos(th), math.sin(th)) - T)
-            if best is None or err < best[0]:
-                best = (err, e)
-        out.append(best[1])
-    return out[0], out[1]
-
-
 def general_joints(gf: GeneralFocal, gamma) -> dict[str, np.ndarray]:
     """Joints of the general form with S'F'F'' rotated by ``gamma`` (rad) from
     straight ahead (counter-clockwise).  Raises NumericalError where it cannot
     assemble."""
-    el, er = _branches(gf)
+    d = gf.base.d
+    lP, kP = abs(gf.P1), abs(gf.F1 - gf.P1)
+    lQ, kQ = abs(gf.Q1 - d), abs(gf.F2 - gf.Q1)
+    el = branch_through(0.0, gf.F1, lP, kP, gf.P1)
+    er = branch_through(d, gf.F2, lQ, kQ, gf.Q1)
     g = np.atleast_1d(np.asarray(gamma, dtype=float))
     rot = _e(g)
     F1 = gf.S1 + (gf.F1 - gf.S1) * rot
     F2 = gf.S1 + (gf.F2 - gf.S1) * rot
-    d = gf.base.d
-    lP, kP = abs(gf.P1), abs(gf.F1 - gf.P1)
-    lQ, kQ = abs(gf.Q1 - d), abs(gf.F2 - gf.Q1)
     tp, okl = dyad_angle(0.0, 0.0, F1.real, F1.imag, lP, kP, el)
     tq, okr = dyad_angle(d, 0.0, F2.real, F2.imag, lQ, kQ, er)
     if not np.all(okl & okr):

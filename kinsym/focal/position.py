@@ -22,21 +22,18 @@ from functools import lru_cache
 import numpy as np
 from scipy.optimize import brentq
 
-from kinsym.errors import InputError, NumericalError, check_interval
+from kinsym.errors import InputError, NumericalError, check_interval, collect
 from kinsym.fourbar.paper import DUDITA
-from kinsym.linkage import assembly_margin, dyad_angle
+from kinsym.linkage import assembly_margin, branch_through, dyad_angle
 
 __all__ = [
     "STEERING_RANGE_DEG",
-    "dyad_angle",
     "Reference",
     "reference",
     "SixBarState",
     "joints",
     "gamma_from_phi1",
-    "phi1_to_sigma1",
     "fourbar_sigma2",
-    "assembly_margin",
     "mobility_range",
     "io_check",
     "IOCheck",
@@ -54,9 +51,10 @@ def _e(th):
     return np.cos(th) + 1j * np.sin(th)
 
 
-def phi1_to_sigma1(fourbar, phi1_rad):
-    """Eq. (7): sigma1 = pi/2 - (beta + phi1)."""
-    return fourbar.sigma1(phi1_rad)
+def _check_sign(name: str, e: object) -> int:
+    if e not in (1, -1):
+        raise InputError(f"{name}={e!r} is not allowed; allowed: +1 or -1")
+    return int(e)
 
 
 def fourbar_sigma2(fourbar, sigma1, *, eps: int | None = None):
@@ -104,17 +102,8 @@ def reference(sixbar) -> Reference:
             "the focal conditions failed")
     err, eps_f, F, g0 = best
 
-    def pick(ox, l, k, target):
-        cands = []
-        for e in (1, -1):
-            th, _ = dyad_angle(ox, 0.0, F.real, F.imag, l, k, e)
-            z = ox + l * complex(math.cos(th), math.sin(th))
-            cands.append((abs(z - target), e))
-        return min(cands)[1]
-
-    eps_l = pick(0.0, sixbar.m, sixbar.p, P)
-    eps_r = pick(fb.d, sixbar.n, sixbar.q, Q)
-    return Reference(P, Q, F, g0, eps_f, eps_l, eps_r, err)
+    return Reference(P, Q, F, g0, eps_f, branch_through(0.0, F, sixbar.m, sixbar.p, P),
+                     branch_through(fb.d, F, sixbar.n, sixbar.q, Q), err)
 
 
 def gamma_from_phi1(sixbar, phi1_rad):
@@ -131,7 +120,7 @@ def gamma_from_phi1(sixbar, phi1_rad):
     Raises NumericalError where the left four-bar cannot assemble.
     """
     ref = reference(sixbar)
-    s1 = phi1_to_sigma1(sixbar.fourbar, phi1_rad)
+    s1 = sixbar.fourbar.sigma1(phi1_rad)
     P = sixbar.m * _e(s1)
     th, ok = dyad_angle(sixbar.s, 0.0, P.real, P.imag, sixbar.r, sixbar.p, ref.eps_f)
     if not np.all(ok):
@@ -183,9 +172,7 @@ def joints(sixbar, gamma, *, branch: tuple[int, int] | None = None,
     """
     ref = reference(sixbar)
     el, er = (ref.eps_l, ref.eps_r) if branch is None else branch
-    for name, e in (("eps_l", el), ("eps_r", er)):
-        if e not in (1, -1):
-            raise InputError(f"{name}={e!r} is not allowed; allowed: +1 or -1")
+    collect([(_check_sign, "eps_l", el), (_check_sign, "eps_r", er)])
     g = np.atleast_1d(np.asarray(gamma, dtype=float))
     F = sixbar.s + sixbar.r * _e(g + ref.gamma0)
     tp, okl = dyad_angle(0.0, 0.0, F.real, F.imag, sixbar.m, sixbar.p, el)

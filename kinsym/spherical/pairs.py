@@ -23,6 +23,7 @@ import numpy as np
 
 from kinsym.errors import InputError, check_int, check_positive
 from kinsym.spherical.vehicle import (
+    K_PAPER,
     PHI1_RANGE_DEG,
     Vehicle,
     curvature,
@@ -31,8 +32,6 @@ from kinsym.spherical.vehicle import (
 
 __all__ = ["IOPairs", "io_pairs", "default_gamma_source", "gamma_source_name",
            "transmission_ratio", "K_PAPER"]
-
-K_PAPER = 0.4313  # k of eq. (33) [1/(m rad)], Sec. 4.2
 
 
 def default_gamma_source() -> tuple[str, Callable[[np.ndarray], np.ndarray]]:

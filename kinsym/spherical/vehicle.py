@@ -13,14 +13,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kinsym.errors import check_interval, check_positive, collect
+from kinsym.errors import InputError, check_interval, check_positive, collect
+from kinsym.fourbar.paper import DUDITA
 from kinsym.spherical.kernels import kernels
 
-__all__ = ["PHI1_RANGE_DEG", "Vehicle", "turning_radius", "curvature",
+__all__ = ["K_PAPER", "PHI1_RANGE_DEG", "Vehicle", "turning_radius", "curvature",
            "phi1_from_curvature", "phi2_from_phi1", "theta_range"]
 
-# Sec. 4.1: the extreme values phi1^a, phi1^b (paper input, deg)
-PHI1_RANGE_DEG = (-40.0, 31.1918)
+#: Sec. 4.1: the extreme values phi1^a, phi1^b (deg), Sec. 2.4.1's data set
+PHI1_RANGE_DEG: tuple[float, float] = tuple(DUDITA["phi1_deg"])
+#: k of eq. (33) [1/(m rad)], Sec. 4.2
+K_PAPER = 0.4313
 
 
 @dataclass(frozen=True)
@@ -38,7 +41,6 @@ class Vehicle:
         return self.b / self.rho
 
 
-
 def _checked_phi(phi1) -> np.ndarray:
     arr = np.asarray(phi1, dtype=float)
     bad = ~np.isfinite(arr) | (np.abs(arr) >= math.pi / 2)
@@ -54,10 +56,8 @@ def turning_radius(phi1, vehicle: Vehicle | None = None) -> np.ndarray:
     v = vehicle or Vehicle()
     arr = _checked_phi(phi1)
     if np.any(arr == 0):
-        raise_at = "phi1=0 gives an unbounded R; allowed: phi1 != 0 (use curvature)"
-        from kinsym.errors import InputError
-
-        raise InputError(raise_at)
+        raise InputError("phi1=0 gives an unbounded R; allowed: phi1 != 0 "
+                         "(use curvature)")
     return kernels().R(arr, v.a, v.b)
 
 
@@ -87,7 +87,7 @@ def phi2_from_phi1(phi1, vehicle: Vehicle | None = None) -> np.ndarray:
     return out
 
 
-def theta_range(k: float = 0.4313,
+def theta_range(k: float = K_PAPER,
                 vehicle: Vehicle | None = None) -> tuple[float, float]:
     """Steering-wheel range [rad] from kappa = k theta (eq. 33) at the phi1 ends."""
     check_positive("k", k)
