@@ -1,8 +1,10 @@
 """Focal six-bar equivalent of the steering four-bar (paper Sec. 3).
 
 Synthesis (eqs. 19a-20), position analysis driven by SF, the general form
-(eqs. 21-29) and transmission quality (eq. 30).  See
-:mod:`kinsym.focal.derivation` for the sympy derivation behind every kernel.
+(eqs. 21-29) and transmission quality (eq. 30).  Layers: derive_focal,
+derive_general (sympy) -> derivation (validated object, cached) -> kernels
+(lambdify) -> synthesis, position, general, transmission -> api.  The
+four-bar type and the dyad kernel are :mod:`kinsym.linkage`'s.
 """
 
 from kinsym.focal.api import focal, fourbar_from_json, summarize
@@ -27,7 +29,6 @@ from kinsym.focal.synthesis import (
     PAPER_EXAMPLE,
     STEERING_RANGE_DEG,
     FocalSixBar,
-    FourBar,
     fourbar_from_lengths,
     lambda_roots,
     paper_example,
@@ -41,6 +42,7 @@ from kinsym.focal.transmission import (
     quality_curve,
     transmission_angles,
 )
+from kinsym.linkage import FourBar
 
 __all__ = [
     "PAPER_EXAMPLE",

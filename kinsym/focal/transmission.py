@@ -17,8 +17,9 @@ import numpy as np
 
 from kinsym.errors import InputError, NumericalError, check_int
 from kinsym.focal.general import GeneralFocal, general_joints
-from kinsym.focal.position import gamma_from_phi1, joints
-from kinsym.focal.synthesis import STEERING_RANGE_DEG, FocalSixBar, FourBar, synthesize
+from kinsym.focal.position import STEERING_RANGE_DEG, gamma_from_phi1, joints
+from kinsym.focal.synthesis import FocalSixBar, synthesize
+from kinsym.linkage import FourBar
 
 __all__ = [
     "transmission_angles",

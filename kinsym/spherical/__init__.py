@@ -1,7 +1,8 @@
 """Sec. 4: the spherical four-bar driving the steering six-bar from the column.
 
-Derivation (sympy) in :mod:`kinsym.spherical.derivation`; numeric layers use
-its lambdified kernels. Tables 2 and 3 are :func:`synthesize` and
+Layers: derive_vehicle, derive_io, derive_transmission (sympy) -> derivation
+(validated object, cached) -> kernels (lambdify) -> vehicle, pairs, position,
+mobility, synthesis, offsets.  Tables 2 and 3 are :func:`synthesize` and
 :func:`optimize_offsets`.
 """
 

@@ -1,13 +1,9 @@
-"""Mobility (crank) conditions of the spherical four-bar (derivation Step 5).
+"""Mobility (crank) conditions of the spherical four-bar (derive_io Step 4).
 
-The input turns fully iff A^2 + B^2 - C^2 >= 0 for every Th. As a function
-of x = cos(Th), g = -(A^2 + B^2 - C^2) is a quadratic with leading
-coefficient k2^2 + 1 - k3^2 = k2^2 + sin^2(alpha1) > 0 (convex), so its
-maximum over [-1, 1] is at x = +-1:
-  (k1 + k2)^2 - (k3 - k4)^2 <= 0 and (k1 - k2)^2 - (k3 + k4)^2 <= 0,
-which are Zheng & Angeles' conditions printed in Sec. 4.3. The output's are
-the same with (k1, k2, k4) -> (k1, -k4, -k2) analogues (derived, not printed):
-  (k1 - k4)^2 - (k2 + k3)^2 <= 0 and (k1 + k4)^2 - (k2 - k3)^2 <= 0.
+The input turns fully iff A^2 + B^2 - C^2 >= 0 for every Th.  As a quadratic
+in x = cos(Th), g = -(A^2 + B^2 - C^2) has the leading coefficient
+k2^2 + sin^2(alpha1) > 0 (convex), so the worst case is x = +-1: Zheng and
+Angeles' conditions of Sec. 4.3, and their analogues for the output.
 """
 
 from __future__ import annotations

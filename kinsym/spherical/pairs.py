@@ -30,7 +30,7 @@ from kinsym.spherical.vehicle import (
     phi1_from_curvature,
 )
 
-__all__ = ["IOPairs", "io_pairs", "default_gamma_source", "gamma_source_name",
+__all__ = ["IOPairs", "io_pairs", "default_gamma_source",
            "transmission_ratio", "K_PAPER"]
 
 
@@ -41,10 +41,6 @@ def default_gamma_source() -> tuple[str, Callable[[np.ndarray], np.ndarray]]:
     six = focal.paper_example()
     return "kinsym.focal.paper_example()", (
         lambda ph: focal.gamma_from_phi1(six, ph))
-
-
-def gamma_source_name() -> str:
-    return default_gamma_source()[0]
 
 
 @dataclass(frozen=True)
