@@ -1,0 +1,105 @@
+"""The shared four-bar type, the dyad kernel and the module graph around them."""
+
+import ast
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import kinsym
+from kinsym.errors import InputError
+from kinsym.linkage import FourBar, branch_through, dyad, dyad_angle
+
+
+def test_dyad_derivation_validates():
+    d = dyad()
+    d.validate()
+    assert d.failures() == []
+
+
+@settings(derandomize=True, max_examples=40, deadline=None)
+@given(st.floats(-2, 2), st.floats(-2, 2), st.floats(0.1, 3), st.floats(0.1, 3),
+       st.sampled_from([1, -1]))
+def test_dyad_angle_closes_the_loop(xx, xy, l, k, eps):
+    th, ok = dyad_angle(0.3, -0.2, xx, xy, l, k, eps)
+    X, O = complex(xx, xy), complex(0.3, -0.2)
+    J = O + l * complex(math.cos(th), math.sin(th))
+    dist, tol = abs(X - O), 1e-9 * (l + k)
+    if ok:
+        assert abs(abs(X - J) - k) < 1e-7 * max(1.0, l + k)
+    else:  # no triangle with sides dist, l, k
+        assert np.isfinite(th)
+        assert dist > l + k - tol or dist < abs(l - k) + tol
+
+
+def test_branch_through_recovers_the_known_joint():
+    P = complex(0.2, 0.5)
+    X = complex(1.1, 0.9)
+    for target in (P, P.conjugate()):
+        eps = branch_through(0.0, X, abs(target), abs(X - target), target)
+        th, _ = dyad_angle(0.0, 0.0, X.real, X.imag, abs(target), abs(X - target),
+                           eps)
+        assert abs(abs(target) * complex(math.cos(th), math.sin(th)) - target) < 1e-12
+
+
+def test_one_four_bar_two_vocabularies():
+    beta = math.radians(51.86)
+    fb = FourBar.from_links(1.0, 2.4502, -2.8543, 2.4502, beta)
+    assert (fb.a, fb.b, fb.c, fb.d, fb.crossed) == (2.4502, 2.4502, 2.8543, 1.0, True)
+    assert (fb.a1, fb.a2, fb.a3, fb.a4) == (1.0, 2.4502, -2.8543, 2.4502)
+    s2, ok = fb.sigma2(fb.sigma1(0.0))
+    assert bool(ok)
+    assert math.remainder(float(s2) - fb.sigma2_0, 2 * math.pi) == pytest.approx(
+        0.0, abs=1e-12)
+    with pytest.raises(InputError, match="cannot assemble"):
+        FourBar(1.0, 1.0, 5.0, 1.0, beta)
+
+
+def _imports() -> dict[str, set[str]]:
+    """kinsym's module graph, function-level imports included."""
+    root = Path(kinsym.__file__).parent
+    mods = {}
+    for p in root.rglob("*.py"):
+        parts = ("kinsym",) + p.relative_to(root).with_suffix("").parts
+        mods[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = p
+    graph = {m: set() for m in mods}
+    for m, p in mods.items():
+        pkg = m if p.name == "__init__.py" else m.rsplit(".", 1)[0]
+        for node in ast.walk(ast.parse(p.read_text())):
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom):
+                base = node.module or ""
+                if node.level:
+                    up = pkg.split(".")[: len(pkg.split(".")) - node.level + 1]
+                    base = ".".join(up + ([base] if base else []))
+                names = [f"{base}.{a.name}" if f"{base}.{a.name}" in mods else base
+                         for a in node.names]
+            else:
+                continue
+            graph[m] |= {t for t in names if t in mods and t != m}
+    return graph
+
+
+def _cycles(graph: dict[str, set[str]]) -> list[set[str]]:
+    """Strongly connected components with more than one module."""
+    reach = {}
+    for m in graph:
+        seen, todo = set(), [m]
+        while todo:
+            for t in graph[todo.pop()] - seen:
+                seen.add(t)
+                todo.append(t)
+        reach[m] = seen
+    comps = {frozenset({m} | {t for t in reach[m] if m in reach[t]}) for m in graph}
+    return [set(c) for c in comps if len(c) > 1]
+
+
+@pytest.mark.parametrize("prefix", ["kinsym.focal", "kinsym.spherical",
+                                    "kinsym.linkage", "kinsym.derived"])
+def test_no_import_cycle(prefix):
+    bad = [c for c in _cycles(_imports()) if any(m.startswith(prefix) for m in c)]
+    assert bad == []
