@@ -1,8 +1,9 @@
 """Derivation objects: frozen dataclasses of sympy results that prove themselves.
 
 A derivation step is a frozen dataclass whose fields are sympy expressions,
-tuples of them, or nested steps.  ``residuals()`` names the identities the step
-claims (an expression that must vanish, or a boolean that must hold) and
+tuples of them, or nested steps; ``SYMBOLS`` lists the symbols its results may
+depend on.  ``residuals()`` names the identities the step claims (an
+expression that must vanish, or a boolean that must hold) and
 :meth:`Derivation.validate` proves them all, naming every one that fails.
 :func:`load` runs a derivation through the disk cache
 (:func:`kinsym.cache.cached_expressions`) and validates the result once,
@@ -16,7 +17,7 @@ import dataclasses
 import typing
 from collections.abc import Callable, Iterable
 from types import ModuleType
-from typing import TypeVar
+from typing import ClassVar, TypeVar
 
 import sympy as sp
 
@@ -41,6 +42,8 @@ def is_zero(expr: sp.Expr) -> bool:
 class Derivation:
     """Base of the derivation dataclasses (subclasses are frozen dataclasses)."""
 
+    SYMBOLS: ClassVar[tuple[sp.Symbol, ...]] = ()
+
     def residuals(self) -> dict[str, sp.Expr | bool]:
         """Named identities of the step: expressions equal to 0, or booleans."""
         return {}
@@ -49,10 +52,17 @@ class Derivation:
         """Names of the identities (here and in nested steps) that do not hold."""
         bad = [f"{type(self).__name__}.{name}" for name, r in self.residuals().items()
                if not (r is True if isinstance(r, bool) else is_zero(r))]
+        allowed = set(self.SYMBOLS)
         for f in dataclasses.fields(self):
             sub = getattr(self, f.name)
             if isinstance(sub, Derivation):
                 bad += sub.failures()
+                continue
+            free = set().union(*(sp.sympify(e).free_symbols for e in (
+                sub if isinstance(sub, tuple) else (sub,))))
+            if allowed and not free <= allowed:
+                bad.append(f"{type(self).__name__}.{f.name} depends on "
+                           f"{sorted(map(str, free - allowed))}")
         return bad
 
     def validate(self) -> None:

@@ -38,6 +38,8 @@ class Dyad(Derivation):
     + eps acos(-K3 / hypot(K1, K2)), eps = +-1, real iff |K3| <= hypot(K1, K2).
     """
 
+    SYMBOLS = (*DYAD_ARGS, _th)
+
     closure: sp.Expr
     K1: sp.Expr
     K2: sp.Expr

@@ -46,6 +46,9 @@ def test_a_broken_identity_is_named(fresh):
         eq.validate()
     bad = dataclasses.replace(fresh, sin_beta=fresh.sin_beta * 2)
     assert bad.failures() == ["FocalDerivation.eq. (6)"]
+    g = fresh.general
+    stray = dataclasses.replace(g, mu_eq=g.mu_eq * sp.Symbol("z"))
+    assert "GeneralForm.mu_eq depends on ['z']" in stray.failures()
 
 
 def test_19a_is_the_coefficient_matching():

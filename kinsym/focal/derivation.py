@@ -54,6 +54,8 @@ a3 = sp.Symbol("a3", real=True)  # signed coupler (Sec. 2): -c crossed, +c open
 class FocalDerivation(Derivation):
     """Sec. 3 derived: the focal equivalent, its general form and eq. (6)."""
 
+    SYMBOLS = (a, a3, d)
+
     equivalent: derive_focal.FocalEquivalent
     general: derive_general.GeneralForm
     sin_beta: sp.Expr  # in (a, a3, d)

@@ -84,6 +84,8 @@ class FocalEquivalent(Derivation):
     lengths in (lambda, a, b, d, s).
     """
 
+    SYMBOLS = (a, b, c, d, s, m, n, p, q, lambda_, mu, u, v)
+
     closure: sp.Expr
     F: sp.Expr
     g: sp.Expr

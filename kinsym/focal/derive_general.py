@@ -27,6 +27,8 @@ class GeneralForm(Derivation):
     the equilateral example: ``mu_eq`` = mu_g(varphi1) on the bisector,
     ``nu_eq`` and ``phi2_eq`` there, ``varphi1_eq`` and ``mu_g_eq`` at 60 deg."""
 
+    SYMBOLS = (mu_g, varphi1, s, d)
+
     S1: sp.Expr
     z2: sp.Expr
     mu_eq: sp.Expr

@@ -86,6 +86,8 @@ class IOEquation(Derivation):
     ``k``: k1..k4 in the alphas; ``F``: eq. (34) in (Th, Ga, k1..k4);
     ``planar_k``: k1..k4 as eps -> 0; ``F0``: F there."""
 
+    SYMBOLS = (Th, Ga, *ALPHAS, *KS, symbols.a1, symbols.a2, symbols.a3, symbols.a4)
+
     closure: sp.Expr
     F_alpha: sp.Expr
     k: tuple[sp.Expr, ...]
@@ -139,6 +141,8 @@ class PositionForm(Derivation):
     """F = A cos(Ga) + B sin(Ga) + C (``A``, ``B``, ``C`` in Th, k) and
     F = Ai cos(Th) + Bi sin(Th) + Ci (in Ga, k)."""
 
+    SYMBOLS = (Th, Ga, *KS)
+
     F: sp.Expr
     A: sp.Expr
     B: sp.Expr
@@ -178,6 +182,8 @@ class Mobility(Derivation):
     positive one makes g convex, so the angle turns fully iff both ends <= 0).
     """
 
+    SYMBOLS = (Th, Ga, *KS, x_)
+
     disc_in: sp.Expr
     disc_out: sp.Expr
     g_in: sp.Expr
@@ -215,6 +221,8 @@ def derive_mobility(pos: PositionForm) -> Mobility:
 class Inversion(Derivation):
     """alpha2, alpha4 in (0, pi) and cos(alpha3) from (k1, k2, k4, alpha1)."""
 
+    SYMBOLS = (*ALPHAS, *KS)
+
     k: tuple[sp.Expr, ...]
     alpha2: sp.Expr
     alpha4: sp.Expr
@@ -245,6 +253,8 @@ def derive_inversion(io: IOEquation) -> Inversion:
 @dataclass(frozen=True)
 class Regressors(Derivation):
     """F = phi . (k1, k2, k4) - b0: the least-squares rows of eqs. (35)-(36)."""
+
+    SYMBOLS = (Th, Ga, *KS)
 
     F: sp.Expr
     phi: tuple[sp.Expr, ...]

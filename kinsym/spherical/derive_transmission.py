@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from kinsym.derived import Derivation
-from kinsym.spherical.derive_io import Th, alpha3, alpha4, unit_vectors
+from kinsym.spherical.derive_io import Th, alpha1, alpha2, alpha3, alpha4, unit_vectors
 
 __all__ = ["t_a", "t_b", "Transmission", "derive"]
 
@@ -30,6 +30,8 @@ def _dot(p, q) -> sp.Expr:
 class Transmission(Derivation):
     """``u_w`` = u.e_W, ``v_w`` = v.e_W, ``cos_mu`` (in Th and the alphas) and
     ``quality`` = mean of sin^2(mu) over Th in [t_a, t_b]."""
+
+    SYMBOLS = (Th, alpha1, alpha2, alpha3, alpha4, t_a, t_b)
 
     u_w: sp.Expr
     v_w: sp.Expr

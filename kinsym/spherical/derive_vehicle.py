@@ -28,6 +28,8 @@ class VehicleRotation(Derivation):
     """``R`` (eq. 31) and ``kappa`` (eq. 32) in (phi1, a, b); ``cot_phi2``:
     wheel 2 through the same centre; ``phi1_of_kappa``: inverse of (32)."""
 
+    SYMBOLS = (phi1, a, b, kappa)
+
     R: sp.Expr
     kappa: sp.Expr
     cot_phi2: sp.Expr
