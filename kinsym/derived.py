@@ -109,8 +109,16 @@ D = TypeVar("D", bound=Derivation)
 def load(cls: type[D], name: str, derive: Callable[[], D],
          modules: Iterable[ModuleType]) -> D:
     """``derive()`` through the disk cache (keyed by the source of ``modules``),
-    validated once, fresh or loaded."""
-    obj = cls.from_exprs(cached_expressions(name, lambda: derive().exprs(), modules))
+    validated once, fresh or loaded.  Cached data that is incomplete or fails
+    validation is never used: the derivation runs afresh and is validated."""
+    try:
+        obj = cls.from_exprs(
+            cached_expressions(name, lambda: derive().exprs(), modules))
+        if not obj.failures():
+            return obj
+    except (KeyError, TypeError):
+        pass
+    obj = derive()
     obj.validate()
     return obj
 

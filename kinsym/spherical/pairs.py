@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from kinsym.errors import InputError, check_int, check_positive
+from kinsym.focal import gamma_from_phi1, paper_example
 from kinsym.spherical.vehicle import (
     K_PAPER,
     PHI1_RANGE_DEG,
@@ -36,11 +37,8 @@ __all__ = ["IOPairs", "io_pairs", "default_gamma_source",
 
 def default_gamma_source() -> tuple[str, Callable[[np.ndarray], np.ndarray]]:
     """(name, gamma(phi1)): the driving-link rotation of kinsym.focal's six-bar."""
-    from kinsym import focal
-
-    six = focal.paper_example()
-    return "kinsym.focal.paper_example()", (
-        lambda ph: focal.gamma_from_phi1(six, ph))
+    six = paper_example()
+    return "kinsym.focal.paper_example()", lambda ph: gamma_from_phi1(six, ph)
 
 
 @dataclass(frozen=True)
