@@ -129,8 +129,9 @@ class FocalEquivalent(Derivation):
             out[f"lengths solve (19a) {h}"] = e.subs(links)
         out["lengths solve (19b)"] = links[p] / links[q] - mu * links[n] / links[m]
         const = sp.numer(sp.together(sp.expand(self.conditions[3].subs(links))))
-        out["(19a) constant harmonic = quadratic"] = not sp.cancel(
-            const / self.quadratic).has(lambda_)
+        ratio = sp.cancel(const / self.quadratic)
+        out["(19a) constant harmonic = quadratic"] = ratio != 0 and not ratio.has(
+            lambda_)
         out["quadratic of degree 2"] = sp.degree(self.quadratic, lambda_) == 2
         for i, root in enumerate(self.lambda_roots):
             out[f"lambda root {i}"] = self.quadratic.subs(lambda_, root)
