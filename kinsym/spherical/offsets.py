@@ -12,7 +12,6 @@ offsets are reported in theta0 in [-90, 90), gamma0 in [-180, 0) deg.
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
 import numpy as np
 from scipy.optimize import minimize
@@ -61,9 +60,7 @@ def offset_objective(pairs: IOPairs, theta0: float, gamma0: float,
     return float(e @ e)
 
 
-@lru_cache(maxsize=8)
-def _search(pairs_key, step_deg: float, alpha1: float):
-    pairs = _PAIRS[pairs_key]
+def _search(pairs: IOPairs, step_deg: float, alpha1: float):
     found = []
     for t0 in np.arange(-180.0, 180.0, step_deg):
         for g0 in np.arange(-180.0, 180.0, step_deg):
@@ -82,7 +79,7 @@ def _search(pairs_key, step_deg: float, alpha1: float):
     return tuple(uniq)
 
 
-_PAIRS: dict = {}
+_SEARCHES: dict[tuple, tuple] = {}  # the last few searches, by their inputs
 
 
 def optimize_offsets(pairs: IOPairs | None = None, *, step_deg: float = 30.0,
@@ -91,11 +88,12 @@ def optimize_offsets(pairs: IOPairs | None = None, *, step_deg: float = 30.0,
     check_interval("step_deg", step_deg, 1.0, 180.0, closed=True)
     check_interval("alpha1", alpha1_deg, 0.0, 180.0)
     pairs = pairs or io_pairs()
-    key = (pairs.n, pairs.spacing, pairs.sense, pairs.k, pairs.source,
-           pairs.theta.tobytes(), pairs.gamma.tobytes())
-    _PAIRS[key] = pairs
     a1 = math.radians(alpha1_deg)
-    out = []
-    for _f, t, g in _search(key, float(step_deg), a1):
-        out.append(evaluate(linkage_at(pairs, t, g, a1), pairs))
-    return out
+    key = (pairs.n, pairs.spacing, pairs.sense, pairs.k, pairs.source,
+           pairs.theta.tobytes(), pairs.gamma.tobytes(), float(step_deg), a1)
+    if key not in _SEARCHES:
+        if len(_SEARCHES) >= 8:
+            _SEARCHES.pop(next(iter(_SEARCHES)))
+        _SEARCHES[key] = _search(pairs, float(step_deg), a1)
+    return [evaluate(linkage_at(pairs, t, g, a1), pairs)
+            for _f, t, g in _SEARCHES[key]]
