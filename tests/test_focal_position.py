@@ -74,3 +74,10 @@ def test_gamma_zero_and_sign():
 def test_io_any_s(s):
     sb = f.synthesize(f.paper_example().fourbar, s)
     assert f.io_check(sb, n=101).max_io_deviation_deg < 1e-10
+
+
+def test_bad_branch_names_both_signs():
+    from kinsym.errors import InputError
+
+    with pytest.raises(InputError, match="eps_l=2 .*; eps_r=0 "):
+        f.joints(f.paper_example(), 0.0, branch=(2, 0))
