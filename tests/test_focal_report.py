@@ -1,6 +1,6 @@
 """Sec. 3 report records."""
 
-from kinsym.focal import report
+from kinsym.report.sections import focal as report
 
 
 def test_comparisons_all_reproduced():

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import sys
-
 import matplotlib
 import nbformat
 import pytest
@@ -11,7 +9,7 @@ import pytest
 from kinsym import cli
 from kinsym.report import build
 from kinsym.report import reproduce as rp
-from kinsym.report.records import Comparison, Erratum
+from kinsym.report.records import Comparison, Erratum, Figure
 
 matplotlib.use("Agg")
 
@@ -21,22 +19,30 @@ def _sections() -> list[build.Section]:
 
     fig, ax = plt.subplots()
     ax.plot([0, 1], [0, 1])
-    a = build.Section("2", "fake.a", "First", assumptions=["rho = 0.46 assumed"])
+    a = build.Section("2", "fake.a", "First", "Sec. 2", assumptions=[ASSUMED])
     a.comparisons = [
         Comparison("2", "x match", "Table 1", 1.2373, 1.23731, 4),
         Comparison("2", "y off by 2 %", "eq. (12)", 100.0, 102.0, 1),  # no note
         Comparison("2", "z off, explained", "p. 5", 10.0, 11.0, 1, note="see E1"),
         Comparison("2", "w off, honest", "Table 1", 0.17, 0.06, 2,
                    note="unexplained: e_rms undefined"),
+        Comparison("2", "v off, shared", "Table 1", 2.0, 2.5, 1, cites=(ASSUMED,)),
+        Comparison("2", "u off, shared", "Table 1", 3.0, 3.5, 1, note=LONG),
+        Comparison("2", "t off, shared", "Table 1", 4.0, 4.5, 1, note=LONG),
     ]
     a.errata = [Erratum("E1", "eq. (18)", "cos", "sin", "Table 1 check", "2")]
-    a.figures = [("tiny_fig", fig)]
-    b = build.Section("3", "fake.b", "Second")
-    b.comparisons = [Comparison("3", "|q| | pipe", "Sec. 3", 0.83, 0.8287, 2)]
+    a.figures = [Figure("tiny_fig", fig, "A diagonal line.", "Fig. 4")]
+    b = build.Section("3", "fake.b", "Second", "Sec. 3")
+    b.comparisons = [Comparison("3", "|q| | pipe", "Sec. 3", 0.83, 0.8287, 2,
+                                cites=(ASSUMED,))]
     b.errata = [Erratum("E-F1", "eq. (23)", "B", "D", "rotation about d", "3")]
-    c = build.Section("4", "fake.c", "Third", status="missing",
-                      error="module fake.c does not exist yet")
+    c = build.Section("ext-a", "fake.c", "Third", "Extension A", status="error",
+                      error="comparisons(): ValueError: broken")
     return [a, b, c]
+
+
+ASSUMED = "rho = 0.46 assumed, a long shared assumption cited by several rows"
+LONG = "a long explanation shared by two rows, longer than sixty characters in all"
 
 
 @pytest.fixture
@@ -47,10 +53,34 @@ def fake_sections(monkeypatch):
 def test_flags_and_counts():
     a = _sections()[0]
     flags = [build.is_unexplained(c) for c in a.comparisons]
-    assert flags == [False, True, False, False]
+    assert flags == [False, True, False, False, False, False, False]
     assert [build.needs_explanation(c) for c in a.comparisons] == [
-        False, True, True, True]
+        False, True, True, True, True, True, True]
     assert build.admits_unexplained(a.comparisons[3])
+
+
+def test_notes_numbered_once_and_cited():
+    secs = _sections()
+    notes = build.number_notes(secs)
+    assert notes == {ASSUMED: 1, LONG: 2}  # short notes stay in their rows
+    md = build.render_markdown(secs)
+    assert md.count(ASSUMED) == 1 and md.count(LONG) == 1
+    assert md.count("[N1](#note-1)") == 3  # two rows of two sections cite it
+    assert md.count("[N2](#note-2)") == 4  # two rows, twice each (table, list)
+    row = next(L for L in md.splitlines() if L.startswith("| z off, explained"))
+    assert "[E1](#erratum-e1)" in row
+
+
+def test_verdict_rule_visible():
+    md = build.render_markdown(_sections())
+    top = md.split("## Summary", 1)[0]
+    assert "How to read the verdicts" in top and "half a unit" in top
+    row = next(L for L in md.splitlines() if L.startswith("| x match"))
+    assert '<span class="v-match">match</span>' in row and "&lt;= 5e-05" in row
+    row = next(L for L in md.splitlines() if L.startswith("| y off by 2 %"))
+    assert "2 % &gt; 0.5 %" in row
+    close = Comparison("2", "c", "r", 100.0, 100.3, 1)
+    assert close.verdict == "close" and "0.3 % <= 0.5 %" in build._rule(close)
 
 
 def test_report_markdown_and_html(tmp_path, fake_sections):
@@ -61,37 +91,48 @@ def test_report_markdown_and_html(tmp_path, fake_sections):
     assert row.rstrip().endswith("| **UNEXPLAINED** |")
     assert "| 100.0 | 102.000 |" in row  # paper as printed, kinsym 2 more digits
     # Errata chapter lists every erratum of every section, with anchors.
-    errata = md.split("## Errata", 1)[1].split("## Unexplained", 1)[0]
+    errata = md.split("## Errata", 1)[1].split("## Differences", 1)[0]
     for eid in ("E1", "E-F1"):
         assert f"### {eid}:" in errata
     assert "[E1](#erratum-e1)" in md  # the note links its erratum
-    assert "**Section missing**" in md
-    unexpl = md.split("## Unexplained differences", 1)[1]
-    assert "y off by 2 %" in unexpl and "z off, explained" in unexpl
-    assert "x match" not in unexpl
+    assert "**Section error**: comparisons(): ValueError: broken" in md
+    diffs = md.split("## Differences and their explanations", 1)[1]
+    assert "y off by 2 %" in diffs and "z off, explained" in diffs
+    assert "x match" not in diffs
+    assert "6 rows; 4 explained, 1 noted as unexplained, 1 without a note" in diffs
     assert "\\|q\\| \\| pipe" in md  # pipes escaped inside table cells
     assert (tmp_path / "figures" / "tiny_fig.png").is_file()
     assert (tmp_path / "figures" / "tiny_fig.svg").is_file()
-    assert "![tiny_fig](figures/tiny_fig.png)" in md
+    assert "![A diagonal line.](figures/tiny_fig.png)" in md
+    assert "*Figure 2.1 (reproduces the paper's Fig. 4). A diagonal line.*" in md
     html = res.html.read_text()
     assert "<table>" in html and "<strong>UNEXPLAINED</strong>" in html
     assert "<td>|q| | pipe</td>" in html
-
-
-def test_html_fallback_without_markdown(monkeypatch):
-    monkeypatch.setitem(sys.modules, "markdown", None)  # import raises
-    md = build.render_markdown(_sections()[:2])
-    html = build.markdown_to_html(md)
-    assert "<table>" in html and "<strong>UNEXPLAINED</strong>" in html
-    assert "<td>|q| | pipe</td>" in html
+    assert '<span class="v-differs">differs</span>' in html and ".v-differs{" in html
     assert '<a href="#erratum-e1">E1</a>' in html
 
 
-def test_collect_sections_guarded():
-    secs = build.collect_sections([("9", "kinsym.no_such_report", "Nine"),
-                                   ("8", "kinsym.errors", "Eight")])
-    assert [s.status for s in secs] == ["missing", "error"]
-    assert "comparisons() is not defined" in secs[1].error
+def test_collect_sections_reports_a_failing_section():
+    class Broken:
+        __name__ = "fake.broken"
+        TITLE = "Broken"
+
+        @staticmethod
+        def comparisons():
+            raise ValueError("no data")
+
+        errata = assumptions = figures = staticmethod(list)
+
+    (sec,) = build.collect_sections([("9", "Sec. 9", Broken)])
+    assert sec.status == "error" and "comparisons(): ValueError: no data" in sec.error
+    assert sec.errata == [] and sec.heading == "Sec. 9: Broken"
+
+
+def test_sections_are_the_paper_order():
+    assert [n for n, _, _ in build.SECTIONS] == ["2", "3", "4", "ext-a", "ext-b"]
+    for _, _, mod in build.SECTIONS:
+        for attr in ("TITLE", "comparisons", "errata", "assumptions", "figures"):
+            assert hasattr(mod, attr), (mod.__name__, attr)
 
 
 def test_cli_report_only(tmp_path, fake_sections, capsys):

@@ -6,9 +6,9 @@ import math
 import pytest
 
 from kinsym.cli import main
+from kinsym.report.sections.spherical import PAPER_TABLE3, comparisons, errata
 from kinsym.spherical import optimize_offsets
 from kinsym.spherical.offsets import offset_objective
-from kinsym.spherical.report import PAPER_TABLE3, comparisons, errata
 
 
 def test_global_optimum_beats_paper_offsets():
@@ -41,6 +41,6 @@ def test_report_records():
     comps = comparisons()
     refs = {c.ref for c in comps}
     assert "Table 2" in refs and "Table 3" in refs
-    assert all(c.note or c.verdict == "match" for c in comps)
+    assert all(c.note or c.cites or c.verdict == "match" for c in comps)
     ids = [e.id for e in errata()]
-    assert ids == ["E-S1", "E-S2", "E-S3"]
+    assert ids == ["E-S1", "E-S2", "E-S3", "E-S4"]

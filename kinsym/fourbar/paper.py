@@ -1,8 +1,10 @@
-"""Sec. 2.4 audited: the paper's printed numbers next to kinsym's.
+"""The paper's printed numbers, and audits of what they imply.
 
-The printed values below are *references* only (for comparison tables and
-tests); no result is computed from them except in the audit functions, whose
-point is to test what the printed numbers imply (a data set, a root set).
+This module is the one home of the numbers the paper prints (Secs. 2.4, 3
+and 4): the data sets, Table 1, the Sec. 3.1 example, Tables 2 and 3. They
+are *references* only (for comparison tables and tests); no result is
+computed from them except in the audit functions, whose point is to test
+what the printed numbers imply (a data set, a root set, an e_rms reading).
 """
 
 from __future__ import annotations
@@ -26,7 +28,9 @@ __all__ = [
     "printed_coefficients", "identity_audit", "implied_moments", "gram_eigenvalues",
     "points_from_moments", "printed_octic_real_roots", "rho_for_range_end",
     "range_end_for_rho", "erms_definitions", "dudita", "fahey_huston",
-    "max_error_over",
+    "max_error_over", "SEC3", "TABLE2", "TABLE3", "ERMS_CANDIDATE",
+    "printed_linkage_error", "erms_sum_of_squares", "erms_rounding_range",
+    "fahey_huston_readings",
 ]
 
 # Sec. 2.4.1 as printed: coefficient of x^k y^b in (12) ("p") and (13) ("q").
@@ -54,6 +58,16 @@ DUDITA = {"rho": 0.46, "phi1_deg": (-40.0, 31.1918), "n": 40,
 FAHEY_HUSTON = {"rho": 0.6, "phi1_deg": (-61.0, 41.0), "n": 40,
                 "max_err_range": (-60.0, 0.0), "paper_max_err": 0.7,
                 "fh_max_err": 2.93}
+# Sec. 3.1 example (Table 1, linkage 2; s = 0.5 m) and Sec. 3.3, Fig. 11
+SEC3 = {"lambda": 15.2971, "m": 0.1602, "n": 0.1602, "p": 0.6056, "q": 0.6056,
+        "r": 0.3774, "s": 0.5, "Q": 0.83, "varphi": 30.0}
+# Sec. 4.3: Tables 2 and 3 and the transmission qualities printed with them
+TABLE2 = {"k1": 0.1334, "k2": 2.0196, "k3": 0.7071, "k4": 4.4809,
+          "alpha2": 8.9675, "alpha3": 49.2807, "alpha4": 19.2961,
+          "theta0": 50.0, "gamma0": -80.0, "quality": 0.9642}
+TABLE3 = {"k1": -0.0991, "k2": 0.0037, "k3": 0.7071, "k4": 2.2652,
+          "alpha2": 17.3366, "alpha3": 88.1041, "alpha4": 89.6981,
+          "theta0": -1.4825, "gamma0": -92.554, "quality": 0.7689}
 
 # Hypothesised misprints in (12)-(13), each tested by identity_audit and the
 # Gram matrix: {key: corrected value}. Partners: q(2,1) = p(1,2);
@@ -182,7 +196,85 @@ def erms_definitions(x: float, y: float, rho: float, lo: float, hi: float,
         "rms design error f, read as radians -> deg": math.degrees(
             float(np.sqrt(np.mean(f**2)))),
         "rms design error f (dimensionless)": float(np.sqrt(np.mean(f**2))),
+        ERMS_CANDIDATE: float(np.sum(np.degrees(pts.error) ** 2)),
     }
+
+
+ERMS_CANDIDATE = "sum of e_i^2 over the n data points (deg^2)"
+
+
+def printed_linkage_error(a2: float, a3: float, beta_deg: float, rho: float,
+                          lo: float, hi: float, n: int) -> np.ndarray:
+    """Structural error (deg) at n points uniform in phi1 of the linkage with
+    the printed dimensions a1 = 1, a2 = a4, a3 and beta taken as they stand.
+
+    Rounded, the three numbers need not satisfy eq. (6), so the linkage is
+    closed by the dyad of the focal package (kinsym.focal.FourBar, a second
+    position path) rather than through x, y; its phi2 at phi1 = 0 may then
+    differ from 0 by the rounding.
+    """
+    from kinsym.focal import FourBar, fourbar_sigma2
+    from kinsym.focal.position import phi1_to_sigma1
+
+    fb = FourBar(a2, a2, abs(a3), 1.0, math.radians(beta_deg), crossed=a3 < 0)
+    p1 = np.radians(np.linspace(lo, hi, n))
+    s2, ok = fourbar_sigma2(fb, phi1_to_sigma1(fb, p1))
+    if not np.all(ok):
+        return np.full(p1.shape, np.nan)
+    phi2 = fb.beta + math.pi / 2 - np.asarray(s2, float)  # eq. (7)
+    ideal = np.asarray(kernels("numpy").phi2(p1, rho), float)
+    return np.degrees(np.remainder(phi2 - ideal + math.pi, 2 * math.pi) - math.pi)
+
+
+def erms_sum_of_squares(row: dict, rho: float | None = None,
+                        phi1_deg: tuple[float, float] | None = None,
+                        n: int | None = None) -> float:
+    """The candidate e_rms reading (deg^2) for a Table 1 row as printed."""
+    d = DUDITA
+    lo, hi = phi1_deg or d["phi1_deg"]
+    e = printed_linkage_error(row["a2"], row["a3"], row["beta"], rho or d["rho"],
+                              lo, hi, n or d["n"])
+    return float(np.sum(e**2))
+
+
+def erms_rounding_range(row: dict, steps: int = 5) -> tuple[float, float]:
+    """(min, max) of :func:`erms_sum_of_squares` over the rounding box of the
+    printed row: beta, a2 and a3 each within half a unit of the last printed
+    digit (a grid of ``steps`` values per axis, corners included)."""
+    hb = 0.5 * 10.0 ** -_decimals(row["beta"])
+    ha2 = 0.5 * 10.0 ** -_decimals(row["a2"])
+    ha3 = 0.5 * 10.0 ** -_decimals(row["a3"])
+    vals = []
+    for db in np.linspace(-hb, hb, steps):
+        for d2 in np.linspace(-ha2, ha2, steps):
+            for d3 in np.linspace(-ha3, ha3, steps):
+                vals.append(erms_sum_of_squares(
+                    {"a2": row["a2"] + d2, "a3": row["a3"] + d3,
+                     "beta": row["beta"] + db}))
+    return float(np.nanmin(vals)), float(np.nanmax(vals))
+
+
+def fahey_huston_readings(digits: int | None = None) -> list[dict]:
+    """Candidate readings of Sec. 2.4.2's '0.7 deg': every assemblable
+    critical point, its max |structural error| over [-60, 0] and over the
+    design range, for the stated data (n = 40) and two variants (n = 20;
+    range [-60, 41] deg)."""
+    d = FAHEY_HUSTON
+    lo_m, hi_m = d["max_err_range"]
+    out = []
+    for label, rng, n in (("n = 40", d["phi1_deg"], d["n"]),
+                          ("n = 20", d["phi1_deg"], 20),
+                          ("range [-60, 41], n = 40", (-60.0, d["phi1_deg"][1]),
+                           d["n"])):
+        res = synthesize(d["rho"], rng, n=n, digits=digits)
+        for i, c in enumerate(res.critical_points):
+            if not c.assemblable:
+                continue
+            out.append({"data": label, "index": i, "kind": c.kind,
+                        "global": i == res.global_minimum, "beta_deg": c.beta_deg,
+                        "max_sub": max_error_over(c.x, c.y, d["rho"], lo_m, hi_m),
+                        "max_full": max_error_over(c.x, c.y, d["rho"], *rng)})
+    return out
 
 
 def dudita(digits: int | None = 50, hi: float | None = None,

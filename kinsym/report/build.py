@@ -1,16 +1,17 @@
 """Build build/REPORT.md and build/REPORT.html from the sections' records.
 
-Each paper section exposes a ``report`` module with ``comparisons()``,
-``errata()`` and optionally ``figures()``, ``assumptions()`` and ``TITLE``.
-This module only collects and formats those records; it computes nothing.
-A section that is missing or fails is reported as such, never skipped silently.
+The sections are the modules of :mod:`kinsym.report.sections`, in paper
+order. Each exposes ``TITLE``, ``comparisons()``, ``errata()``,
+``assumptions()`` and ``figures()``. This module only collects and formats
+their records; it computes nothing. A section whose records fail to build is
+reported as such, never skipped silently. Markdown is rendered to HTML by the
+``markdown`` package.
 """
 
 from __future__ import annotations
 
 import datetime as _dt
 import html
-import importlib
 import json
 import os
 import platform
@@ -22,8 +23,12 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from importlib import metadata
 from pathlib import Path
+from types import ModuleType
 
-from kinsym.report.records import Comparison, Erratum
+import markdown
+
+from kinsym.report.records import CLOSE_REL, Comparison, Erratum, Figure, half_unit
+from kinsym.report.sections import charts, focal, fourbar, refine, spherical
 
 __all__ = [
     "SECTIONS",
@@ -33,48 +38,46 @@ __all__ = [
     "needs_explanation",
     "is_unexplained",
     "admits_unexplained",
+    "number_notes",
     "render_markdown",
     "markdown_to_html",
     "write_report",
 ]
 
-# (paper section, module, paper's section title), in paper order.
-SECTIONS: tuple[tuple[str, str, str], ...] = (
-    ("2", "kinsym.fourbar.report",
-     "Kinematic Synthesis of the Steering Four-Bar Linkage"),
-    ("3", "kinsym.focal.report",
-     "Replacement of the Four-Bar Linkage with Its Focal Six-Bar Equivalent"),
-    ("4", "kinsym.spherical.report",
-     "The Synthesis of a Spherical Four-Bar Linkage Coupling the Steering Wheel "
-     "with the Steering Mechanism"),
-    ("beyond", "kinsym.refine.report",
-     "Beyond the paper: structural-error optima, convergence with n, minimax"),
-    ("charts", "kinsym.charts.report",
-     "Beyond the paper: design charts over rho and the steering range"),
+# (anchor key, heading label, module), in the paper's order.
+SECTIONS: tuple[tuple[str, str, ModuleType], ...] = (
+    ("2", "Sec. 2", fourbar),
+    ("3", "Sec. 3", focal),
+    ("4", "Sec. 4", spherical),
+    ("ext-a", "Extension A (beyond the paper)", refine),
+    ("ext-b", "Extension B (beyond the paper)", charts),
 )
 
-# The issue's acceptance threshold: differences above this must be explained.
-REL_THRESHOLD = 5e-3
 _PACKAGES = ("sympy", "numpy", "mpmath", "scipy", "matplotlib", "python-flint",
              "nbclient", "ipykernel", "markdown")
 
 
 @dataclass
 class Section:
-    """One paper section's records, or why they are missing."""
+    """One section's records, or why they could not be built."""
 
-    number: str
+    number: str  # anchor key: "2", "3", "4", "ext-a", ...
     module: str
     title: str
-    status: str = "ok"  # "ok" | "missing" | "error"
+    label: str = ""  # heading label, e.g. "Sec. 2"
+    status: str = "ok"  # "ok" | "error"
     error: str = ""
     comparisons: list[Comparison] = field(default_factory=list)
     errata: list[Erratum] = field(default_factory=list)
     assumptions: list[str] = field(default_factory=list)
-    figures: list[tuple[str, object]] = field(default_factory=list)
+    figures: list[Figure] = field(default_factory=list)
     # kinsym-only results (no paper value): rows of quantity, value, unit, note
     summary_table: list[dict] = field(default_factory=list)
     seconds: float = 0.0
+
+    @property
+    def heading(self) -> str:
+        return f"{self.label or 'Sec. ' + self.number}: {self.title}"
 
 
 @dataclass
@@ -95,52 +98,30 @@ class ReportResult:
         return out
 
 
-def _call(mod, name: str, default):
-    f = getattr(mod, name, None)
-    return default if f is None else list(f())
-
-
-def collect_sections(specs: Sequence[tuple[str, str, str]] = SECTIONS) -> list[Section]:
-    """Import each section's report module (guarded) and gather its records."""
+def collect_sections(specs: Sequence[tuple[str, str, ModuleType]] = SECTIONS
+                     ) -> list[Section]:
+    """Gather every section's records; a failing call marks the section."""
     out = []
-    for number, path, title in specs:
-        sec = Section(number, path, title)
+    for number, label, mod in specs:
+        sec = Section(number, mod.__name__, mod.TITLE, label)
         t0 = time.perf_counter()
-        try:
-            mod = importlib.import_module(path)
-        except ModuleNotFoundError as exc:
-            if exc.name != path:  # the module exists but one of its imports fails
-                sec.status, sec.error = "error", f"{type(exc).__name__}: {exc}"
-            else:
-                sec.status, sec.error = "missing", f"module {path} does not exist yet"
-            out.append(sec)
-            continue
-        except Exception as exc:  # report the broken section, build the rest
-            sec.status, sec.error = "error", f"import: {type(exc).__name__}: {exc}"
-            out.append(sec)
-            continue
-        sec.title = getattr(mod, "TITLE", title)
-        for attr, default in (("comparisons", None), ("errata", None),
-                              ("assumptions", []), ("figures", []),
-                              ("summary_table", [])):
+        for attr in ("comparisons", "errata", "assumptions", "figures",
+                     "summary_table"):
+            fn = getattr(mod, attr, None)
+            if fn is None and attr == "summary_table":
+                continue
             try:
-                got = _call(mod, attr, default)
-            except Exception as exc:
+                setattr(sec, attr, list(fn()))
+            except Exception as exc:  # report the broken section, build the rest
                 sec.status = "error"
                 sec.error += f"{attr}(): {type(exc).__name__}: {exc}; "
-                continue
-            if got is None:
-                sec.status = "error"
-                sec.error += f"{attr}() is not defined; "
-                continue
-            setattr(sec, attr, got)
         sec.error = sec.error.rstrip("; ")
         sec.seconds = time.perf_counter() - t0
         out.append(sec)
     return out
 
 
-# ---------------------------------------------------------------- formatting
+# ---------------------------------------------------------------- verdicts
 
 
 def _rel(c: Comparison) -> float | None:
@@ -152,17 +133,21 @@ def needs_explanation(c: Comparison) -> bool:
     the paper's printed digits ('match') is explained by its rounding."""
     r = _rel(c)
     return c.verdict == "differs" or (
-        c.verdict != "match" and r is not None and r > REL_THRESHOLD)
+        c.verdict != "match" and r is not None and r > CLOSE_REL)
+
+
+def _explained_by(c: Comparison) -> str:
+    return " ".join([c.note, *c.cites]).strip()
 
 
 def admits_unexplained(c: Comparison) -> bool:
-    """Needs an explanation and the note honestly says 'unexplained'."""
-    return needs_explanation(c) and "unexplained" in c.note.lower()
+    """Needs an explanation and its note honestly says 'unexplained'."""
+    return needs_explanation(c) and "unexplained" in _explained_by(c).lower()
 
 
 def is_unexplained(c: Comparison) -> bool:
-    """Needs an explanation and its note is empty (the issue's acceptance)."""
-    return needs_explanation(c) and not c.note.strip()
+    """Needs an explanation and carries neither a note nor a cited note."""
+    return needs_explanation(c) and not _explained_by(c)
 
 
 def _num(x: float, decimals: int | None) -> str:
@@ -178,6 +163,23 @@ def _more(c: Comparison) -> int | None:
     return None if c.digits is None else c.digits + 2
 
 
+def _rule(c: Comparison) -> str:
+    """Why the verdict is what it is, in the terms of the rule."""
+    h = half_unit(c.digits)
+    tol = f"{h:g}" if h is not None else "1e-12"
+    d = abs(c.difference)
+    if c.verdict == "match":
+        return f"|d| = {d:.2g} <= {tol}"
+    r = _rel(c)
+    rel = "" if r is None else f"{100 * r:.3g} %"
+    if c.verdict == "close":
+        return f"|d| > {tol}; {rel} <= {100 * CLOSE_REL:g} %"
+    return f"|d| > {tol}; {rel} > {100 * CLOSE_REL:g} %" if rel else f"|d| > {tol}"
+
+
+# ---------------------------------------------------------------- formatting
+
+
 def _cell(text: str) -> str:
     """Escape what would break a Markdown table cell or start emphasis."""
     text = " ".join(str(text).split())
@@ -191,7 +193,7 @@ def _anchor(eid: str) -> str:
 
 def _link_errata(text: str, ids: Sequence[str]) -> str:
     for eid in sorted(ids, key=len, reverse=True):
-        text = re.sub(rf"(?<![\w-]){re.escape(eid)}(?![\w-])",
+        text = re.sub(rf"(?<![\w\-\[#]){re.escape(eid)}(?![\w-])",
                       f"[{eid}](#{_anchor(eid)})", text)
     return text
 
@@ -204,10 +206,53 @@ def _difference(c: Comparison) -> str:
     return d if r is None else f"{d} ({100 * c.difference / abs(c.paper):+.3f} %)"
 
 
-def _note(c: Comparison, ids: Sequence[str]) -> str:
+def _verdict(c: Comparison) -> str:
+    return f'<span class="v-{c.verdict}">{c.verdict}</span>'
+
+
+_SHORT = 60  # a row note this short is printed in its row, even when repeated
+
+
+def number_notes(sections: Sequence[Section]) -> dict[str, int]:
+    """Every shared note, numbered once in report order: each section's
+    assumptions, then the notes its rows cite, then any row note longer than
+    ``_SHORT`` characters that more than one row carries."""
+    seen: dict[str, int] = {}
+    counts: dict[str, int] = {}
+    for s in sections:
+        for c in s.comparisons:
+            if c.note.strip():
+                counts[c.note] = counts.get(c.note, 0) + 1
+    for s in sections:
+        texts = [*s.assumptions, *(t for c in s.comparisons for t in c.cites),
+                 *(c.note for c in s.comparisons
+                   if counts.get(c.note, 0) > 1 and len(c.note) > _SHORT)]
+        for t in texts:
+            if t.strip() and t not in seen:
+                seen[t] = len(seen) + 1
+    return seen
+
+
+def _notes_of(s: Section, notes: dict[str, int], first: dict[str, str]) -> list[str]:
+    own = [t for t, k in notes.items() if first[t] == s.number]
+    return sorted(own, key=notes.__getitem__)
+
+
+def _note_link(k: int) -> str:
+    return f"[N{k}](#note-{k})"
+
+
+def _row_note(c: Comparison, notes: dict[str, int], ids: Sequence[str]) -> str:
     if is_unexplained(c):
         return "**UNEXPLAINED**"
-    return _link_errata(_cell(c.note), ids)
+    refs = [_note_link(notes[t]) for t in c.cites]
+    inline = ""
+    if c.note.strip():
+        if c.note in notes:
+            refs.append(_note_link(notes[c.note]))
+        else:
+            inline = _link_errata(_cell(c.note), ids)
+    return "; ".join(p for p in (", ".join(refs), inline) if p)
 
 
 def _header(now: _dt.datetime) -> list[str]:
@@ -226,6 +271,7 @@ def _header(now: _dt.datetime) -> list[str]:
     except (OSError, subprocess.SubprocessError):
         git = ""
     pk = ", ".join(f"{p} {ver(p)}" for p in _PACKAGES)
+    pct = f"{100 * CLOSE_REL:g} %"
     return [
         "# kinsym reproduction report",
         "",
@@ -239,14 +285,31 @@ def _header(now: _dt.datetime) -> list[str]:
         f"{platform.machine()}, {os.cpu_count()} CPUs",
         f"- Python {platform.python_version()}; {pk}",
         "",
-        "Verdicts: **match** = kinsym rounds to the paper's printed digits; "
-        "**close** = within 0.5 %; **differs** = otherwise. Paper values are shown "
-        "with the digits the paper prints, kinsym's with at least two more. Every "
-        "difference over 0.5 % must be explained by a note (an erratum, a stated "
-        "assumption, or an honest 'unexplained'); rows without one are flagged "
-        "**UNEXPLAINED**.",
+        "## How to read the verdicts",
+        "",
+        "One rule decides every verdict; d = kinsym - paper.",
+        "",
+        f"- {_verdict_word('match')}: kinsym's value, rounded to the decimals the "
+        "paper prints, is the printed value: |d| <= half a unit in the last printed "
+        "place (0.005 for a value printed as 0.17).",
+        f"- {_verdict_word('close')}: not a match, but |d| <= {pct} of the printed "
+        "value.",
+        f"- {_verdict_word('differs')}: otherwise.",
+        "",
+        "The width of a match therefore depends on how many digits the paper "
+        "prints: 0.0037 matches anything within 0.00005 (1.4 % of it), 49.2807 only "
+        "within 0.00005 (1e-6 of it). A -0.8 % row can be a match and a +0.5 % row "
+        "differ; the *rule* column of every table shows the test that decided it. "
+        "Paper values are shown with the digits the paper prints, kinsym's with "
+        f"two more. Every row that differs or is off by more than {pct} carries an "
+        "explanation: an erratum (E...), a numbered note (N...), or an honest "
+        "'unexplained'; a row without one would be flagged **UNEXPLAINED**.",
         "",
     ]
+
+
+def _verdict_word(v: str) -> str:
+    return f'<span class="v-{v}">**{v}**</span>'
 
 
 def _summary(sections: Sequence[Section]) -> list[str]:
@@ -264,8 +327,8 @@ def _summary(sections: Sequence[Section]) -> list[str]:
         row_s = [str(x) for x in row]
         if row[5]:
             row_s[5] = f"**{row[5]}**"
-        L.append(f"| [Sec. {s.number}](#sec-{s.number}) | {s.status} | "
-                 + " | ".join(row_s) + " |")
+        L.append(f"| [{s.label or 'Sec. ' + s.number}](#sec-{s.number}) | "
+                 f"{s.status} | " + " | ".join(row_s) + " |")
     L.append("| **total** | | " + " | ".join(str(x) for x in tot) + " |")
     return L + [""]
 
@@ -286,27 +349,45 @@ def _notebooks(runs) -> list[str]:
     return L + [""]
 
 
-def _section(s: Section, ids: Sequence[str], figs: dict[str, str]) -> list[str]:
-    title = re.sub(r"^Sec\.\s*[\d.]+\s*[:\u2014-]*\s*", "", s.title) or s.title
-    L = [f'<a id="sec-{s.number}"></a>', "", f"## Sec. {s.number}: {title}", "",
+def _figure_lines(s: Section, figs: dict[str, str]) -> list[str]:
+    L = ["### Figures", ""]
+    for k, f in enumerate(s.figures, 1):
+        what = (f"reproduces the paper's {f.paper_figure}" if f.paper_figure
+                else "beyond the paper")
+        cap = f"Figure {s.number}.{k} ({what}). {_cell(f.caption)}"
+        if f.name in figs:
+            L += [f"![{_cell(f.caption)}]({figs[f.name]})", "", f"*{cap}*", ""]
+        else:
+            L += [f"- {cap} (not saved)", ""]
+    return L
+
+
+def _section(s: Section, ids: Sequence[str], figs: dict[str, str],
+             notes: dict[str, int], first: dict[str, str]) -> list[str]:
+    L = [f'<a id="sec-{s.number}"></a>', "", f"## {_cell(s.heading)}", "",
          f"Source: `{s.module}`" + (f" ({s.seconds:.1f} s)" if s.seconds else ""), ""]
-    if s.status == "missing":
-        return L + [f"**Section missing**: {_cell(s.error)}.", ""]
     if s.error:
         L += [f"**Section error**: {_cell(s.error)}", ""]
-    L += ["### Assumptions", ""]
-    L += [f"- {_cell(a)}" for a in s.assumptions] or ["(none stated by the section)"]
+    L += ["### Assumptions and notes", ""]
+    own = _notes_of(s, notes, first)
+    for t in own:
+        k = notes[t]
+        L += [f'- <a id="note-{k}"></a>**N{k}.** {_link_errata(_cell(t), ids)}']
+    if not own:
+        L.append("(none stated by the section)")
     L += ["", "### Comparisons", ""]
     if s.comparisons:
-        L += ["| quantity | reference | paper | kinsym | difference | verdict | note |",
-              "|---|---|---:|---:|---:|---|---|"]
+        L += ["| quantity | reference | paper | kinsym | difference | verdict | rule "
+              "| explanation |",
+              "|---|---|---:|---:|---:|---|---|---|"]
         for c in s.comparisons:
             q = _cell(c.quantity) + (f" ({_cell(c.unit)})" if c.unit else "")
             L.append(f"| {q} | {_cell(c.ref)} | {_num(c.paper, c.digits)} | "
-                     f"{_num(c.kinsym, _more(c))} | {_difference(c)} | {c.verdict} | "
-                     f"{_note(c, ids)} |")
+                     f"{_num(c.kinsym, _more(c))} | {_difference(c)} | "
+                     f"{_verdict(c)} | {_cell(_rule(c))} | "
+                     f"{_row_note(c, notes, ids)} |")
     else:
-        L.append("(no comparisons)")
+        L.append("(no comparisons: the paper prints no number here)")
     L.append("")
     if s.summary_table:
         L += ["### Results (kinsym only: the paper prints no value)", "",
@@ -319,17 +400,8 @@ def _section(s: Section, ids: Sequence[str], figs: dict[str, str]) -> list[str]:
                      f"{_cell(str(row.get('note', '')))} |")
         L.append("")
     if s.figures:
-        L += ["### Figures", ""]
-        for name, _ in s.figures:
-            if name in figs:
-                L += [f"![{name}]({figs[name]})", "", f"*{_cell(name)}*", ""]
-            else:
-                L += [f"- {_cell(name)}: not saved", ""]
+        L += _figure_lines(s, figs)
     return L
-
-
-def _sec(e: Erratum, s: Section) -> str:
-    return e.section if re.fullmatch(r"\d+(\.\d+)*", e.section) else s.number
 
 
 def _errata(sections: Sequence[Section], ids: Sequence[str]) -> list[str]:
@@ -338,10 +410,11 @@ def _errata(sections: Sequence[Section], ids: Sequence[str]) -> list[str]:
     if not E:
         return L + ["(none recorded)", ""]
     L += [f"{len(E)} places where the printed paper disagrees with kinsym's "
-          "derivation; the derivation wins.", ""]
+          "derivation or with its own numbers; the derivation wins.", ""]
     for s, e in E:
+        where = e.section if re.fullmatch(r"\d+(\.\d+)*", e.section) else s.number
         L += [f'<a id="{_anchor(e.id)}"></a>', "",
-              f"### {_cell(e.id)}: {_cell(e.where)} (Sec. {_sec(e, s)})",
+              f"### {_cell(e.id)}: {_cell(e.where)} (Sec. {where})",
               "",
               f"- **printed**: {_cell(e.printed)}",
               f"- **derived**: {_cell(e.derived)}",
@@ -350,19 +423,24 @@ def _errata(sections: Sequence[Section], ids: Sequence[str]) -> list[str]:
     return L
 
 
-def _unexplained(sections: Sequence[Section], ids: Sequence[str]) -> list[str]:
-    L = ["## Unexplained differences", "",
-         "Every comparison with verdict 'differs' or a relative difference over "
-         "0.5 %, with its explanation.", ""]
+def _differences(sections: Sequence[Section], ids: Sequence[str],
+                 notes: dict[str, int]) -> list[str]:
+    pct = f"{100 * CLOSE_REL:g} %"
+    L = ["## Differences and their explanations", "",
+         f"Every comparison that differs or is off by more than {pct}, with the "
+         "erratum or note that explains it.", ""]
     rows = [(s, c) for s in sections for c in s.comparisons if needs_explanation(c)]
     if not rows:
-        return L + ["None: every comparison agrees within 0.5 %.", ""]
+        return L + [f"None: every comparison agrees within {pct}.", ""]
+    n_un = sum(is_unexplained(c) for _, c in rows)
+    n_hon = sum(admits_unexplained(c) for _, c in rows)
+    L += [f"{len(rows)} rows; {len(rows) - n_un - n_hon} explained, {n_hon} noted "
+          f"as unexplained, {n_un} without a note.", ""]
     for s, c in rows:
-        why = ("**UNEXPLAINED** (no note)" if is_unexplained(c)
-               else _link_errata(_cell(c.note), ids))
-        L.append(f"- Sec. {s.number}, {_cell(c.quantity)} ({_cell(c.ref)}): "
-                 f"paper {_num(c.paper, c.digits)}, kinsym "
-                 f"{_num(c.kinsym, _more(c))}, {c.verdict}: {why}")
+        why = _row_note(c, notes, ids)
+        L.append(f"- {s.label or 'Sec. ' + s.number}, {_cell(c.quantity)} "
+                 f"({_cell(c.ref)}): paper {_num(c.paper, c.digits)}, kinsym "
+                 f"{_num(c.kinsym, _more(c))}, {_verdict(c)}: {why}")
     return L + [""]
 
 
@@ -372,96 +450,35 @@ def render_markdown(sections: Sequence[Section], *, runs=None,
     """The whole report as Markdown (figures: name -> relative image path)."""
     now = now or _dt.datetime.now(_dt.UTC)
     ids = [e.id for s in sections for e in s.errata]
+    notes = number_notes(sections)
+    first: dict[str, str] = {}
+    for s in sections:
+        for t in [*s.assumptions, *(t for c in s.comparisons for t in c.cites),
+                  *(c.note for c in s.comparisons)]:
+            first.setdefault(t, s.number)
     L = _header(now) + _summary(sections) + _notebooks(runs)
     for s in sections:
-        L += _section(s, ids, figures or {})
-    L += _errata(sections, ids) + _unexplained(sections, ids)
+        L += _section(s, ids, figures or {}, notes, first)
+    L += _errata(sections, ids) + _differences(sections, ids, notes)
     return "\n".join(L) + "\n"
 
 
 # ---------------------------------------------------------------------- HTML
 
-_CSS = """body{font-family:system-ui,sans-serif;max-width:72rem;margin:2rem auto;
+_CSS = """body{font-family:system-ui,sans-serif;max-width:76rem;margin:2rem auto;
 padding:0 1rem;line-height:1.45;color:#222}
-table{border-collapse:collapse;margin:1rem 0;font-size:.9rem}
+table{border-collapse:collapse;margin:1rem 0;font-size:.88rem}
 th,td{border:1px solid #ccc;padding:.25rem .5rem;vertical-align:top}
 th{background:#f3f3f3}td:nth-child(n+3){font-variant-numeric:tabular-nums}
 img{max-width:100%;border:1px solid #eee}code{background:#f6f6f6;padding:0 .2rem}
-strong{color:#a00}h2{border-bottom:1px solid #ddd;margin-top:2.5rem}"""
-
-
-def _inline(text: str) -> str:
-    """Minimal inline Markdown: escapes, code, bold, italics, images, links."""
-    keep: list[str] = []
-
-    def hold(s: str) -> str:
-        keep.append(s)
-        return f"\x00{len(keep) - 1}\x00"
-
-    text = re.sub(r"\\([\\|*_<>`])", lambda m: hold(html.escape(m.group(1))), text)
-    text = re.sub(r"&(lt|gt|amp);", lambda m: hold(m.group(0)), text)
-    text = re.sub(r'<a id="[^"]*"></a>', lambda m: hold(m.group(0)), text)
-    text = html.escape(text, quote=False)
-    text = re.sub(r"`([^`]+)`", r"<code>\1</code>", text)
-    text = re.sub(r"!\[([^\]]*)\]\(([^)]+)\)", r'<img alt="\1" src="\2">', text)
-    text = re.sub(r"\[([^\]]+)\]\(([^)]+)\)", r'<a href="\2">\1</a>', text)
-    text = re.sub(r"\*\*(.+?)\*\*", r"<strong>\1</strong>", text)
-    text = re.sub(r"(?<!\w)\*(.+?)\*(?!\w)", r"<em>\1</em>", text)
-    return re.sub(r"\x00(\d+)\x00", lambda m: keep[int(m.group(1))], text)
-
-
-def _split_row(line: str) -> list[str]:
-    cells = re.split(r"(?<!\\)\|", line.strip().strip("|"))
-    return [c.strip() for c in cells]
-
-
-def _fallback_html(md: str) -> str:
-    """Headings, paragraphs, bullet lists and pipe tables: enough for REPORT.md."""
-    out, lines, i = [], md.splitlines(), 0
-    while i < len(lines):
-        line = lines[i]
-        if not line.strip():
-            i += 1
-        elif m := re.match(r"(#{1,6}) (.*)", line):
-            n = len(m.group(1))
-            out.append(f"<h{n}>{_inline(m.group(2))}</h{n}>")
-            i += 1
-        elif line.startswith("|"):
-            rows = []
-            while i < len(lines) and lines[i].startswith("|"):
-                rows.append(_split_row(lines[i]))
-                i += 1
-            body = [r for r in rows[2:]]
-            head = "".join(f"<th>{_inline(c)}</th>" for c in rows[0])
-            trs = "".join("<tr>" + "".join(f"<td>{_inline(c)}</td>" for c in r)
-                          + "</tr>" for r in body)
-            out.append(f"<table><thead><tr>{head}</tr></thead><tbody>{trs}</tbody>"
-                       "</table>")
-        elif line.startswith("- "):
-            items = []
-            while i < len(lines) and lines[i].startswith("- "):
-                items.append(f"<li>{_inline(lines[i][2:])}</li>")
-                i += 1
-            out.append("<ul>" + "".join(items) + "</ul>")
-        else:
-            para = []
-            while i < len(lines) and lines[i].strip() and not re.match(
-                    r"(#{1,6} |\||- )", lines[i]):
-                para.append(lines[i])
-                i += 1
-            out.append(f"<p>{_inline(' '.join(para))}</p>")
-    return "\n".join(out)
+h2{border-bottom:1px solid #ddd;margin-top:2.5rem}
+.v-match{color:#0a6b2d;font-weight:600}.v-close{color:#9a6700;font-weight:600}
+.v-differs{color:#b3261e;font-weight:600}"""
 
 
 def markdown_to_html(md: str, *, title: str = "kinsym reproduction report") -> str:
-    """Standalone HTML page: the `markdown` package with 'tables', else a
-    minimal converter (the report uses only headings, lists and tables)."""
-    try:
-        import markdown
-    except ImportError:
-        body = _fallback_html(md)
-    else:
-        body = markdown.markdown(md, extensions=["tables"], output_format="html")
+    """Standalone HTML page rendered by the ``markdown`` package (tables)."""
+    body = markdown.markdown(md, extensions=["tables"], output_format="html")
     return (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
             f"<title>{html.escape(title)}</title><style>{_CSS}</style></head>"
             f"<body>\n{body}\n</body></html>\n")
@@ -495,19 +512,19 @@ def _save_figures(sections: Sequence[Section], fig_dir: Path) -> tuple[dict, lis
     links, paths = {}, []
     with figure_env(fig_dir):
         for s in sections:
-            for name, fig in s.figures:
+            for f in s.figures:
                 try:
-                    got = save(fig, name)
+                    got = save(f.figure, f.name)
                 except Exception as exc:  # one broken figure must not sink the report
                     s.error = (s.error + "; " if s.error else "") + (
-                        f"figure {name}: {type(exc).__name__}: {exc}")
+                        f"figure {f.name}: {type(exc).__name__}: {exc}")
                     continue
                 finally:
-                    plt.close(fig)
+                    plt.close(f.figure)
                 paths += got
                 png = [p for p in got if p.suffix == ".png"]
                 if png:
-                    links[name] = f"figures/{png[0].name}"
+                    links[f.name] = f"figures/{png[0].name}"
     return links, paths
 
 
@@ -529,10 +546,14 @@ def write_report(out_dir: str | os.PathLike = "build",
         "comparisons.json")
     md_path.write_text(md, encoding="utf-8")
     html_path.write_text(markdown_to_html(md), encoding="utf-8")
+    notes = number_notes(sections)
     js_path.write_text(json.dumps({
-        "sections": [{"number": s.number, "module": s.module, "status": s.status,
-                      "error": s.error,
-                      "comparisons": [c.to_dict() for c in s.comparisons],
+        "notes": {f"N{k}": t for t, k in notes.items()},
+        "sections": [{"number": s.number, "module": s.module, "title": s.title,
+                      "status": s.status, "error": s.error,
+                      "comparisons": [{**c.to_dict(), "rule": _rule(c),
+                                       "cites": [f"N{notes[t]}" for t in c.cites]}
+                                      for c in s.comparisons],
                       "errata": [e.to_dict() for e in s.errata]} for s in sections],
     }, indent=1), encoding="utf-8")
     unexplained = [c for s in sections for c in s.comparisons if is_unexplained(c)]

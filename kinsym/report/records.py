@@ -1,8 +1,23 @@
 """Side-by-side records for the reproduction report.
 
-Each paper section contributes ``comparisons()`` (paper value vs kinsym value)
-and ``errata()`` (a printed formula or number that kinsym's derivation
-contradicts, with the evidence). The report only formats these records.
+Each paper section contributes ``comparisons()`` (paper value vs kinsym value),
+``errata()`` (a printed formula or number that kinsym's derivation
+contradicts, with the evidence), ``assumptions()`` and ``figures()``. The
+report only formats these records.
+
+Verdict rule (one rule for every row):
+
+- **match**: kinsym's value rounded to the decimals the paper prints equals
+  the printed value, i.e. |kinsym - paper| <= half a unit in the last
+  printed place;
+- **close**: not a match, but |kinsym - paper| <= 0.5 % of |paper|;
+- **differs**: otherwise.
+
+So the relative width of "match" depends on the printed value: 0.0037
+matches anything in [0.00365, 0.00375] (up to 1.4 %), 49.2807 only
+[49.28065, 49.28075] (1e-6 relative). A small relative difference can
+therefore read "close" while a larger one reads "match"; the report prints
+the tolerance of each row next to its verdict.
 """
 
 from __future__ import annotations
@@ -10,11 +25,18 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass, field
 
-__all__ = ["Comparison", "Erratum", "verdict"]
+__all__ = ["CLOSE_REL", "Comparison", "Erratum", "Figure", "half_unit", "verdict"]
+
+CLOSE_REL = 5e-3  # "close": within 0.5 % of the printed value
+
+
+def half_unit(digits: int | None) -> float | None:
+    """Half a unit in the last printed place (None: exact agreement needed)."""
+    return None if digits is None else 0.5 * 10.0 ** (-digits)
 
 
 def verdict(paper: float, ours: float, *, digits: int | None = None,
-            close_rel: float = 5e-3) -> str:
+            close_rel: float = CLOSE_REL) -> str:
     """'match' when ours rounds to the paper's printed digits (or agrees to
     half a unit in the last printed place), 'close' within ``close_rel``
     relative difference (0.5 % by default), else 'differs'."""
@@ -34,8 +56,10 @@ class Comparison:
     """One reproduced quantity.
 
     ``digits`` is the number of decimals the paper prints, so that 'match'
-    means agreement to the printed precision. ``note`` explains any
-    difference (an erratum id, a stated assumption, or 'unexplained').
+    means agreement to the printed precision. ``note`` explains this row's
+    difference (an erratum id, or 'unexplained'); ``cites`` are shared notes
+    (assumptions, explanations common to many rows), each stated once in the
+    report and cited by number.
     """
 
     section: str
@@ -46,11 +70,13 @@ class Comparison:
     digits: int | None = None
     unit: str = ""
     note: str = ""
+    cites: tuple[str, ...] = ()
     verdict: str = field(init=False)
 
     def __post_init__(self) -> None:
         self.paper = float(self.paper)
         self.kinsym = float(self.kinsym)
+        self.cites = tuple(self.cites)
         self.verdict = verdict(self.paper, self.kinsym, digits=self.digits)
 
     @property
@@ -76,3 +102,14 @@ class Erratum:
 
     def to_dict(self) -> dict:
         return asdict(self)
+
+
+@dataclass
+class Figure:
+    """A report figure: file stem, matplotlib figure, caption and the paper
+    figure it reproduces ("Fig. 4"), or "" for a figure beyond the paper."""
+
+    name: str
+    figure: object
+    caption: str
+    paper_figure: str = ""

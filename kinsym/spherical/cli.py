@@ -5,6 +5,7 @@ from __future__ import annotations
 from kinsym.errors import check_int, check_positive
 from kinsym.spherical.offsets import optimize_offsets
 from kinsym.spherical.pairs import K_PAPER, io_pairs
+from kinsym.spherical.quality import alternatives
 from kinsym.spherical.synthesis import synthesize
 
 __all__ = ["register", "run"]
@@ -44,6 +45,8 @@ def run(args) -> dict:
         found = optimize_offsets(pairs, step_deg=args.grid_step,
                                  alpha1_deg=args.alpha1)
         best = found[0].to_dict()
+        best["transmission_quality_alternatives"] = alternatives(found[0])
         best["local_optima"] = [r.to_dict() for r in found]
         return best
-    return synthesize(args.theta0, args.gamma0, args.alpha1, pairs).to_dict()
+    res = synthesize(args.theta0, args.gamma0, args.alpha1, pairs)
+    return {**res.to_dict(), "transmission_quality_alternatives": alternatives(res)}

@@ -1,4 +1,4 @@
-"""Report section 'Beyond the paper' (issue 6).
+"""Report section beyond the paper: structural optima, convergence, minimax.
 
 The paper prints no numbers for these extensions, so ``comparisons()`` is
 empty; the numbers are in ``summary_table()``. The one quantitative claim it
@@ -8,19 +8,19 @@ design-error optimum minimize the structural error), is checked there.
 
 from __future__ import annotations
 
+from kinsym.fourbar.paper import DUDITA
 from kinsym.refine.study import (
-    DUDITA,
     dudita_convergence,
     dudita_minimax,
     dudita_refined,
     dudita_synthesis,
 )
-from kinsym.report.records import Comparison, Erratum
+from kinsym.report.records import Comparison, Erratum, Figure
 
 __all__ = ["TITLE", "comparisons", "errata", "summary_table", "figures",
            "assumptions"]
 
-TITLE = "Beyond the paper: structural optima, convergence with n, minimax, design"
+TITLE = "Structural-error optima, convergence with n, minimax"
 
 
 def comparisons() -> list[Comparison]:
@@ -75,7 +75,7 @@ def summary_table() -> list[dict]:
     return [{"quantity": q, "value": v, "unit": u, "note": n} for q, v, u, n in rows]
 
 
-def figures() -> list[tuple[str, object]]:
+def figures() -> list[Figure]:
     from kinsym.plotting.refine import plot_convergence, plot_refined_errors
 
     res = dudita_synthesis()
@@ -85,7 +85,16 @@ def figures() -> list[tuple[str, object]]:
     f2, _ = plot_refined_errors(DUDITA["rho"], DUDITA["phi1_deg"], [
         ("design optimum (z)", cp.x, cp.y), ("rms structural optimum", opt.x, opt.y),
         ("minimax", mm.x, mm.y)], name=None)
-    return [("refine_convergence", f1), ("refine_errors", f2)]
+    return [
+        Figure("refine_convergence", f1,
+               "Distance in (x, y) between the design-error optimum at n points "
+               "and the continuum rms structural optimum, against n (the claim of "
+               "ref. [15]).", ""),
+        Figure("refine_errors", f2,
+               "Structural error over the steering range of the design optimum, "
+               "the rms structural optimum and the minimax linkage (Dudita's "
+               "data).", ""),
+    ]
 
 
 def assumptions() -> list[str]:

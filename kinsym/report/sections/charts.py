@@ -1,4 +1,4 @@
-"""Design charts in the reproduction report (issue 6, beyond the paper).
+"""Design charts in the reproduction report (beyond the paper).
 
 The paper reports no chart; the one check against it is the chart cell at
 the paper's own problem (rho = 0.46, maximum inner angle 40 deg), which by
@@ -13,16 +13,16 @@ from functools import cache
 import numpy as np
 
 from kinsym.fourbar.paper import DUDITA, TABLE1
-from kinsym.report.records import Comparison, Erratum
+from kinsym.report.records import Comparison, Erratum, Figure
 
 __all__ = ["TITLE", "assumptions", "comparisons", "errata", "figures",
            "paper_cell"]
 
-TITLE = "Beyond the paper — design charts"
-NOTE = ("chart cell rho = 0.46, max inner angle 40 deg (range [-40, hi], phi2(hi) "
-        "= 40 deg, hi = 31.1914; n = 40) against Table 1, linkage 3; the data set "
-        "is kinsym's (the paper's is not recoverable, see Sec. 2), so ~1 % "
-        "differences are expected")
+TITLE = "Design charts over rho and the steering range"
+NOTE = ("the chart cell rho = {rho}, maximum inner angle 40 deg (range [-40, "
+        "{hi:.4f}] deg, n = {n}) against Table 1, linkage 3: the data set is "
+        "kinsym's (the paper's is not recoverable, Sec. 2), and these rows differ "
+        "from the print by up to {worst:.2f} %")
 
 
 def assumptions() -> list[str]:
@@ -51,17 +51,20 @@ def comparisons() -> list[Comparison]:
     hi = float(d.hi_deg[0, 0])
     out = [Comparison("charts", "range end hi for max inner angle 40 deg",
                       "Sec. 4.1", DUDITA["phi1_deg"][1], hi, digits=4, unit="deg",
-                      note="derived from cot(hi) = cot(40 deg) + 0.46; Sec. 4.1's "
-                      "31.1918 is 0.0004 deg higher (unexplained, immaterial); "
-                      "Sec. 2.4.1 prints 30.89 (erratum E8)")]
+                      note=f"derived from cot(hi) = cot(40 deg) + {DUDITA['rho']}; "
+                      f"Sec. 4.1's {DUDITA['phi1_deg'][1]} rounds it up by "
+                      f"{DUDITA['phi1_deg'][1] - hi:.1e} deg; Sec. 2.4.1 prints "
+                      f"{DUDITA['printed_hi_sec241']} (erratum E8)")]
     if not d.valid[0, 0]:
         return out
-    for q, key, digits, unit in (("beta_deg", "beta", 2, "deg"),
-                                 ("a2", "a2", 4, "a1"), ("a3", "a3", 4, "a1")):
-        out.append(Comparison("charts", f"optimum {key} at the paper's cell",
-                              "Table 1, linkage 3", t[key],
-                              float(getattr(d, q)[0, 0]), digits=digits, unit=unit,
-                              note=NOTE))
+    rows = [(f"optimum {key} at the paper's cell", t[key],
+             float(getattr(d, q)[0, 0]), digits, unit)
+            for q, key, digits, unit in (("beta_deg", "beta", 2, "deg"),
+                                         ("a2", "a2", 4, "a1"), ("a3", "a3", 4, "a1"))]
+    worst = max(abs(k / p - 1) * 100 for _, p, k, _, _ in rows)
+    note = NOTE.format(rho=DUDITA["rho"], hi=hi, n=DUDITA["n"], worst=worst)
+    out += [Comparison("charts", q, "Table 1, linkage 3", p, k, digits=dg, unit=u,
+                       cites=(note,)) for q, p, k, dg, u in rows]
     return out
 
 
@@ -69,9 +72,13 @@ def errata() -> list[Erratum]:
     return []  # the charts add no printed number to contradict
 
 
-def figures() -> list:
+def figures() -> list[Figure]:
     from kinsym.charts.chart import QUANTITIES, design_chart
     from kinsym.plotting.charts import plot_design_chart
 
-    d = design_chart(np.linspace(0.3, 0.8, 26), np.linspace(30, 50, 21), 40)
-    return [(f"charts_{q}", plot_design_chart(d, q)[0]) for q in QUANTITIES]
+    d = design_chart(np.linspace(0.3, 0.8, 26), np.linspace(30, 50, 21),
+                     DUDITA["n"])
+    return [Figure(f"charts_{q}", plot_design_chart(d, q)[0],
+                   f"Design chart of the optimum's {q} over rho and the maximum "
+                   "inner-wheel angle (masked cells: no acceptable minimum).", "")
+            for q in QUANTITIES]

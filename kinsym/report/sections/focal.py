@@ -10,12 +10,15 @@ from scipy.optimize import minimize_scalar
 
 from kinsym.focal.general import equilateral_example, general_io_check
 from kinsym.focal.position import io_check
-from kinsym.focal.synthesis import paper_example, synthesize
+from kinsym.focal.synthesis import STEERING_RANGE_DEG, paper_example, synthesize
 from kinsym.focal.transmission import general_quality, quality, quality_curve
-from kinsym.report.records import Comparison, Erratum
+from kinsym.fourbar.paper import SEC3 as P
+from kinsym.fourbar.paper import TABLE1
+from kinsym.report.records import Comparison, Erratum, Figure
 
-__all__ = ["comparisons", "errata", "figures", "q_max"]
+__all__ = ["TITLE", "assumptions", "comparisons", "errata", "figures", "q_max"]
 
+TITLE = "Replacement of the Four-Bar Linkage with Its Focal Six-Bar Equivalent"
 SEC = "3"
 
 
@@ -28,30 +31,43 @@ def q_max() -> tuple[float, float]:
     return float(res.x), float(-res.fun)
 
 
+def assumptions() -> list[str]:
+    lo, hi = STEERING_RANGE_DEG
+    T = TABLE1[1]
+    return [
+        f"The four-bar is Table 1's linkage 2 as printed (a = b = {T['a2']}, c = "
+        f"{-T['a3']}, d = 1 m, crossed; beta from eq. (6)); the six-bar works on "
+        "the assembly branches through straight ahead.",
+        f"Steering range phi1 in [{lo:g}, {hi:g}] deg (Sec. 4.1); the transmission "
+        "quality of eq. (30) is the mean of sin^2 of the transmission angle over "
+        "the range of SF that covers it (E-F4).",
+    ]
+
+
 def comparisons() -> list[Comparison]:
     sb = paper_example()
     gf = equilateral_example(sb)
     Ql, Qr = quality(sb)
     s_star, q_star = q_max()
     C = [
-        Comparison(SEC, "lambda (chosen root)", "Sec. 3.1", 15.2971, sb.lambda_, 4,
+        Comparison(SEC, "lambda (chosen root)", "Sec. 3.1", P["lambda"], sb.lambda_, 4,
                    note=f"other root {sb.lambdas[1]:.4f}"),
-        Comparison(SEC, "m", "Sec. 3.1", 0.1602, sb.m, 4, "m"),
-        Comparison(SEC, "n", "Sec. 3.1", 0.1602, sb.n, 4, "m"),
-        Comparison(SEC, "p", "Sec. 3.1", 0.6056, sb.p, 4, "m"),
-        Comparison(SEC, "q", "Sec. 3.1", 0.6056, sb.q, 4, "m"),
-        Comparison(SEC, "r", "Sec. 3.1", 0.3774, sb.r, 4, "m"),
-        Comparison(SEC, "Q_l at s = 0.5", "Sec. 3.3, Fig. 11", 0.83, Ql, 2),
-        Comparison(SEC, "Q_r at s = 0.5", "Sec. 3.3, Fig. 11", 0.83, Qr, 2),
-        Comparison(SEC, "max over s of Q_l", "Sec. 3.3, Fig. 11", 0.83, q_star, 2),
-        Comparison(SEC, "s at max Q", "Sec. 3.3", 0.5, s_star, 1, "m",
+        Comparison(SEC, "m", "Sec. 3.1", P["m"], sb.m, 4, "m"),
+        Comparison(SEC, "n", "Sec. 3.1", P["n"], sb.n, 4, "m"),
+        Comparison(SEC, "p", "Sec. 3.1", P["p"], sb.p, 4, "m"),
+        Comparison(SEC, "q", "Sec. 3.1", P["q"], sb.q, 4, "m"),
+        Comparison(SEC, "r", "Sec. 3.1", P["r"], sb.r, 4, "m"),
+        Comparison(SEC, "Q_l at s = 0.5", "Sec. 3.3, Fig. 11", P["Q"], Ql, 2),
+        Comparison(SEC, "Q_r at s = 0.5", "Sec. 3.3, Fig. 11", P["Q"], Qr, 2),
+        Comparison(SEC, "max over s of Q_l", "Sec. 3.3, Fig. 11", P["Q"], q_star, 2),
+        Comparison(SEC, "s at max Q", "Sec. 3.3", P["s"], s_star, 1, "m",
                    note="steering range is asymmetric, so s* is not exactly d/2"),
-        Comparison(SEC, "Q_l of general form (= base)", "Sec. 3.3", 0.83,
+        Comparison(SEC, "Q_l of general form (= base)", "Sec. 3.3", P["Q"],
                    general_quality(gf)[0], 2),
-        Comparison(SEC, "varphi1 of equilateral general form", "Sec. 3.2", 30.0,
-                   math.degrees(gf.varphi1), 0, "deg"),
-        Comparison(SEC, "|varphi2| of equilateral general form", "Sec. 3.2", 30.0,
-                   abs(math.degrees(gf.varphi2)), 0, "deg",
+        Comparison(SEC, "varphi1 of equilateral general form", "Sec. 3.2",
+                   P["varphi"], math.degrees(gf.varphi1), 0, "deg"),
+        Comparison(SEC, "|varphi2| of equilateral general form", "Sec. 3.2",
+                   P["varphi"], abs(math.degrees(gf.varphi2)), 0, "deg",
                    note="varphi2 = -30 deg counter-clockwise (E-F3)"),
         Comparison(SEC, "six-bar vs four-bar IO deviation", "Sec. 3.1 claim", 0.0,
                    io_check(sb).max_io_deviation_deg, 10, "deg"),
@@ -108,16 +124,28 @@ def errata() -> list[Erratum]:
     ]
 
 
-def figures() -> list[tuple[str, object]]:
-    from kinsym.plotting import focal as P
+def figures() -> list[Figure]:
+    from kinsym.plotting import focal as F
 
     sb = paper_example()
     curve = quality_curve(sb.fourbar, np.linspace(0.05, 0.95, 37))
     return [
-        ("focal_linkage", P.plot_focal_linkage(sb, name=None)[0]),
-        ("focal_extremes", P.plot_focal_extremes(sb, name=None)[0]),
-        ("focal_general", P.plot_general_focal(equilateral_example(sb), name=None)[0]),
-        ("focal_strip", P.plot_focal_strip(sb, name=None)[0]),
-        ("focal_quality", P.plot_quality_curve(curve, name=None)[0]),
-        ("focal_io_deviation", P.plot_io_deviation(io_check(sb), name=None)[0]),
+        Figure("focal_linkage", F.plot_focal_linkage(sb, name=None)[0],
+               "Table 1's linkage 2 (four-bar ABCD) and its focal six-bar "
+               "equivalent APFSDQF with s = 0.5 m, straight ahead.", "Figs. 7, 8"),
+        Figure("focal_extremes", F.plot_focal_extremes(sb, name=None)[0],
+               "The focal six-bar in the two extreme positions of SF that cover "
+               "the steering range.", "Fig. 10"),
+        Figure("focal_general", F.plot_general_focal(equilateral_example(sb),
+                                                     name=None)[0],
+               "The general focal six-bar of eqs. (21)-(29) with varphi1 = 30 deg, "
+               "varphi2 = -30 deg: S'F'F'' equilateral (E-F3).", "Fig. 9"),
+        Figure("focal_strip", F.plot_focal_strip(sb, name=None)[0],
+               "The six-bar at five steering angles phi1 across the range.", ""),
+        Figure("focal_quality", F.plot_quality_curve(curve, name=None)[0],
+               "Transmission quality Q_l, Q_r of eq. (30) against the pivot "
+               "position s; the maximum is near s = 0.5 m.", "Fig. 11"),
+        Figure("focal_io_deviation", F.plot_io_deviation(io_check(sb), name=None)[0],
+               "|phi2(six-bar) - phi2(four-bar)| over the steering range: the "
+               "focal six-bar reproduces the four-bar to floating-point noise.", ""),
     ]

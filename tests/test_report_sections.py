@@ -1,0 +1,193 @@
+"""The report's sections: Table 1's e_rms reading, Fahey & Huston's 0.7 deg,
+Sec. 4's transmission quality, and the layering around them."""
+
+from __future__ import annotations
+
+import ast
+import json
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import kinsym
+from kinsym.cli import main
+from kinsym.fourbar import paper
+from kinsym.fourbar.structural import structural_error
+from kinsym.spherical import io_pairs, quality, synthesize
+from kinsym.spherical.synthesis import SphericalLinkage, transmission_quality
+
+ROOT = Path(kinsym.__file__).parent
+D = paper.DUDITA
+
+
+# ------------------------------------------------------------ Table 1, e_rms
+
+
+def test_printed_linkage_path_agrees_with_structural_error():
+    """The dyad path (printed lengths) equals kinsym's loop closure (x, y) on a
+    linkage whose lengths satisfy eq. (6)."""
+    x, y = 3.6218, 1.2529
+    row = {"a2": math.hypot(x, y), "a3": 1 - 2 * x,
+           "beta": math.degrees(math.atan2(x, y))}
+    e1 = paper.printed_linkage_error(row["a2"], row["a3"], row["beta"], D["rho"],
+                                     *D["phi1_deg"], D["n"])
+    e2 = np.degrees(structural_error(x, y, D["rho"], *D["phi1_deg"],
+                                     n_eval=D["n"]).error)
+    assert np.max(np.abs(e1 - e2)) < 1e-10
+
+
+def test_erms_candidate_reading():
+    sums = [paper.erms_sum_of_squares(t) for t in paper.TABLE1[:3]]
+    # the sum of squares over the 40 points (deg^2), Table 1 as printed
+    assert sums == pytest.approx([0.1745, 0.0810, 0.0029], abs=6e-5)
+    assert [round(v, 2) for v in sums[:2]] == [0.17, 0.08]  # to the printed digits
+    lo, hi = paper.erms_rounding_range(paper.TABLE1[2])
+    assert lo < sums[2] < hi and lo < 0.01 < hi and hi / lo > 20
+    for t, v in zip(paper.TABLE1[:2], sums[:2], strict=True):
+        lo, hi = paper.erms_rounding_range(t)
+        assert lo < v < hi and hi - lo < 0.06
+
+
+def test_erms_linear_measures_cannot_give_the_printed_ratio():
+    res = paper.dudita(digits=None)
+    cps = sorted(res.critical_points, key=lambda c: -c.y)
+    d = [paper.erms_definitions(c.x, c.y, D["rho"], *D["phi1_deg"], D["n"])
+         for c in cps[:2]]
+    for name in d[0]:
+        if "deg)" in name and "^2" not in name:  # linear in degrees
+            assert 1.3 < d[0][name] / d[1][name] < 1.6, name
+    sq = paper.ERMS_CANDIDATE
+    assert 2.0 < d[0][sq] / d[1][sq] < 2.5  # printed 0.17 / 0.08 = 2.1
+
+
+def test_fahey_huston_nearest_reading():
+    R = paper.fahey_huston_readings()
+    base = [r for r in R if r["data"] == "n = 40"]
+    glob = next(r for r in base if r["global"])
+    assert glob["max_sub"] < 0.1 and glob["max_full"] < 0.2
+    saddle = next(r for r in base if r["kind"] == "saddle"
+                  and abs(r["beta_deg"] - 51.1) < 0.5)
+    assert 0.74 < saddle["max_full"] < 0.77
+    # no minimum under any variant gives 0.7 deg over [-60, 0]
+    assert all(abs(r["max_sub"] - 0.7) > 0.2 for r in R if r["kind"] == "minimum")
+
+
+# ------------------------------------------------- Sec. 4 transmission quality
+
+
+@pytest.fixture(scope="module")
+def table2():
+    return synthesize(50, -80, pairs=io_pairs())
+
+
+def test_quality_two_paths(table2):
+    # closed form (derivation Step 6) vs the angle between arcs at V
+    assert quality.mean_sin2_at_V(table2) == pytest.approx(table2.quality, abs=1e-7)
+
+
+def test_quality_alternatives(table2):
+    alt = quality.alternatives(table2)
+    assert list(alt) == list(quality.CONVENTIONS)
+    assert alt[quality.PRIMARY] == table2.quality
+    assert all(0 < v <= 1 for v in alt.values())
+    # the sign slip is the printed value's nearest reading, and still above it
+    assert alt["pi_minus_theta_dtheta"] > paper.TABLE2["quality"] > table2.quality
+
+
+def test_sign_slip_is_not_the_geometry_of_34(table2):
+    ev = quality.slip_evidence(table2)
+    assert ev["closure"] < 1e-12  # the axes are the linkage of (34)
+    assert ev["diagonal_deg"] > 5  # the slip uses another arc U-W
+    assert ev["mirror_quality"] == pytest.approx(
+        quality.alternatives(table2)["pi_minus_theta_dtheta"], abs=1e-12)
+    assert ev["mirror_residual"] > 0.1  # the mirror linkage is another motion
+
+
+def test_quality_invariant_under_equivalent_linkage(table2):
+    """gamma0 + pi with supplementary alpha3, alpha4 is the same linkage."""
+    L = table2.linkage
+    twin = SphericalLinkage(L.alpha1, L.alpha2, math.pi - L.alpha3,
+                            math.pi - L.alpha4, L.theta0, L.gamma0 + math.pi)
+    Th = table2.pairs.total_input(L.theta0)
+    q = transmission_quality(twin, float(Th.min()), float(Th.max()))
+    assert q == pytest.approx(table2.quality, abs=1e-12)
+
+
+@pytest.mark.parametrize("extra", [[], ["--n", "12"]])
+def test_cli_json_alternatives(capsys, extra):
+    assert main(["spherical", "--json", *extra]) == 0
+    out = json.loads(capsys.readouterr().out)
+    alt = out["transmission_quality_alternatives"]
+    assert set(alt) == set(quality.CONVENTIONS)
+    assert alt["mu_V_dtheta"] == out["transmission_quality"]
+    assert all(isinstance(v, float) and math.isfinite(v) for v in alt.values())
+
+
+# ------------------------------------------------------------ report records
+
+
+def test_fourbar_rows():
+    from kinsym.report.sections import fourbar
+
+    rows = {c.quantity: c for c in fourbar.comparisons()}
+    cand = [rows[f"linkage {i}: e_rms candidate: sum of e_i^2, Table 1 dimensions "
+                 "as printed"] for i in (1, 2, 3)]
+    assert [c.verdict for c in cand] == ["match", "match", "differs"]
+    assert "within rounding, not a reproduction" in cand[2].note
+    near = next(c for q, c in rows.items() if q.startswith("nearest reading"))
+    assert near.verdict == "differs" and "not a match" in near.note
+    # the data note's stated spread agrees with the rows that cite it
+    data = fourbar.assumptions()[0]
+    stated = float(re.search(r"and ([\d.]+) % in the roots", data).group(1))
+    worst = max(abs(c.difference / c.paper) * 100 for q, c in rows.items()
+                if q.startswith(("linkage 1", "linkage 2", "linkage 3"))
+                and "kinsym data" in q)
+    assert worst == pytest.approx(stated, abs=0.006)
+    assert all(data in c.cites for q, c in rows.items() if "kinsym data" in q)
+
+
+def test_spherical_rows_and_erratum():
+    from kinsym.report.sections import spherical
+
+    rows = spherical.comparisons()
+    q = [c for c in rows if c.quantity.startswith("transmission quality")]
+    assert len(q) == 4 and all(c.verdict == "differs" for c in q)
+    assert all(c.note and c.cites for c in q)
+    (es4,) = [e for e in spherical.errata() if e.id == "E-S4"]
+    assert "pi - theta" in es4.evidence and "mirror" in es4.evidence
+
+
+# ------------------------------------------------------------------ layering
+
+DOMAIN = ("fourbar", "focal", "spherical")
+GROUND = ("symbols.py", "cache.py", "errors.py")
+
+
+def _imports(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    out = set()
+    for node in ast.walk(tree):  # module- and function-level imports alike
+        if isinstance(node, ast.ImportFrom) and node.module:
+            out.add(node.module)
+            out |= {f"{node.module}.{a.name}" for a in node.names}
+        elif isinstance(node, ast.Import):
+            out |= {a.name for a in node.names}
+    return out
+
+
+def test_domain_imports_neither_report_nor_plotting():
+    files = [p for d in DOMAIN for p in (ROOT / d).glob("*.py") if p.name != "cli.py"]
+    files += [ROOT / g for g in GROUND]
+    bad = {str(p.relative_to(ROOT)): sorted(m for m in _imports(p) if m.startswith(
+        ("kinsym.report", "kinsym.plotting"))) for p in files}
+    assert {k: v for k, v in bad.items() if v} == {}
+
+
+def test_no_process_words_in_report_package():
+    files = [*(ROOT / "report").rglob("*.py"), ROOT / "spherical" / "quality.py"]
+    for p in files:
+        text = p.read_text(encoding="utf-8").lower()
+        assert not re.search(r"\bissue\b|acceptance", text), p
