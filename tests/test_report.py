@@ -41,7 +41,7 @@ def _sections() -> list[build.Section]:
     return [a, b, c]
 
 
-ASSUMED = "rho = 0.46 assumed, a long shared assumption cited by several rows"
+ASSUMED = "a long shared assumption cited by several rows of two sections"
 LONG = "a long explanation shared by two rows, longer than sixty characters in all"
 
 

@@ -14,8 +14,8 @@ def register(subparsers) -> None:
         "reproduce", help="execute the notebooks and write the reproduction report",
         description="Execute notebooks/NN-*.ipynb in order (copies in OUT/notebooks, "
         "figures in OUT/figures) and write OUT/REPORT.md and OUT/REPORT.html: every "
-        "paper number side by side with kinsym's, errata, unexplained differences. "
-        "Exit code 1 if a notebook fails.")
+        "paper number side by side with kinsym's, errata, differences and their "
+        "explanations. Exit code 1 if a notebook fails.")
     add_arguments(p)
     p.set_defaults(run=run)
 
