@@ -210,23 +210,18 @@ def _verdict(c: Comparison) -> str:
     return f'<span class="v-{c.verdict}">{c.verdict}</span>'
 
 
-_SHORT = 60  # a row note this short is printed in its row, even when repeated
+_SHORT = 60  # a row note this short is printed in its row
 
 
 def number_notes(sections: Sequence[Section]) -> dict[str, int]:
-    """Every shared note, numbered once in report order: each section's
-    assumptions, then the notes its rows cite, then any row note longer than
-    ``_SHORT`` characters that more than one row carries."""
+    """Every note the report states at length, numbered once in report order:
+    each section's assumptions, the notes its rows cite, and any row note
+    longer than ``_SHORT`` characters (rows and the differences chapter then
+    cite it by number instead of repeating it)."""
     seen: dict[str, int] = {}
-    counts: dict[str, int] = {}
-    for s in sections:
-        for c in s.comparisons:
-            if c.note.strip():
-                counts[c.note] = counts.get(c.note, 0) + 1
     for s in sections:
         texts = [*s.assumptions, *(t for c in s.comparisons for t in c.cites),
-                 *(c.note for c in s.comparisons
-                   if counts.get(c.note, 0) > 1 and len(c.note) > _SHORT)]
+                 *(c.note for c in s.comparisons if len(c.note) > _SHORT)]
         for t in texts:
             if t.strip() and t not in seen:
                 seen[t] = len(seen) + 1

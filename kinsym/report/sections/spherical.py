@@ -217,9 +217,11 @@ def errata() -> list[Erratum]:
                 f"{slip['t2']['mirror_quality']:.4f}), whose equation is (34) with "
                 "k2 and k4 negated (residual up to "
                 f"{slip['t2']['mirror_residual']:.2f} on the motion). It matches "
-                "neither printed value; no reading tried reproduces both. Every "
-                "reading ranks Table 2 above Table 3, as the paper concludes; "
-                "kinsym keeps the derived value as the design figure.", SEC),
+                "neither printed value; no reading tried reproduces both. "
+                + ("Every reading ranks Table 2 above Table 3, as the paper "
+                   "concludes; " if all(a2[k] > a3[k] for k in a2) else
+                   "The readings disagree on which table ranks higher; ")
+                + "kinsym keeps the derived value as the design figure.", SEC),
     ]
 
 
