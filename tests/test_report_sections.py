@@ -158,6 +158,7 @@ def test_spherical_rows_and_erratum():
     assert all(c.note and c.cites for c in q)
     (es4,) = [e for e in spherical.errata() if e.id == "E-S4"]
     assert "pi - theta" in es4.evidence and "mirror" in es4.evidence
+    assert "common angle" in es4.evidence
 
 
 # ------------------------------------------------------------------ layering

@@ -14,7 +14,12 @@ from kinsym.spherical import derivation as d
 from kinsym.spherical import quality
 from kinsym.spherical.offsets import linkage_at, optimize_offsets
 from kinsym.spherical.pairs import io_pairs, transmission_ratio
-from kinsym.spherical.synthesis import SphericalLinkage, evaluate, synthesize
+from kinsym.spherical.synthesis import (
+    SphericalLinkage,
+    evaluate,
+    synthesize,
+    transmission_quality,
+)
 
 __all__ = ["TITLE", "assumptions", "comparisons", "errata", "figures",
            "PAPER_TABLE2", "PAPER_TABLE3", "paper_linkage", "alternative_quality",
@@ -93,7 +98,26 @@ def _results():
     alts = {name: quality.alternatives(r)
             for name, r in (("t2", t2), ("t3", t3), ("p2", p2), ("p3", p3))}
     slip = {name: quality.slip_evidence(r) for name, r in (("t2", t2), ("t3", t3))}
+    slip["window"] = _common_window(t2, t3)
     return pairs, t2, t3, p2, p3, at_paper, alts, slip
+
+
+def _common_window(t2, t3) -> tuple[float, float, float]:
+    """(shift deg, Q2, Q3): the one shift of both input windows that comes
+    closest to both printed qualities (grid of 0.05 deg over a full turn)."""
+    def window(r):
+        Th = r.pairs.total_input(r.linkage.theta0)
+        return float(Th.min()), float(Th.max())
+
+    (a2, b2), (a3, b3) = window(t2), window(t3)
+    best = (math.inf, 0.0, 0.0, 0.0)
+    for sd in np.arange(-180.0, 180.0, 0.05):
+        sh = math.radians(sd)
+        q2 = transmission_quality(t2.linkage, a2 + sh, b2 + sh)
+        q3 = transmission_quality(t3.linkage, a3 + sh, b3 + sh)
+        e = abs(q2 - PAPER_TABLE2["quality"]) + abs(q3 - PAPER_TABLE3["quality"])
+        best = min(best, (e, float(sd), q2, q3))
+    return best[1:]
 
 
 @cache
@@ -217,7 +241,12 @@ def errata() -> list[Erratum]:
                 f"{slip['t2']['mirror_quality']:.4f}), whose equation is (34) with "
                 "k2 and k4 negated (residual up to "
                 f"{slip['t2']['mirror_residual']:.2f} on the motion). It matches "
-                "neither printed value; no reading tried reproduces both. "
+                "neither printed value, and no reading tried reproduces both: "
+                "shifting both input windows by one common angle (a full turn, "
+                "0.05 deg steps; the slip amounts to a shift, by a different "
+                "angle for each table) comes "
+                f"closest at {slip['window'][0]:.2f} deg with "
+                f"{slip['window'][1]:.4f} and {slip['window'][2]:.4f}. "
                 + ("Every reading ranks Table 2 above Table 3, as the paper "
                    "concludes; " if all(a2[k] > a3[k] for k in a2) else
                    "The readings disagree on which table ranks higher; ")
