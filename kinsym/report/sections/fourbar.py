@@ -329,10 +329,13 @@ def errata() -> list[Erratum]:
                 "(beta = 0): a3 = a1, parallelogram",
                 "From (6) and (8): B = a1 (x, y), C = a1 (1 - x, y); x = 0 gives "
                 "AB parallel to DC with a3 = a1.", sec),
-        Erratum("E8", "Sec. 2.4.1, range", "phi1 from -40 to 30.89 deg",
-                f"-40 to {a['hi_for_rho']:.4f} deg (phi2(-40) at rho = 0.46)",
-                f"(3a): cot(phi2) = cot(phi1) - rho. 30.89 deg fits rho = "
-                f"{a['rho_for_3089']:.4f}, not 0.46; Sec. 4.1 uses 31.1918.", sec),
+        Erratum("E8", "Sec. 2.4.1, range",
+                f"phi1 from {_D['phi1_deg'][0]:g} to {_D['printed_hi_sec241']} deg",
+                f"{_D['phi1_deg'][0]:g} to {a['hi_for_rho']:.4f} deg "
+                f"(phi2({_D['phi1_deg'][0]:g}) at rho = {_D['rho']})",
+                f"(3a): cot(phi2) = cot(phi1) - rho. {_D['printed_hi_sec241']} deg "
+                f"fits rho = {a['rho_for_3089']:.4f}, not {_D['rho']}; Sec. 4.1 uses "
+                f"{_D['phi1_deg'][1]}.", sec),
         Erratum("E9", "Sec. 2.4.1, 'four possible linkages ... locally-minimum error'",
                 "all four real roots are local minima",
                 "; ".join(f"linkage {i + 1}: {c.kind}" for i, c in enumerate(a["cps"])),

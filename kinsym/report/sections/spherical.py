@@ -13,7 +13,7 @@ from kinsym.report.records import Comparison, Erratum, Figure
 from kinsym.spherical import derivation as d
 from kinsym.spherical import quality
 from kinsym.spherical.offsets import linkage_at, optimize_offsets
-from kinsym.spherical.pairs import io_pairs, transmission_ratio
+from kinsym.spherical.pairs import K_PAPER, io_pairs, transmission_ratio
 from kinsym.spherical.synthesis import (
     SphericalLinkage,
     evaluate,
@@ -35,7 +35,7 @@ ASSUME_PAIRS = (
     "Input-output pairs (Secs. 4.1-4.2): kingpin track b = a1 = 1 m, wheelbase "
     f"a = b/rho with rho = {paper.DUDITA['rho']}; phi1 over "
     f"[{paper.DUDITA['phi1_deg'][0]:g}, {paper.DUDITA['phi1_deg'][1]:g}] deg; "
-    "theta = kappa/k (eq. 33, k = 0.4313); gamma is the rotation of the focal "
+    f"theta = kappa/k (eq. 33, k = {K_PAPER}); gamma is the rotation of the focal "
     "six-bar's SF (Sec. 3); the 40 pairs are equally spaced in theta and eq. "
     "(34)'s total input angle is theta0 - theta (the only pairing of the four "
     "sign and spacing choices that reproduces Table 2; notebook 05).")
