@@ -64,7 +64,7 @@ def test_notes_numbered_once_and_cited():
     notes = build.number_notes(secs)
     assert notes == {ASSUMED: 1, LONG: 2}  # short notes stay in their rows
     md = build.render_markdown(secs)
-    assert md.count(ASSUMED) == 1 and md.count(LONG) == 1
+    assert md.count(ASSUMED[1:]) == 1 and md.count(LONG[1:]) == 1
     assert md.count("[N1](#note-1)") == 3  # two rows of two sections cite it
     assert md.count("[N2](#note-2)") == 4  # two rows, twice each (table, list)
     row = next(L for L in md.splitlines() if L.startswith("| z off, explained"))

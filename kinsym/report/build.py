@@ -349,7 +349,8 @@ def _figure_lines(s: Section, figs: dict[str, str]) -> list[str]:
     for k, f in enumerate(s.figures, 1):
         what = (f"reproduces the paper's {f.paper_figure}" if f.paper_figure
                 else "beyond the paper")
-        cap = f"Figure {s.number}.{k} ({what}). {_cell(f.caption)}"
+        tag = s.number if s.number[:1].isdigit() else s.number[-1:].upper()
+        cap = f"Figure {tag}.{k} ({what}). {_cell(f.caption)}"
         if f.name in figs:
             L += [f"![{_cell(f.caption)}]({figs[f.name]})", "", f"*{cap}*", ""]
         else:
@@ -367,7 +368,8 @@ def _section(s: Section, ids: Sequence[str], figs: dict[str, str],
     own = _notes_of(s, notes, first)
     for t in own:
         k = notes[t]
-        L += [f'- <a id="note-{k}"></a>**N{k}.** {_link_errata(_cell(t), ids)}']
+        text = _link_errata(_cell(t[:1].upper() + t[1:]), ids)
+        L += [f'- <a id="note-{k}"></a>**N{k}.** {text}']
     if not own:
         L.append("(none stated by the section)")
     L += ["", "### Comparisons", ""]
