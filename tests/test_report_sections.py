@@ -192,3 +192,17 @@ def test_no_process_words_in_report_package():
     for p in files:
         text = p.read_text(encoding="utf-8").lower()
         assert not re.search(r"\bissue\b|acceptance", text), p
+
+
+def test_alternatives_without_a_full_motion(table2):
+    """A drive that cannot follow the whole input range: the readings that
+    need the motion are left out, never NaN."""
+    import dataclasses
+
+    L = table2.linkage
+    broken = dataclasses.replace(
+        table2, linkage=SphericalLinkage(L.alpha1, L.alpha2, math.radians(1.0),
+                                         L.alpha4, L.theta0, L.gamma0))
+    alt = quality.alternatives(broken)
+    assert set(alt) == {"mu_V_dtheta", "pi_minus_theta_dtheta"}
+    assert all(math.isfinite(v) for v in alt.values())
