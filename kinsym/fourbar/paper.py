@@ -21,6 +21,7 @@ from kinsym.fourbar.kernels import kernels
 from kinsym.fourbar.roots import real_roots_float
 from kinsym.fourbar.structural import structural_error
 from kinsym.fourbar.synthesis import FourBarSynthesis, synthesize
+from kinsym.linkage import FourBar
 from kinsym.symbols import MOMENT_NAMES
 
 __all__ = [
@@ -209,16 +210,13 @@ def printed_linkage_error(a2: float, a3: float, beta_deg: float, rho: float,
     the printed dimensions a1 = 1, a2 = a4, a3 and beta taken as they stand.
 
     Rounded, the three numbers need not satisfy eq. (6), so the linkage is
-    closed by the dyad of the focal package (kinsym.focal.FourBar, a second
+    closed by the shared dyad (:class:`kinsym.linkage.FourBar`, a second
     position path) rather than through x, y; its phi2 at phi1 = 0 may then
     differ from 0 by the rounding.
     """
-    from kinsym.focal import FourBar, fourbar_sigma2
-    from kinsym.focal.position import phi1_to_sigma1
-
     fb = FourBar(a2, a2, abs(a3), 1.0, math.radians(beta_deg), crossed=a3 < 0)
     p1 = np.radians(np.linspace(lo, hi, n))
-    s2, ok = fourbar_sigma2(fb, phi1_to_sigma1(fb, p1))
+    s2, ok = fb.sigma2(fb.sigma1(p1))
     if not np.all(ok):
         return np.full(p1.shape, np.nan)
     phi2 = fb.beta + math.pi / 2 - np.asarray(s2, float)  # eq. (7)
