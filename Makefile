@@ -13,7 +13,7 @@ setup: $(STAMP)
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -c constraints.txt -e ".[test,notebooks,dev]"
+	$(PY) -m pip install --quiet -c constraints.txt -e ".[test,notebooks,dev,dask]"
 	$(PY) -m ipykernel install --sys-prefix --name kinsym --display-name "kinsym (.venv)" >/dev/null
 	touch $(STAMP)
 

@@ -13,6 +13,7 @@ __all__ = [
     "phi1", "phi2", "rho", "a", "b", "theta_i", "theta_e",
     "a1", "a2", "a3", "a4", "beta", "sigma1", "sigma2", "k1", "k2", "k3",
     "x", "y", "DATA_NAMES", "MOMENT_NAMES", "moment_symbols",
+    "wheelbase", "kingpin_track", "max_inner",
 ]
 
 phi1, phi2 = sp.symbols("phi1 phi2", real=True)
@@ -24,6 +25,13 @@ beta = sp.Symbol("beta", real=True)
 sigma1, sigma2 = sp.symbols("sigma1 sigma2", real=True)
 k1, k2, k3 = sp.symbols("k1 k2 k3", real=True)
 x, y = sp.symbols("x y", real=True)
+
+# Vehicle quantities (Fig. 1), distinct from the link lengths: the wheelbase
+# l_w, the kingpin track b_k (rho = b_k / l_w, eq. 3b) and the maximum
+# inner-wheel angle delta (rad).
+wheelbase = sp.Symbol("l_w", positive=True)
+kingpin_track = sp.Symbol("b_k", positive=True)
+max_inner = sp.Symbol("delta", positive=True)
 
 # The four data functions of eq. (9b), in this order.
 DATA_NAMES = ("A", "B", "C", "D")

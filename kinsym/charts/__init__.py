@@ -1,5 +1,6 @@
-"""Design charts beyond the paper (issue 6): the optimum steering four-bar of
-Sec. 2.3 over a grid of rho and maximum inner-wheel angle.
+"""Design charts beyond the paper: the optimum steering four-bar of Sec. 2.3
+over a grid of rho and maximum inner-wheel angle, locally or on a Dask
+cluster.
 
 >>> from kinsym.charts import design_chart
 >>> d = design_chart([0.4, 0.5], [35.0, 40.0], n=20)

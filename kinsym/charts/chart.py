@@ -17,6 +17,7 @@ import numpy as np
 from kinsym.charts.grid import check_values, phi1_limit_deg, range_for_max_inner
 from kinsym.errors import InputError, check_int
 from kinsym.fourbar import batch
+from kinsym.fourbar.distributed import synthesize_chunks
 
 __all__ = ["ChartData", "design_chart", "QUANTITIES", "REASON_SLUGS", "N_RANGE",
            "CSV_COLUMNS", "write_csv"]
@@ -108,7 +109,8 @@ class ChartData:
 
 
 def design_chart(rho_values, max_inner_values, n: int = 40, *,
-                 workers: int | None = 1) -> ChartData:
+                 workers: int | None = 1, client=None, chunk: int | None = None,
+                 progress=None) -> ChartData:
     """The assemblable global optimum (eq. 10a) on every (rho, m) grid point.
 
     Parameters
@@ -118,7 +120,16 @@ def design_chart(rho_values, max_inner_values, n: int = 40, *,
         increasing, each in (0, 89). The cell's range is lo = -m, hi with
         phi2(hi) = m (see :mod:`kinsym.charts.grid`).
     n : data points per cell, uniform in phi1, ends included (3..1000).
-    workers : threads for synthesize_batch (None = all cores).
+    workers : threads for synthesize_batch (None = all cores), local runs.
+    client : None (run here), a Dask ``distributed.Client`` or a scheduler
+        address ``tcp://HOST:PORT``: the cells' chunks are mapped onto it
+        (:mod:`kinsym.fourbar.distributed`; needs ``kinsym[dask]``).
+    chunk : cells per chunk (default: about 50 chunks, at least 256 cells).
+    progress : object with ``update(k)`` told of each finished chunk.
+
+    A valid cell is one where ``kinsym design`` succeeds for any vehicle of
+    that rho and maximum inner angle: the four-bar stage is the one that can
+    refuse in the default chain mode (tested over a grid of vehicles).
 
     Returns
     -------
@@ -146,8 +157,11 @@ def design_chart(rho_values, max_inner_values, n: int = 40, *,
     n_real, n_min = np.zeros(shape, dtype=int), np.zeros(shape, dtype=int)
     ill = np.zeros(shape, dtype=bool)
     if ok_range.any():
-        res = batch.synthesize_batch(R[ok_range], lo[ok_range], hi[ok_range], n,
-                                     workers=workers)
+        cells = int(ok_range.sum())
+        size = chunk if chunk is not None else max(256, -(-cells // 50))
+        res = synthesize_chunks(R[ok_range], lo[ok_range], hi[ok_range], n,
+                                client=client, chunk=size, progress=progress,
+                                workers=workers)
         reason[ok_range] = [REASON_SLUGS[int(c)] for c in res.reason]
         for f in vals:
             vals[f][ok_range] = np.ma.getdata(getattr(res, f))

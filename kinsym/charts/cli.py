@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 from kinsym.charts.chart import N_RANGE, QUANTITIES, design_chart, write_csv
@@ -17,21 +18,29 @@ def register(sub) -> None:
         help="design charts of the optimum four-bar over (rho, max inner angle)",
         description="Synthesize the global optimum of Sec. 2.3 on a grid of rho "
         "and maximum inner-wheel angle m (range lo = -m, hi where phi2 = m) and "
-        "write chart.csv and one PNG per quantity (beta, a2, max_err, rms_err).",
+        "write chart.csv and one PNG per quantity (beta, a2, max_err, rms_err). "
+        "A valid cell is one where 'kinsym design' succeeds. With --scheduler "
+        "the cells are synthesized on a Dask cluster (optional extra "
+        "kinsym[dask]).",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     spec = f"START:STOP:COUNT (COUNT 2..{COUNT_MAX}) or one value"
     p.add_argument("--rho", default="0.3:0.8:101",
-                   help=f"b/a values (dimensionless, eq. 3b), in (0, 10]: {spec} "
-                   "(default 0.3:0.8:101)")
+                   help=f"b/a values (dimensionless, eq. 3b), in (0, 10]: {spec}")
     p.add_argument("--max-inner", dest="max_inner", default="30:50:41",
-                   help=f"maximum inner-wheel angles in degrees, in (0, 89): {spec} "
-                   "(default 30:50:41)")
+                   help=f"maximum inner-wheel angles in degrees, in (0, 89): {spec}")
     p.add_argument("--n", default="40",
-                   help=f"data points per cell, uniform in phi1 (count, "
-                   f"{N_RANGE[0]}..{N_RANGE[1]}; default 40)")
+                   help=f"data points per cell, uniform in phi1, "
+                   f"{N_RANGE[0]}..{N_RANGE[1]}")
     p.add_argument("--out", default="build/chart",
-                   help="output directory for chart.csv and chart_<quantity>.png "
-                   "(path; default build/chart)")
+                   help="output directory for chart.csv and chart_<quantity>.png")
+    p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                   help="Dask scheduler to run the cells on (needs kinsym[dask]); "
+                   "none: run on this machine")
+    p.add_argument("--workers", type=int, default=1,
+                   help="threads on this machine (without --scheduler)")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress bar (it is shown only on a terminal)")
     p.add_argument("--json", action="store_true",
                    help="print paths and counts as JSON")
     p.set_defaults(run=run)
@@ -60,7 +69,24 @@ def run(args) -> dict | str:
     if problems:
         raise InputError("; ".join(problems))
     check_values(parsed["rho"], parsed["max_inner"], names=("--rho", "--max-inner"))
-    data = design_chart(parsed["rho"], parsed["max_inner"], n)
+    from kinsym.design.progress import Progress
+
+    if args.workers < 1:
+        raise InputError(f"--workers={args.workers} is out of range; allowed: "
+                         "an integer >= 1")
+    client = None
+    if args.scheduler is not None:
+        from kinsym.fourbar.distributed import connect
+
+        client = connect(args.scheduler)
+    cells = parsed["rho"].size * parsed["max_inner"].size
+    try:
+        with Progress(cells, "chart", quiet=args.quiet, unit="cell") as bar:
+            data = design_chart(parsed["rho"], parsed["max_inner"], n,
+                                workers=args.workers, client=client, progress=bar)
+    finally:
+        if client is not None:
+            client.close()
     out = Path(args.out)
     csv_path = write_csv(data, out / "chart.csv")
     figs = _write_figures(data, out)

@@ -2,29 +2,27 @@
 
 Convention (stated): the inner wheel is phi2 for right turns (phi1 > 0) and
 phi1 for left turns. A maximum inner-wheel angle m therefore gives the range
-lo = -m, hi = phi1 where phi2 = m, i.e. cot(hi) = cot(m) + rho (eq. 3a; see
-:mod:`kinsym.charts.derivation`). The outer wheel's extreme is then |phi2(lo)|
+lo = -m, hi = phi1 where phi2 = m, i.e. cot(hi) = cot(m) + rho (eq. 3a; the
+one derivation is :mod:`kinsym.design.derive`, the kernel
+:mod:`kinsym.design.steering_range`, shared with ``kinsym design``). The outer wheel's extreme is then |phi2(lo)|
 = hi, so the range is symmetric in the sense of Sec. 2.4.1.
 """
 
 from __future__ import annotations
 
 import math
-from functools import cache
 
 import numpy as np
-import sympy as sp
 
+from kinsym.design.steering_range import MAX_INNER_RANGE, range_for_max_inner
 from kinsym.errors import InputError, check_finite
 from kinsym.fourbar.data import RHO_MAX, phi1_upper_limit_deg
-from kinsym.symbols import rho as rho_sym
 
 __all__ = ["COUNT_MAX", "POINTS_MAX", "MAX_INNER_RANGE", "parse_spec",
            "check_values", "range_for_max_inner", "phi1_limit_deg"]
 
 COUNT_MAX = 2001  # values per axis
 POINTS_MAX = 10**6  # grid points per chart (a 10^6-case batch takes minutes)
-MAX_INNER_RANGE = (0.0, 89.0)  # deg, open: the inner wheel stays short of 90
 
 
 def parse_spec(name: str, text: str) -> np.ndarray:
@@ -96,25 +94,6 @@ def check_values(rho_values, max_inner_values,
     if problems:
         raise InputError("; ".join(problems))
     return out[0], out[1]
-
-
-@cache
-def _hi_kernel():
-    from kinsym.charts.derivation import m, range_ends
-
-    return sp.lambdify((rho_sym, m), range_ends()[1], modules="numpy")
-
-
-def range_for_max_inner(rho, max_inner_deg) -> tuple[np.ndarray, np.ndarray]:
-    """(lo_deg, hi_deg) for maximum inner-wheel angle m (deg), broadcast.
-
-    lo = -m, hi from cot(hi) = cot(m) + rho (derived kernel, eq. 3a).
-    """
-    r = np.asarray(rho, dtype=float)
-    mm = np.radians(np.asarray(max_inner_deg, dtype=float))
-    hi = np.degrees(np.asarray(_hi_kernel()(r, mm), dtype=float))
-    lo = -np.asarray(max_inner_deg, dtype=float)
-    return np.broadcast_arrays(lo, hi)
 
 
 def phi1_limit_deg(rho) -> np.ndarray:

@@ -1,4 +1,4 @@
-"""Vehicle-level steering design (issue 6, beyond the paper).
+"""Vehicle-level steering design (beyond the paper).
 
 >>> from kinsym.design import phi1_range_deg
 >>> lo, hi = phi1_range_deg(0.46, 40.0)
@@ -7,14 +7,18 @@
 """
 
 from kinsym.design.output import markdown, text_summary, write_design
+from kinsym.design.steering_range import phi1_range_deg, range_for_max_inner
 from kinsym.design.vehicle import (
     BALANCE_MAX,
     RULES,
+    STAGES,
     Candidate,
+    DesignRefusal,
     VehicleDesign,
     design_vehicle,
-    phi1_range_deg,
+    rules,
 )
 
-__all__ = ["BALANCE_MAX", "RULES", "Candidate", "VehicleDesign", "design_vehicle",
-           "markdown", "phi1_range_deg", "text_summary", "write_design"]
+__all__ = ["BALANCE_MAX", "RULES", "STAGES", "Candidate", "DesignRefusal",
+           "VehicleDesign", "design_vehicle", "markdown", "phi1_range_deg",
+           "range_for_max_inner", "rules", "text_summary", "write_design"]

@@ -1,7 +1,8 @@
 """The steering range from the maximum inner-wheel angle (sympy only).
 
-Steps, from the steering condition (3a) S(phi1, phi2) = 0 as derived in
-:func:`kinsym.fourbar.derive_steering.steering_condition`:
+This is the one derivation of the range used by ``kinsym design`` and
+``kinsym chart``. Steps, from the steering condition (3a) S(phi1, phi2) = 0 as
+derived in :func:`kinsym.fourbar.derive_steering.steering_condition`:
 
 1. Symmetry: S(-phi2, -phi1) = S(phi1, phi2) identically, so if (phi1, phi2)
    satisfies (3a) so does (-phi2, -phi1): the left turn is the mirror image
@@ -14,6 +15,10 @@ Steps, from the steering condition (3a) S(phi1, phi2) = 0 as derived in
    cot(phi2) + rho.
 4. Range for a maximum inner angle delta: hi = phi1(phi2 = delta) from step 3;
    lo = -delta (step 1: the left-turn end is (phi1, phi2) = (-delta, -hi)).
+   Hence 0 < hi < acot(rho) for 0 < delta < 90 deg.
+
+The vehicle enters only through rho = b_k / l_w (kingpin track over
+wheelbase, eq. 3b), with the vehicle symbols of :mod:`kinsym.symbols`.
 """
 
 from __future__ import annotations
@@ -25,11 +30,12 @@ import sympy as sp
 from kinsym import cache as _cache
 from kinsym import symbols
 from kinsym.fourbar import derive_steering
-from kinsym.symbols import a, b, phi1, phi2
+from kinsym.symbols import kingpin_track, max_inner, phi1, phi2, wheelbase
 
-__all__ = ["derive_range", "range_expressions", "symmetry_residual", "delta"]
+__all__ = ["derive_range", "range_expressions", "range_ends", "symmetry_residual",
+           "delta"]
 
-delta = sp.Symbol("delta", positive=True)  # maximum inner-wheel angle (rad)
+delta = max_inner  # maximum inner-wheel angle (rad)
 
 
 def symmetry_residual() -> sp.Expr:
@@ -51,13 +57,19 @@ def derive_range() -> dict[str, sp.Expr]:
     phi1_of_phi2 = sp.atan2(num, den)
     return {"phi1_of_phi2": phi1_of_phi2, "tan_phi1": t_sol,
             "hi": phi1_of_phi2.subs(phi2, delta), "lo": -delta,
-            "rho_of_vehicle": b / a}
+            "rho_of_vehicle": kingpin_track / wheelbase}
 
 
 @cache
 def range_expressions() -> dict[str, sp.Expr]:
+    """:func:`derive_range`, cached on disk (keyed by the deriving source)."""
     from kinsym.design import derive as this
 
     return _cache.cached_expressions("design-range", derive_range,
                                      (symbols, derive_steering, this))
 
+
+def range_ends() -> tuple[sp.Expr, sp.Expr]:
+    """(lo, hi) of the phi1 range (rad) for the maximum inner angle delta."""
+    e = range_expressions()
+    return e["lo"], e["hi"]

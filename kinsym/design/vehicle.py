@@ -1,31 +1,38 @@
 """Vehicle-level design: from wheelbase, track and maximum inner-wheel angle to a
 steering four-bar, its focal six-bar and its spherical drive.
 
-Pipeline (each step a kinsym call; the rules are stated in ``RULES``):
+Pipeline, in three stages (each step a kinsym call; the rules are stated in
+:func:`rules`):
 
-1. rho = track / wheelbase (eq. 3b; the track is the kingpin track b) and
-   a1 = b (m); range lo = -delta, hi = phi1(phi2 = delta) (:mod:`.derive`).
-2. :func:`kinsym.fourbar.synthesize`: every critical point of z (eq. 10a).
-3. Candidates: each assemblable minimum of z, plus its rms-structural optimum
-   and the minimax refinement of that (:mod:`kinsym.refine`).
-4. Each candidate's focal six-bar (Sec. 3) with s = a1/2, lambda root chosen
-   by the better transmission quality min(Q_l, Q_r) (eq. 30).
-5. Recommendation: least max structural error among candidates whose built
-   mechanism (the six-bar, ground included; the four-bar if no six-bar
-   exists) has balance <= BALANCE_MAX; if none, the best balance.
-6. Spherical drive (Sec. 4) from the recommended six-bar's gamma(phi1), on
-   this vehicle and range, k set for an overall 2:1 reduction.
+1. **four-bar** -- rho = track / wheelbase (eq. 3b; the track is the kingpin
+   track b) and a1 = b (m); range lo = -delta, hi = phi1(phi2 = delta)
+   (:mod:`.steering_range`). :func:`kinsym.fourbar.synthesize` gives every
+   critical point of z (eq. 10a); the candidates are each assemblable minimum,
+   its rms-structural optimum and the minimax refinement of that
+   (:mod:`kinsym.refine`). This four-bar is the *theoretical equivalent*: its
+   arms and coupler are metres long; the six-bar is what gets built.
+2. **six-bar root** -- each candidate's focal six-bar (Sec. 3) with s = a1/2
+   on one lambda root. Recommendation: least max structural error among
+   candidates whose six-bar (ground included) has balance <= BALANCE_MAX; if
+   none, the best balance.
+3. **drive** -- the spherical drive (Sec. 4) from the recommended six-bar's
+   gamma(phi1), k set for an overall 2:1 reduction.
+
+``root="chain"`` (default) runs stages 2-3 for both lambda roots; a root that
+cannot be completed is skipped with a note, and of the completed ones the
+root whose drive has the smaller max error is kept. A design that cannot be
+completed raises :class:`DesignRefusal`, naming the stage, the quantity and
+what to change.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
-import sympy as sp
 
-from kinsym.design.derive import delta, range_expressions
+from kinsym.design.steering_range import MAX_INNER_RANGE, phi1_range_deg
 from kinsym.errors import (
     InputError,
     NumericalError,
@@ -45,45 +52,60 @@ from kinsym.refine import minimax, structural_optimum
 from kinsym.spherical import SynthesisResult, Vehicle, curvature, io_pairs
 from kinsym.spherical import optimize_offsets as spherical_offsets
 from kinsym.spherical import synthesize as spherical_synthesize
-from kinsym.symbols import rho
 
-__all__ = ["VehicleDesign", "Candidate", "design_vehicle", "phi1_range_deg",
-           "BALANCE_MAX", "REDUCTION", "RULES", "MAX_INNER_RANGE", "ROOTS"]
+__all__ = ["VehicleDesign", "Candidate", "DesignRefusal", "design_vehicle",
+           "phi1_range_deg", "rules", "BALANCE_MAX", "REDUCTION", "RULES",
+           "MAX_INNER_RANGE", "ROOTS", "STAGES"]
 
 BALANCE_MAX = 5.0  # longest / shortest link of the built mechanism
 REDUCTION = 2.0  # N of the N:1 drive (Sec. 1)
-MAX_INNER_RANGE = (0.0, 89.0)  # deg, open interval
-RULES = [
-    "rho = track / wheelbase (eq. 3b); 'track' is the kingpin track b, and "
-    "a1 = AD = b in metres",
-    "range: lo = -max_inner, hi = phi1 where the inner wheel phi2 = max_inner "
-    "(cot phi1 = cot phi2 + rho); left end by the symmetry (phi1, phi2) -> "
-    "(-phi2, -phi1) of eq. (3a)",
-    "data set: n points uniform in phi1, ends included (as Sec. 2.4.1)",
-    "candidates: assemblable minima of z, their rms structural optima and the "
-    "minimax refinement of those",
-    "focal six-bar: s = a1/2; of the two lambda roots the one with the larger "
-    "min(Q_l, Q_r) (eq. 30) is built",
-    f"recommended: least max structural error among candidates whose built "
-    f"mechanism (six-bar incl. ground AS, SD, AD; else the four-bar incl. a1) "
-    f"has balance <= {BALANCE_MAX:g}; if none, the best balance",
-    f"spherical drive: gamma(phi1) of the recommended six-bar; k = "
-    f"(kappa_hi - kappa_lo) / ({REDUCTION:g} (gamma_hi - gamma_lo)) for an "
-    f"overall {REDUCTION:g}:1 reduction; offsets theta0 = 50, gamma0 = -80, "
-    "alpha1 = 45 deg (Table 2) unless optimize_offsets",
-    "structural error evaluated on 1001 points uniform in phi1",
-]
+ROOTS = ("chain", "quality", "short", "long")
+STAGES = ("four-bar", "six-bar root", "drive")
+
+_ROOT_RULE = {
+    "chain": "both lambda roots are carried through the drive stage; a root "
+    "that cannot be completed is skipped with a note; of the completed roots "
+    "the one whose spherical drive has the smaller max error is built",
+    "quality": "of the two lambda roots the one with the larger min(Q_l, Q_r) "
+    "(eq. 30) is built for each candidate",
+    "short": "the short-link lambda root (the larger lambda, the paper's) is built",
+    "long": "the long-link lambda root (the smaller lambda) is built",
+}
 
 
-def _range_kernel():
-    e = range_expressions()
-    return sp.lambdify((delta, rho), e["hi"], modules="math")
+def rules(root: str = "chain") -> list[str]:
+    """The design rules in words, for the given lambda-root mode."""
+    return [
+        "rho = track / wheelbase (eq. 3b); 'track' is the kingpin track b, and "
+        "a1 = AD = b in metres",
+        "range: lo = -max_inner, hi = phi1 where the inner wheel phi2 = max_inner "
+        "(cot phi1 = cot phi2 + rho); left end by the symmetry (phi1, phi2) -> "
+        "(-phi2, -phi1) of eq. (3a)",
+        "data set: n points uniform in phi1, ends included (as Sec. 2.4.1)",
+        "candidates: assemblable minima of z (the design error, eq. 10a), their "
+        "rms structural optima and the minimax refinement of those",
+        f"focal six-bar: s = a1/2; {_ROOT_RULE[root]}",
+        f"recommended: least max structural error among candidates whose built "
+        f"six-bar (ground AS, SD, AD included) has balance <= {BALANCE_MAX:g}; "
+        "if none, the best balance",
+        f"spherical drive: gamma(phi1) of the recommended six-bar; k = "
+        f"(kappa_hi - kappa_lo) / ({REDUCTION:g} (gamma_hi - gamma_lo)) for an "
+        f"overall {REDUCTION:g}:1 reduction; offsets theta0 = 50, gamma0 = -80, "
+        "alpha1 = 45 deg (Table 2) unless optimize_offsets",
+        "structural error evaluated on 1001 points uniform in phi1",
+    ]
 
 
-def phi1_range_deg(rho_value: float, max_inner_deg: float) -> tuple[float, float]:
-    """(lo, hi) in degrees of phi1 for the maximum inner-wheel angle (derived)."""
-    d = math.radians(max_inner_deg)
-    return -float(max_inner_deg), math.degrees(_range_kernel()(d, rho_value))
+RULES = rules("chain")
+
+
+class DesignRefusal(InputError):
+    """A design that cannot be completed: the stage (one of STAGES), the
+    quantity that fails and what to change (a flag or an input range)."""
+
+    def __init__(self, stage: str, quantity: str, fix: str):
+        self.stage, self.quantity, self.fix = stage, quantity, fix
+        super().__init__(f"{stage} stage: {quantity}; to change: {fix}")
 
 
 @dataclass
@@ -126,6 +148,18 @@ class Candidate:
 
 
 @dataclass
+class _Completion:
+    """Stages 2-3 for one lambda-root mode."""
+
+    root: str
+    candidates: list[Candidate]
+    recommended: int
+    spherical: SynthesisResult | None
+    k: float | None
+    notes: list[str]
+
+
+@dataclass
 class VehicleDesign:
     """Everything :func:`design_vehicle` decided, with the numbers behind it."""
 
@@ -144,6 +178,8 @@ class VehicleDesign:
     io_deviation_deg: float
     alternative: dict | None = None  # the other lambda root and its drive
     notes: list[str] = field(default_factory=list)
+    root_mode: str = "chain"
+    root: str = "short"  # the lambda root built ("short" or "long")
 
     @property
     def choice(self) -> Candidate:
@@ -154,10 +190,13 @@ class VehicleDesign:
         return self.choice.sixbar
 
     def to_dict(self) -> dict:
+        from kinsym.design.built import built_dict
+
         c = self.choice
         out = {
             "input": {"wheelbase_m": self.wheelbase, "track_m": self.track,
-                      "max_inner_deg": self.max_inner_deg, "n": self.n},
+                      "max_inner_deg": self.max_inner_deg, "n": self.n,
+                      "root": self.root_mode},
             "rho": self.rho, "a1_m": self.track,
             "phi1_range_deg": list(self.phi1_deg),
             "phi2_range_deg": [-self.phi1_deg[1], -self.phi1_deg[0]],
@@ -167,15 +206,18 @@ class VehicleDesign:
             "recommended": c.to_dict(),
             "fourbar": {"a1": c.a1, "a2": c.a2, "a3": c.a3, "a4": c.a2,
                         "beta_deg": c.beta_deg, "crossed": c.a3 < 0,
-                        "balance": c.fourbar_balance},
+                        "balance": c.fourbar_balance,
+                        "role": "theoretical equivalent: the six-bar is built"},
             "sixbar": c.to_dict()["sixbar"],
+            "lambda_root": self.root,
             "sixbar_vs_fourbar_io_deviation_deg": self.io_deviation_deg,
             "spherical": (None if self.spherical is None else
                           {**self.spherical.to_dict(), "k": self.spherical_k}),
             "other_root": self.alternative,
-            "rules": RULES,
+            "rules": rules(self.root_mode),
             "notes": self.notes,
         }
+        out.update(built_dict(self))
         return out
 
 
@@ -196,8 +238,7 @@ def _candidate(label, x, y, rho_v, rng, a1) -> Candidate | None:
     se = structural_error(x, y, rho_v, *rng)
     if not se.assemblable:
         return None
-    fb = _fourbar_links(x, y, a1)
-    beta, a2, a3 = fb
+    beta, a2, a3 = _fourbar_links(x, y, a1)
     L = (a1, a2, abs(a3))
     return Candidate(label, x, y, beta, a1, a2, a3, se.rms_deg, se.max_deg,
                      max(L) / min(L))
@@ -210,7 +251,43 @@ def _fourbar_links(x: float, y: float, a1: float) -> tuple[float, float, float]:
     return math.degrees(beta), a1 * a2n, a1 * a3n
 
 
-ROOTS = ("chain", "quality", "short", "long")
+def _fourbar_stage(rho_v, rng, n, tr, refine):
+    """Stage 1: the synthesis and the candidates (raises DesignRefusal)."""
+    res = synthesize(rho_v, rng, n, digits=None, a1=tr)
+    notes: list[str] = []
+    cands: list[Candidate] = []
+    for i, cp in enumerate(res.critical_points):
+        if cp.kind != "minimum" or not cp.assemblable:
+            continue
+        c = _candidate(f"z minimum #{i}", cp.x, cp.y, rho_v, rng, tr)
+        if c is None:
+            continue
+        cands.append(c)
+        if not refine:
+            continue
+        opt = structural_optimum(cp.x, cp.y, rho_v, rng, a1=tr, start_index=i)
+        if not opt.converged:
+            notes.append(f"rms refinement from #{i}: {opt.status}")
+            continue
+        c2 = _candidate(f"rms optimum from #{i}", opt.x, opt.y, rho_v, rng, tr)
+        if c2 is None:
+            continue
+        cands.append(c2)
+        mm = minimax(opt.x, opt.y, rho_v, rng, a1=tr)
+        if mm.converged:
+            c3 = _candidate(f"minimax from #{i}", mm.x, mm.y, rho_v, rng, tr)
+            if c3 is not None:
+                cands.append(c3)
+    if not cands:
+        n_min = sum(cp.kind == "minimum" for cp in res.critical_points)
+        raise DesignRefusal(
+            "four-bar",
+            f"none of the {n_min} minima of the design error z for rho = "
+            f"{rho_v:.4g} assembles over phi1 in [{rng[0]:.4g}, {rng[1]:.4g}] deg "
+            "(or its coupler |a3|/a1 < 0.01)",
+            "a smaller --max-inner, or track/wheelbase (rho) inside the valid "
+            "cells of 'kinsym chart'")
+    return res, cands, notes
 
 
 def _attach_sixbar(c: Candidate, rng, root: str = "quality") -> None:
@@ -236,10 +313,54 @@ def _attach_sixbar(c: Candidate, rng, root: str = "quality") -> None:
         c.sixbar_note += f"lambda root '{best[2]}'{why}"
 
 
+def _complete(cands: list[Candidate], root: str, rho_v, tr, rng, spherical: bool,
+              optimize: bool) -> _Completion:
+    """Stages 2-3 for one root mode on fresh copies of the candidates."""
+    cands = [replace(c, sixbar=None, sixbar_quality=None, sixbar_note="")
+             for c in cands]
+    for c in cands:
+        _attach_sixbar(c, rng, root)
+    built = [i for i, c in enumerate(cands) if c.sixbar is not None]
+    if not built:
+        why = cands[0].sixbar_note.rstrip("; ")
+        raise DesignRefusal(
+            "six-bar root",
+            f"no candidate's focal six-bar on the {root} lambda root assembles "
+            f"over the steering range ({why})",
+            "--root chain (tries both roots), or a smaller --max-inner")
+    notes: list[str] = []
+    ok = [i for i in built if cands[i].built_balance <= BALANCE_MAX]
+    if ok:
+        rec = min(ok, key=lambda i: cands[i].max_deg)
+    else:
+        rec = min(built, key=lambda i: cands[i].built_balance)
+        notes.append(f"no six-bar has balance <= {BALANCE_MAX:g}; the best "
+                     "balance is recommended")
+    sph = k = None
+    if spherical:
+        try:
+            sph, k = _spherical(cands[rec].sixbar, rho_v, tr, rng, optimize)
+        except NumericalError as exc:
+            fix = ("--root chain (tries both roots)" if root != "chain" else "")
+            if not optimize:
+                fix += (", " if fix else "") + "--optimize-offsets"
+            raise DesignRefusal(
+                "drive",
+                f"the spherical drive of the {root} lambda root's six-bar "
+                f"cannot be built: {exc}",
+                f"{fix}, or a smaller --max-inner") from None
+    return _Completion(root, cands, rec, sph, k, notes)
+
+
+def _built_root(comp: _Completion) -> str:
+    sb = comp.candidates[comp.recommended].sixbar
+    return "short" if sb.lambdas.index(sb.lambda_) == 0 else "long"
+
+
 def design_vehicle(wheelbase: float, track: float, max_inner_deg: float, *,
                    n: int = 40, refine: bool = True, spherical: bool = True,
-                   optimize_offsets: bool = False,
-                   root: str = "chain") -> VehicleDesign:
+                   optimize_offsets: bool = False, root: str = "chain",
+                   progress=None) -> VehicleDesign:
     """Design the steering linkage of a vehicle (see the module docstring).
 
     Parameters
@@ -252,93 +373,98 @@ def design_vehicle(wheelbase: float, track: float, max_inner_deg: float, *,
     optimize_offsets : search the drive's offsets (Table 3) instead of Table 2's.
     root : six-bar lambda root: "chain" (default: both roots are carried
         through to the spherical drive and the one with the smaller drive max
-        error wins, the whole chain being what the vehicle sees), "quality"
-        (larger min(Q_l, Q_r)), "short"
-        (larger lambda, the paper's) or "long".
+        error wins; a root that cannot be completed is skipped with a note),
+        "quality" (larger min(Q_l, Q_r)), "short" (larger lambda, the
+        paper's) or "long".
+    progress : a :class:`kinsym.design.progress.Progress` (or None) told of
+        each stage.
+
+    Raises
+    ------
+    InputError for bad input; DesignRefusal (an InputError) naming the stage,
+    the quantity and the fix when no design can be completed.
     """
     wb, tr, mi, n = _check(wheelbase, track, max_inner_deg, n)
     if root not in ROOTS:
         raise InputError(f"root={root!r} is not allowed; allowed: "
                          + ", ".join(ROOTS))
-    if root == "chain" and spherical:
-        kw = dict(n=n, refine=refine, spherical=True,
-                  optimize_offsets=optimize_offsets)
-        both = [design_vehicle(wheelbase, track, max_inner_deg, root=r, **kw)
-                for r in ("short", "long")]
-        err = [d.spherical.max_error_deg if d.spherical is not None else np.inf
-               for d in both]
-        best = both[int(np.argmin(err))]
-        best.notes.append(
-            "six-bar root chosen for the whole chain: drive max error "
-            f"{err[0]:.3f} deg with the short root vs {err[1]:.3f} deg with the "
-            "long root (CLI --root to override)")
-        return best
-    if root == "chain":
-        root = "quality"
+    step = progress.step if progress is not None else (lambda _label: None)
     rho_v = tr / wb
     rng = phi1_range_deg(rho_v, mi)
-    res = synthesize(rho_v, rng, n, digits=None, a1=tr)
-    notes: list[str] = []
-    cands: list[Candidate] = []
-    for i, cp in enumerate(res.critical_points):
-        if cp.kind != "minimum" or not cp.assemblable:
-            continue
-        c = _candidate(f"z minimum #{i}", cp.x, cp.y, rho_v, rng, tr)
-        if c is None:
-            continue
-        cands.append(c)
-        if refine:
-            opt = structural_optimum(cp.x, cp.y, rho_v, rng, a1=tr, start_index=i)
-            if opt.converged:
-                c2 = _candidate(f"rms optimum from #{i}", opt.x, opt.y, rho_v, rng, tr)
-                if c2 is not None:
-                    cands.append(c2)
-                    mm = minimax(opt.x, opt.y, rho_v, rng, a1=tr)
-                    if mm.converged:
-                        c3 = _candidate(f"minimax from #{i}", mm.x, mm.y, rho_v, rng,
-                                        tr)
-                        if c3 is not None:
-                            cands.append(c3)
-            else:
-                notes.append(f"rms refinement from #{i}: {opt.status}")
-    if not cands:
-        raise InputError(
-            f"no assemblable steering four-bar minimizes the design error for "
-            f"rho={rho_v:.4g} over phi1 in [{rng[0]:.4g}, {rng[1]:.4g}] deg; "
-            "allowed: a smaller max_inner or another track/wheelbase")
-    for c in cands:
-        _attach_sixbar(c, rng, root)
-    ok = [i for i, c in enumerate(cands) if c.built_balance <= BALANCE_MAX]
-    if ok:
-        rec = min(ok, key=lambda i: cands[i].max_deg)
+    step("four-bar: critical points and refinements")
+    res, cands, notes = _fourbar_stage(rho_v, rng, n, tr, refine)
+    modes = ("short", "long") if root == "chain" and spherical else (
+        ("quality",) if root == "chain" else (root,))
+    done: list[_Completion] = []
+    refusals: list[DesignRefusal] = []
+    for r in modes:
+        step(f"six-bar and drive: {r} root")
+        try:
+            done.append(_complete(cands, r, rho_v, tr, rng, spherical,
+                                  optimize_offsets))
+        except DesignRefusal as exc:
+            if len(modes) == 1:
+                raise
+            refusals.append(exc)
+            notes.append(f"{r} lambda root skipped: {exc}")
+    if not done:
+        first = refusals[0]
+        raise DesignRefusal(first.stage, "no lambda root can be completed: "
+                            + " | ".join(e.quantity for e in refusals), first.fix)
+    if len(done) > 1:
+        err = [c.spherical.max_error_deg for c in done]
+        best, other = (done[0], done[1]) if err[0] <= err[1] else (done[1], done[0])
+        notes.append(
+            "six-bar root chosen for the whole chain: drive max error "
+            f"{err[0]:.3f} deg with the short root vs {err[1]:.3f} deg with the "
+            "long root (--root to override)")
     else:
-        rec = min(range(len(cands)), key=lambda i: cands[i].built_balance)
-        notes.append(f"no candidate has balance <= {BALANCE_MAX:g}; the best "
-                     "balance is recommended")
-    c = cands[rec]
+        best, other = done[0], None
+    notes += best.notes
+    c = best.candidates[best.recommended]
     fb = fourbar_from_lengths(c.a2, c.a2, abs(c.a3), c.a1, beta_deg=c.beta_deg,
                               crossed=c.a3 < 0)
-    dev = io_check(c.sixbar, rng).max_io_deviation_deg if c.sixbar else 0.0
-    sph, k, alt = None, None, None
-    if spherical and c.sixbar is not None:
-        sph, k = _spherical(c.sixbar, rho_v, tr, rng, optimize_offsets)
+    dev = io_check(c.sixbar, rng).max_io_deviation_deg
+    alt = None
+    if other is not None:
+        alt = _completion_summary(other, rng)
+    elif spherical and root != "chain":
         alt = _other_root(c, rng, rho_v, tr)
-        if alt and "error" not in alt and alt["drive_max_error_deg"] < \
-                0.5 * sph.max_error_deg:
-            notes.append(
-                f"trade-off: the other lambda root ({alt['lambda']:.4f}) has a "
-                f"lower six-bar quality (min Q {min(alt['Q_l'], alt['Q_r']):.3f}) "
-                f"but its smaller gamma sweep gives a drive max error of "
-                f"{alt['drive_max_error_deg']:.3f} deg instead of "
-                f"{sph.max_error_deg:.3f} deg (Table-2 offsets); choose it with "
-                "root='short'/'long' (CLI --root)")
-    elif spherical:
-        notes.append("no focal six-bar for the recommended linkage: no drive")
+    elif refusals:
+        alt = {"error": str(refusals[0])}
+    if spherical and alt and "error" not in alt and root != "chain" and \
+            alt["drive_max_error_deg"] < 0.5 * best.spherical.max_error_deg:
+        notes.append(
+            f"trade-off: the other lambda root ({alt['lambda']:.4f}) has a "
+            f"lower six-bar quality (min Q {min(alt['Q_l'], alt['Q_r']):.3f}) "
+            f"but its smaller gamma sweep gives a drive max error of "
+            f"{alt['drive_max_error_deg']:.3f} deg instead of "
+            f"{best.spherical.max_error_deg:.3f} deg (Table-2 offsets); choose it "
+            "with --root chain")
+    if not spherical:
+        notes.append("spherical drive not synthesized (spherical=False)")
     return VehicleDesign(wheelbase=wb, track=tr, max_inner_deg=mi, rho=rho_v,
-                         phi1_deg=rng, n=n, synthesis=res, candidates=cands,
-                         recommended=rec, fourbar=fb, spherical=sph, spherical_k=k,
-                         io_deviation_deg=float(dev), alternative=alt,
-                         notes=notes)
+                         phi1_deg=rng, n=n, synthesis=res,
+                         candidates=best.candidates, recommended=best.recommended,
+                         fourbar=fb, spherical=best.spherical,
+                         spherical_k=best.k, io_deviation_deg=float(dev),
+                         alternative=alt, notes=notes, root_mode=root,
+                         root=_built_root(best))
+
+
+def _completion_summary(comp: _Completion, rng) -> dict:
+    """The other completed root, in the keys of :func:`_other_root`."""
+    c = comp.candidates[comp.recommended]
+    ob = c.sixbar
+    g = np.degrees(gamma_from_phi1(ob, np.radians(np.array(rng))))
+    sph = comp.spherical
+    return {"root": _built_root(comp), "candidate": c.label,
+            "lambda": ob.lambda_, **ob.lengths(), "balance": ob.balance(),
+            "Q_l": c.sixbar_quality[0], "Q_r": c.sixbar_quality[1],
+            "gamma_range_deg": sorted(map(float, g)), "drive_k": comp.k,
+            "drive_max_error_deg": sph.max_error_deg,
+            "drive_rms_error_deg": sph.rms_error_deg,
+            "drive_quality": sph.quality}
 
 
 def _other_root(c: Candidate, rng, rho_v, tr) -> dict | None:

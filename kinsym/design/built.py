@@ -1,0 +1,239 @@
+"""What gets built, in an engineer's units: the recommended design as mm,
+joint coordinates, transmission-angle extremes, the Ackermann error curve,
+the turning circle and the warnings.
+
+Frame (that of Sec. 3, Fig. 7): kingpin A at the origin, kingpin D on +x at
+the kingpin track, +y forward; the left wheel turns about A by phi1, the right
+about D by phi2, both positive clockwise seen from above (a right turn). The
+four-bar ABCD is the theoretical equivalent of Sec. 2; the focal six-bar
+APFSDQF (pivots A, S, D on the axle line) is what gets built.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cache
+
+import numpy as np
+import sympy as sp
+
+from kinsym.focal.position import fourbar_sigma2, gamma_from_phi1, joints
+from kinsym.focal.transmission import transmission_angles
+from kinsym.fourbar.kernels import kernels
+from kinsym.fourbar.structural import output_angle
+
+__all__ = ["THRESHOLDS", "EXPLAIN", "sixbar_lengths_mm", "joint_states",
+           "transmission_extremes", "ackermann_curve", "turning_circle",
+           "warnings", "built_dict", "JOINTS"]
+
+MM = 1000.0
+JOINTS = ("A", "B", "C", "D", "S", "P", "Q", "F")  # B, C: four-bar (theoretical)
+# Warnings below (or above) these stated values.
+THRESHOLDS = {
+    "transmission_quality_min": 0.5,  # eq. (30), six-bar loops and the drive
+    "transmission_angle_min_deg": 30.0,  # any loop, anywhere in the range
+    "balance_max": 5.0,  # longest / shortest link of the built six-bar
+    "ackermann_error_max_deg": 0.5,  # built outer wheel against the ideal
+}
+EXPLAIN = {
+    "balance": "balance = longest link / shortest link of a mechanism (ground "
+    "included); near 1 is compact and stiff, above 5 one link is very long or "
+    "very short compared with the others",
+    "rms": "rms = root-mean-square of the steering error over the range: the "
+    "typical error",
+    "minimax": "minimax = the linkage that makes the largest steering error "
+    "over the range as small as possible; 'minimax from #i' starts from "
+    "critical point i of the design error",
+    "structural error": "structural (Ackermann) error = the outer wheel angle "
+    "the linkage gives minus the one the steering condition (3a) asks for",
+    "transmission quality": "transmission quality Q = mean of sin^2 of the "
+    "transmission angle over the range (eq. 30): 1 is ideal, below 0.5 the "
+    "linkage drives poorly",
+    "transmission angle": "transmission angle = angle between the coupler and "
+    "the driven link; 90 deg is ideal, near 0 or 180 deg the loop locks",
+}
+
+
+def sixbar_lengths_mm(sb) -> dict[str, float]:
+    """Link lengths of the focal six-bar in mm, named by their joints."""
+    return {"AP (m)": sb.m * MM, "DQ (n)": sb.n * MM, "PF (p)": sb.p * MM,
+            "QF (q)": sb.q * MM, "SF (r)": sb.r * MM, "AS (s)": sb.s * MM,
+            "SD (d - s)": (sb.d - sb.s) * MM, "AD (track)": sb.d * MM}
+
+
+def joint_states(design, phi1_deg) -> dict[str, np.ndarray]:
+    """Joint coordinates (mm) and angles (deg) at the given phi1 (deg).
+
+    Keys: phi1_deg, phi2_deg (the linkage's, exact loop closure),
+    phi2_ideal_deg (eq. 3a), gamma_deg (SF from straight ahead), and
+    ``<J>_x_mm``, ``<J>_y_mm`` for every joint of JOINTS.
+    """
+    c, sb = design.choice, design.sixbar
+    p1 = np.radians(np.atleast_1d(np.asarray(phi1_deg, dtype=float)))
+    p2 = output_angle(p1, c.x, c.y)[0]
+    ideal = np.asarray(kernels("numpy").phi2(p1, design.rho), dtype=float)
+    g = np.atleast_1d(gamma_from_phi1(sb, p1))
+    st = joints(sb, g)
+    fb = design.fourbar
+    s1 = np.pi / 2 - (fb.beta + p1)  # eq. (7)
+    s2 = np.asarray(fourbar_sigma2(fb, s1)[0], dtype=float)
+    z = {"A": st.A, "D": st.D, "S": st.S, "P": st.P, "Q": st.Q, "F": st.F,
+         "B": fb.a * np.exp(1j * s1), "C": fb.d + fb.b * np.exp(1j * s2)}
+    out = {"phi1_deg": np.degrees(p1), "phi2_deg": np.degrees(p2),
+           "phi2_ideal_deg": np.degrees(ideal), "gamma_deg": np.degrees(g)}
+    for k in JOINTS:
+        out[f"{k}_x_mm"] = np.real(z[k]) * MM
+        out[f"{k}_y_mm"] = np.imag(z[k]) * MM
+    return out
+
+
+def _angle(vertex, a, b):
+    return np.degrees(np.abs(np.angle((b - vertex) / (a - vertex))))
+
+
+@cache
+def _drive_cos_mu():
+    """cos(mu) of the spherical drive (Sec. 4's derived transmission angle),
+    as a kernel of (Theta, alpha1..alpha4)."""
+    from kinsym.spherical.derivation import transmission
+
+    expr = transmission()["cos_mu"]
+    syms = sorted(expr.free_symbols, key=lambda s: s.name)  # Theta, alpha1..4
+    return sp.lambdify(syms, expr, modules="numpy", cse=True), [s.name for s in syms]
+
+
+def _drive_angles(design, n: int = 201) -> np.ndarray | None:
+    sph = design.spherical
+    if sph is None:
+        return None
+    L = sph.linkage
+    th = sph.pairs.total_input(L.theta0)
+    Th = np.linspace(float(th.min()), float(th.max()), n)
+    f, names = _drive_cos_mu()
+    args = {"Theta": Th, **{f"alpha{i + 1}": a for i, a in enumerate(L.alphas)}}
+    cm = np.asarray(f(*(args[k] for k in names)), dtype=float) + 0 * Th
+    return np.degrees(np.arccos(np.clip(cm, -1.0, 1.0)))
+
+
+def transmission_extremes(design, n: int = 201) -> dict[str, dict[str, float]]:
+    """(min, max) transmission angle (deg) of every loop over the range.
+
+    Loops: four-bar ABCD (theoretical; angle BCD between coupler and arm),
+    six-bar left A-P-F-S (angle FPA) and right D-Q-F-S (angle FQD), and the
+    spherical drive (coupler-output angle, Sec. 4).
+    """
+    js = joint_states(design, np.linspace(*design.phi1_deg, n))
+    z = {k: js[f"{k}_x_mm"] + 1j * js[f"{k}_y_mm"] for k in JOINTS}
+    out = {"four-bar ABCD (theoretical), at C": _angle(z["C"], z["B"], z["D"])}
+    mu_l, mu_r = transmission_angles(design.sixbar, np.radians(js["gamma_deg"]))
+    out["six-bar left loop A-P-F-S, at P"] = np.degrees(mu_l)
+    out["six-bar right loop D-Q-F-S, at Q"] = np.degrees(mu_r)
+    drive = _drive_angles(design, n)
+    if drive is not None:
+        out["spherical drive, coupler-output"] = drive
+    return {k: {"min_deg": float(np.min(v)), "max_deg": float(np.max(v))}
+            for k, v in out.items()}
+
+
+def ackermann_curve(design, n: int = 81) -> dict[str, list[float]]:
+    """Inner and outer wheel angles (deg) of the built linkage against the
+    ideal outer angle (eq. 3a), over both turns; error = built - ideal."""
+    js = joint_states(design, np.linspace(*design.phi1_deg, n))
+    p1, p2, ideal = js["phi1_deg"], js["phi2_deg"], js["phi2_ideal_deg"]
+    # a right turn (phi1 > 0): the inner wheel is 2; a left turn: wheel 1
+    inner = np.where(p1 >= 0, p2, -p1)
+    outer = np.where(p1 >= 0, p1, -p2)
+    # the ideal outer angle for the built inner angle (eq. 3a, mirrored)
+    k = kernels("numpy")
+    phi2_at_inner = np.degrees(np.asarray(k.phi2(np.radians(-inner),
+                                                 design.rho), dtype=float))
+    outer_ideal = -phi2_at_inner
+    return {"phi1_deg": p1.tolist(), "phi2_deg": p2.tolist(),
+            "phi2_ideal_deg": ideal.tolist(),
+            "structural_error_deg": (p2 - ideal).tolist(),
+            "inner_deg": inner.tolist(), "outer_deg": outer.tolist(),
+            "outer_ideal_deg": outer_ideal.tolist(),
+            "outer_error_deg": (outer - outer_ideal).tolist()}
+
+
+def turning_circle(design) -> dict[str, float]:
+    """Turning-circle diameter (m) at each lock, at the outer kingpin.
+
+    The outer wheel's axis passes through the turning centre on the rear
+    axle, so the outer kingpin runs on a circle of radius wheelbase /
+    sin(outer angle at lock). Kerb-to-kerb adds the scrub radius and half the
+    tyre width, which the kinematics does not know.
+    """
+    lo, hi = design.phi1_deg
+    js = joint_states(design, [lo, hi])
+    outer_left = abs(float(js["phi2_deg"][0]))  # left lock: wheel 2 outer
+    outer_right = abs(float(hi))  # right lock: wheel 1 outer
+    d = {side: 2 * design.wheelbase / math.sin(math.radians(a))
+         for side, a in (("left", outer_left), ("right", outer_right))}
+    return {"left_lock_m": d["left"], "right_lock_m": d["right"],
+            "diameter_m": max(d.values()),
+            "outer_angle_left_lock_deg": outer_left,
+            "outer_angle_right_lock_deg": outer_right}
+
+
+def warnings(design, extremes=None, curve=None) -> list[str]:
+    """Plain-words warnings where a quality crosses a THRESHOLDS value."""
+    t, out = THRESHOLDS, []
+    c = design.choice
+    ext = extremes if extremes is not None else transmission_extremes(design)
+    q = c.sixbar_quality
+    if q is not None and min(q) < t["transmission_quality_min"]:
+        out.append(f"six-bar transmission quality min(Q_l, Q_r) = {min(q):.3f} "
+                   f"< {t['transmission_quality_min']}: the linkage drives "
+                   "poorly; try --root quality or another --root")
+    sph = design.spherical
+    if sph is not None and sph.quality < t["transmission_quality_min"]:
+        out.append(f"drive transmission quality {sph.quality:.3f} < "
+                   f"{t['transmission_quality_min']}: the spherical drive "
+                   "drives poorly; try the default offsets (no "
+                   "--optimize-offsets) or another --root")
+    for loop, e in ext.items():
+        if "theoretical" in loop:
+            continue  # not built
+        worst = min(e["min_deg"], 180.0 - e["max_deg"])
+        if worst < t["transmission_angle_min_deg"]:
+            out.append(f"{loop}: transmission angle reaches {worst:.1f} deg "
+                       f"from a dead centre (< {t['transmission_angle_min_deg']:g} "
+                       "deg): it may lock or need large forces there")
+    if c.built_balance > t["balance_max"]:
+        out.append(f"six-bar balance {c.built_balance:.2f} > {t['balance_max']:g}: "
+                   "one link is very long or short compared with the others")
+    cur = curve if curve is not None else ackermann_curve(design)
+    emax = float(np.max(np.abs(cur["structural_error_deg"])))
+    if emax > t["ackermann_error_max_deg"]:
+        out.append(f"Ackermann error reaches {emax:.3f} deg > "
+                   f"{t['ackermann_error_max_deg']} deg: tyres scrub at full "
+                   "lock; try a smaller --max-inner")
+    return out
+
+
+def built_dict(design) -> dict:
+    """The engineer's section of ``VehicleDesign.to_dict()``."""
+    lo, hi = design.phi1_deg
+    ext = transmission_extremes(design)
+    curve = ackermann_curve(design)
+    js = joint_states(design, [lo, 0.0, hi])
+    at = {}
+    for i, name in enumerate(("left_lock", "straight_ahead", "right_lock")):
+        at[name] = {"phi1_deg": float(js["phi1_deg"][i]),
+                    "phi2_deg": float(js["phi2_deg"][i]),
+                    "gamma_deg": float(js["gamma_deg"][i]),
+                    **{k: [float(js[f"{k}_x_mm"][i]), float(js[f"{k}_y_mm"][i])]
+                       for k in JOINTS}}
+    return {"built": {
+        "mechanism": "focal six-bar APFSDQF (pivots A, S, D); the four-bar ABCD "
+        "is its theoretical equivalent and is not built",
+        "frame": "A at the origin, D on +x, +y forward; mm",
+        "link_lengths_mm": sixbar_lengths_mm(design.sixbar),
+        "joints_mm": at,
+        "transmission_angle_extremes_deg": ext,
+        "turning_circle": turning_circle(design),
+        "ackermann_curve": curve,
+        "warnings": warnings(design, ext, curve),
+        "thresholds": THRESHOLDS,
+        "explain": EXPLAIN}}

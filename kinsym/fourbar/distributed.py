@@ -1,0 +1,169 @@
+"""Batch synthesis in chunks, locally or on a Dask distributed cluster.
+
+The cases are split into chunks along axis 0, each chunk goes through the
+public :func:`kinsym.fourbar.batch.synthesize_batch`, and the chunks'
+:class:`~kinsym.fourbar.batch.BatchResult` are concatenated field by field.
+Dask is an optional extra (``pip install 'kinsym[dask]'``): without a client
+everything runs in this process and Dask is never imported.
+
+>>> from kinsym.fourbar.distributed import synthesize_chunks
+>>> r = synthesize_chunks([0.46, 0.5, 0.6], -40.0, 30.0, 20, chunk=2)
+>>> len(r), bool(r.valid.all())
+(3, True)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from collections.abc import Sequence
+
+import numpy as np
+
+from kinsym.errors import InputError, check_int
+from kinsym.fourbar.batch import CHUNK, BatchResult, synthesize_batch
+
+__all__ = ["concat_results", "chunk_bounds", "connect", "synthesize_chunks",
+           "synthesize_batch_distributed", "SCHEDULER_PATTERN"]
+
+SCHEDULER_PATTERN = re.compile(r"^(tcp|tls)://[^\s/:]+:\d{1,5}$")
+
+
+def concat_results(parts: Sequence[BatchResult]) -> BatchResult:
+    """One BatchResult from chunk results, in order.
+
+    Every field that is an array with a case axis is concatenated along axis
+    0 (masked arrays keep their masks); any other field (a scalar such as
+    ``n``) must agree across the chunks.
+    """
+    if not parts:
+        raise InputError("parts=[] is empty; allowed: at least one BatchResult")
+    out = {}
+    for f in dataclasses.fields(BatchResult):
+        vals = [getattr(p, f.name) for p in parts]
+        v0 = vals[0]
+        if isinstance(v0, np.ma.MaskedArray):
+            out[f.name] = np.ma.concatenate(vals, axis=0)
+        elif isinstance(v0, np.ndarray) and v0.ndim >= 1:
+            out[f.name] = np.concatenate(vals, axis=0)
+        else:
+            if any(v != v0 for v in vals[1:]):
+                raise InputError(f"field {f.name!r} differs between chunks "
+                                 f"({vals[:3]}...); allowed: chunks of one batch")
+            out[f.name] = v0
+    return BatchResult(**out)
+
+
+def chunk_bounds(size: int, chunk: int) -> list[tuple[int, int]]:
+    """[(start, stop), ...] covering range(size) in pieces of at most chunk."""
+    chunk = check_int("chunk", chunk, 1)
+    return [(s, min(size, s + chunk)) for s in range(0, size, chunk)]
+
+
+def connect(scheduler: str, timeout: float = 10.0):
+    """A ``distributed.Client`` for the scheduler address ``tcp://HOST:PORT``.
+
+    Raises InputError (one line) when Dask is not installed, the address is
+    malformed or the scheduler cannot be reached.
+    """
+    if not isinstance(scheduler, str) or not SCHEDULER_PATTERN.match(scheduler):
+        raise InputError(f"scheduler={scheduler!r} is not an address; allowed: "
+                         "tcp://HOST:PORT (or tls://HOST:PORT)")
+    try:
+        from distributed import Client
+    except ImportError:
+        raise InputError(f"scheduler={scheduler!r} needs Dask, which is not "
+                         "installed; allowed: install the optional extra "
+                         "(pip install 'kinsym[dask]') or run without a "
+                         "scheduler") from None
+    try:
+        return Client(scheduler, timeout=timeout, set_as_default=False)
+    except (OSError, TimeoutError) as exc:
+        msg = " ".join(str(exc).split())[:200]
+        raise InputError(f"scheduler={scheduler!r} cannot be reached ({msg}); "
+                         "allowed: the address of a running dask scheduler") \
+            from None
+
+
+def _inputs(rho, lo_deg, hi_deg):
+    try:
+        arrs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float))
+                                     for v in (rho, lo_deg, hi_deg)))
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"rho, lo_deg, hi_deg do not broadcast to one case "
+                         f"axis ({exc}); allowed: 1-D arrays of one length or "
+                         "scalars") from None
+    if arrs[0].ndim != 1:
+        raise InputError(f"rho has shape {arrs[0].shape}; allowed: 1-D")
+    return arrs
+
+
+def synthesize_chunks(rho, lo_deg, hi_deg, n: int = 40, *, client=None,
+                      chunk: int = CHUNK, progress=None,
+                      **kwargs) -> BatchResult:
+    """:func:`~kinsym.fourbar.batch.synthesize_batch` over chunks of cases.
+
+    Parameters
+    ----------
+    rho, lo_deg, hi_deg, n : as for synthesize_batch (broadcast to one axis).
+    client : None (run here, chunk after chunk), a ``distributed.Client``, or
+        a scheduler address ``tcp://HOST:PORT`` (a client is opened and
+        closed around the call).
+    chunk : cases per task (>= 1).
+    progress : an object with ``update(k)`` called with each chunk's size as
+        it finishes (e.g. :class:`kinsym.design.progress.Progress`).
+    kwargs : passed on to synthesize_batch (``n_eval``; ``workers`` is used
+        only locally).
+
+    Returns
+    -------
+    BatchResult, case i equal to ``synthesize_batch`` on the whole input.
+    """
+    rho, lo, hi = _inputs(rho, lo_deg, hi_deg)
+    bounds = chunk_bounds(rho.size, chunk) or [(0, 0)]
+    if client is None:
+        parts = []
+        for s, e in bounds:
+            parts.append(synthesize_batch(rho[s:e], lo[s:e], hi[s:e], n, **kwargs))
+            if progress is not None:
+                progress.update(e - s)
+        return concat_results(parts)
+    own = isinstance(client, str)
+    if own:
+        client = connect(client)
+    try:
+        kwargs.pop("workers", None)
+        return _on_cluster(client, rho, lo, hi, n, bounds, progress, kwargs)
+    finally:
+        if own:
+            client.close()
+
+
+def _on_cluster(client, rho, lo, hi, n, bounds, progress, kwargs) -> BatchResult:
+    from distributed import as_completed
+
+    futures = [client.submit(synthesize_batch, rho[s:e], lo[s:e], hi[s:e], n,
+                             workers=1, pure=False, **kwargs) for s, e in bounds]
+    index = {f.key: i for i, f in enumerate(futures)}
+    parts: list[BatchResult | None] = [None] * len(futures)
+    try:
+        for fut in as_completed(futures):
+            i = index[fut.key]
+            parts[i] = fut.result()
+            if progress is not None:
+                progress.update(bounds[i][1] - bounds[i][0])
+    finally:
+        for fut in futures:
+            fut.release()
+    return concat_results(parts)
+
+
+def synthesize_batch_distributed(rho, lo_deg, hi_deg, n: int = 40, *, client,
+                                 chunk: int = CHUNK, progress=None,
+                                 **kwargs) -> BatchResult:
+    """:func:`synthesize_chunks` with a required Dask ``client`` (or address)."""
+    if client is None:
+        raise InputError("client=None; allowed: a distributed.Client or a "
+                         "scheduler address tcp://HOST:PORT")
+    return synthesize_chunks(rho, lo_deg, hi_deg, n, client=client, chunk=chunk,
+                             progress=progress, **kwargs)
