@@ -1,5 +1,5 @@
-"""Design charts (issue 6): range convention, agreement with synthesize,
-masking, CSV, CLI contract and the full example."""
+"""Design charts: range convention, agreement with synthesize, masking, CSV,
+CLI contract and the full example."""
 
 from __future__ import annotations
 
@@ -14,7 +14,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from kinsym.charts import CSV_COLUMNS, QUANTITIES, design_chart, range_for_max_inner
-from kinsym.charts.derivation import m, mirror_defect, range_ends
+from kinsym.design.derive import delta as m
+from kinsym.design.derive import range_ends, symmetry_residual
 from kinsym.errors import InputError
 from kinsym.fourbar import synthesize
 from kinsym.fourbar.derive_steering import steering_condition
@@ -24,7 +25,7 @@ from kinsym.symbols import phi1, phi2, rho
 # -- the range convention, derived -------------------------------------------
 
 def test_mirror_symmetry_of_steering_condition():
-    assert sp.simplify(mirror_defect()) == 0
+    assert symmetry_residual() == 0
 
 
 def test_range_ends_satisfy_steering_condition_and_cot_form():

@@ -13,8 +13,9 @@ import pytest
 import sympy as sp
 
 from kinsym.cli import main
-from kinsym.design import design_vehicle, phi1_range_deg
+from kinsym.design import STAGES, DesignRefusal, design_vehicle, phi1_range_deg
 from kinsym.design.derive import derive_range, symmetry_residual
+from kinsym.design.output import FILES
 from kinsym.errors import InputError
 from kinsym.fourbar.derive_steering import steering_condition
 from kinsym.symbols import phi1, phi2, rho
@@ -60,7 +61,8 @@ def design():
 def test_design_recommendation_rule(design):
     assert math.isclose(design.rho, 1.5 / 2.6)
     c = design.choice
-    ok = [k for k in design.candidates if k.built_balance <= 5.0]
+    ok = [k for k in design.candidates if k.sixbar is not None
+          and k.built_balance <= 5.0]
     assert ok and c.max_deg == min(k.max_deg for k in ok)
     assert c.a1 == 1.5
     sb = design.sixbar
@@ -81,7 +83,7 @@ def test_bad_inputs_raise(kw, name):
         design_vehicle(**kw)
 
 
-def test_cli_in_process_writes_three_files(tmp_path):
+def test_cli_in_process_writes_every_file(tmp_path):
     buf = io.StringIO()
     with contextlib.redirect_stdout(buf):
         rc = main([*ARGS, "--out", str(tmp_path), "--json"])
@@ -90,10 +92,13 @@ def test_cli_in_process_writes_three_files(tmp_path):
     for key in ("rho", "phi1_range_deg", "recommended", "fourbar", "sixbar",
                 "spherical", "rules", "files"):
         assert key in out
-    for f in ("design.md", "design.png", "design.json"):
+    for f in FILES:
         assert (tmp_path / f).stat().st_size > 0
+    assert out["files"] == [str(tmp_path / f) for f in FILES]
     assert json.loads((tmp_path / "design.json").read_text())["rho"] == out["rho"]
-    assert "| a2 = a4 |" in (tmp_path / "design.md").read_text()
+    md = (tmp_path / "design.md").read_text()
+    assert "| theoretical four-bar: a2 = a4 |" in md and "## What gets built" in md
+    assert "balance = longest link / shortest link" in md  # the words explained
 
 
 def test_cli_subprocess_bad_input_exits_2():
@@ -117,6 +122,186 @@ def test_cli_subprocess_writes_files(tmp_path):
                         "--out", str(tmp_path)], capture_output=True, text=True,
                        timeout=300)
     assert p.returncode == 0, p.stderr
-    assert "recommended:" in p.stdout and "wrote" in p.stdout
-    assert {f.name for f in tmp_path.iterdir()} >= {"design.md", "design.png",
-                                                    "design.json"}
+    assert "built: focal six-bar" in p.stdout and "wrote" in p.stdout
+    assert "theoretical four-bar equivalent (not built)" in p.stdout
+    assert p.stderr == ""  # no progress bar when stderr is not a terminal
+    assert {f.name for f in tmp_path.iterdir()} >= set(FILES)
+
+
+# -- refusals and the chain mode ---------------------------------------------
+
+@pytest.fixture(scope="module")
+def car45():
+    """The ordinary car of the acceptance example: its long root's drive
+    cannot assemble, the chain skips it."""
+    return design_vehicle(2.6, 1.2, 45.0)
+
+
+def test_chain_skips_a_root_it_cannot_complete(car45):
+    assert car45.root == "short" and car45.spherical is not None
+    skipped = [n for n in car45.notes if "long lambda root skipped" in n]
+    assert len(skipped) == 1 and "drive stage" in skipped[0]
+    assert "to change:" in skipped[0]
+
+
+def test_single_root_refusal_names_stage_quantity_and_fix():
+    with pytest.raises(DesignRefusal) as info:
+        design_vehicle(2.6, 1.2, 45.0, root="long")
+    e = info.value
+    assert e.stage == "drive" and e.stage in STAGES
+    assert "cannot be built" in e.quantity
+    assert "--root chain" in e.fix and "--max-inner" in e.fix
+    assert isinstance(e, InputError)  # the CLI's one-line exit 2
+
+
+def test_fourbar_stage_refusal_on_the_cli(capsys):
+    # rho = 0.1 at 88 deg: no minimum of z assembles over the range
+    rc = main(["design", "--wheelbase", "10", "--track", "1", "--max-inner", "88"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1
+    assert "four-bar stage" in err[0] and "to change:" in err[0]
+    assert "--max-inner" in err[0]
+
+
+def test_rules_state_the_rule_that_was_applied(car45):
+    text = " ".join(car45.to_dict()["rules"])
+    assert "smaller max error is built" in text  # chain: drive error decides
+    assert "larger min(Q_l, Q_r)" not in text
+    q = design_vehicle(2.6, 1.2, 45.0, root="quality", spherical=False)
+    assert "larger min(Q_l, Q_r)" in " ".join(q.to_dict()["rules"])
+
+
+# -- what gets built -----------------------------------------------------------
+
+def test_built_lengths_in_mm_and_rigid_links(car45, tmp_path):
+    import csv
+
+    from kinsym.design.output import write_joints_csv
+
+    sb = car45.sixbar
+    b = car45.to_dict()["built"]
+    L = b["link_lengths_mm"]
+    assert L["AP (m)"] == pytest.approx(1000 * sb.m)
+    assert L["SF (r)"] == pytest.approx(1000 * sb.r)
+    assert L["AD (track)"] == pytest.approx(1200.0)
+    straight = b["joints_mm"]["straight_ahead"]
+    assert straight["A"] == [0.0, 0.0] and straight["D"] == pytest.approx([1200, 0])
+    assert straight["phi1_deg"] == 0.0 and abs(straight["gamma_deg"]) < 1e-9
+    # every row of the CSV keeps every link rigid
+    rows = list(csv.DictReader(write_joints_csv(car45, tmp_path / "j.csv").open()))
+    assert len(rows) == 81
+    lengths = {("A", "P"): sb.m, ("D", "Q"): sb.n, ("P", "F"): sb.p, ("Q", "F"): sb.q,
+               ("S", "F"): sb.r, ("A", "B"): car45.choice.a2,
+               ("B", "C"): abs(car45.choice.a3), ("D", "C"): car45.choice.a2}
+    for r in rows:
+        for (u, v), ell in lengths.items():
+            d = math.hypot(float(r[f"{u}_x_mm"]) - float(r[f"{v}_x_mm"]),
+                           float(r[f"{u}_y_mm"]) - float(r[f"{v}_y_mm"]))
+            assert d == pytest.approx(1000 * ell, rel=1e-6), (u, v)
+    lock = b["joints_mm"]["right_lock"]
+    assert lock["phi2_deg"] == pytest.approx(45.0, abs=0.05)  # the inner wheel
+
+
+def test_ackermann_curve_and_turning_circle(car45):
+    b = car45.to_dict()["built"]
+    cur = b["ackermann_curve"]
+    err = [abs(e) for e in cur["structural_error_deg"]]
+    assert max(err) <= car45.choice.max_deg + 1e-9  # 81 of the 1001 points
+    i0 = cur["phi1_deg"].index(min(cur["phi1_deg"], key=abs))
+    assert abs(cur["outer_error_deg"][i0]) < 1e-3
+    assert max(cur["inner_deg"]) == pytest.approx(45.0, abs=0.05)
+    tc = b["turning_circle"]
+    hi = car45.phi1_deg[1]
+    assert tc["right_lock_m"] == pytest.approx(2 * 2.6 / math.sin(math.radians(hi)))
+    assert 6.0 < tc["diameter_m"] < 14.0  # an ordinary car
+
+
+def test_transmission_extremes_cover_every_loop(car45):
+    ext = car45.to_dict()["built"]["transmission_angle_extremes_deg"]
+    assert len(ext) == 4 and any("theoretical" in k for k in ext)
+    assert any(k.startswith("spherical drive") for k in ext)
+    for v in ext.values():
+        assert 0.0 <= v["min_deg"] <= v["max_deg"] <= 180.0
+
+
+def test_warnings_below_stated_thresholds(car45):
+    from dataclasses import replace
+
+    from kinsym.design.built import THRESHOLDS, warnings
+
+    poor = replace(car45, candidates=[replace(c, sixbar_quality=(0.3, 0.45))
+                                      for c in car45.candidates])
+    w = warnings(poor)
+    assert any("transmission quality min(Q_l, Q_r) = 0.300 < 0.5" in x for x in w)
+    assert THRESHOLDS["transmission_quality_min"] == 0.5
+    assert not any("transmission quality min" in x for x in warnings(car45))
+
+
+def test_exports_of_the_acceptance_example(tmp_path):
+    import xml.etree.ElementTree as ET
+
+    from PIL import Image
+
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        rc = main(["design", "--wheelbase", "2.6", "--track", "1.2", "--max-inner",
+                   "45", "--out", str(tmp_path)])
+    assert rc == 0
+    assert "wrote" in buf.getvalue()
+    svg = ET.parse(tmp_path / "design.svg").getroot()
+    assert svg.tag.endswith("svg")
+    text = (tmp_path / "design.svg").read_text()
+    assert "dimensions in mm" in text or "dimensions" in text
+    with Image.open(tmp_path / "design.gif") as im:
+        assert im.format == "GIF" and im.n_frames >= 12
+    header = (tmp_path / "joints.csv").read_text().splitlines()[0].split(",")
+    assert header[:2] == ["phi1_deg", "phi2_deg"] and "F_y_mm" in header
+    d = json.loads((tmp_path / "design.json").read_text())
+    assert d["fourbar"]["role"].startswith("theoretical equivalent")
+    assert (tmp_path / "design.gif").stat().st_size < 1_500_000
+
+
+# -- progress --------------------------------------------------------------------
+
+class _Tty(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def test_progress_only_on_a_terminal(monkeypatch):
+    from kinsym.design.progress import Progress
+
+    tty = _Tty()
+    with Progress(3, "demo", stream=tty) as bar:
+        bar.step("first")
+        bar.step("second")
+    assert "demo" in tty.getvalue() and "second" in tty.getvalue()
+    quiet = _Tty()
+    with Progress(3, "demo", stream=quiet, quiet=True) as bar:
+        bar.step("first")
+    assert quiet.getvalue() == ""
+    pipe = io.StringIO()
+    with Progress(3, "demo", stream=pipe) as bar:
+        bar.step("first")
+    assert pipe.getvalue() == ""
+
+
+@pytest.mark.parametrize("quiet", [False, True])
+def test_design_cli_progress_and_quiet(monkeypatch, quiet):
+    tty = _Tty()
+    monkeypatch.setattr(sys, "stderr", tty)
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        rc = main([*ARGS, "--no-refine", *(["--quiet"] if quiet else [])])
+    assert rc == 0
+    assert ("design" in tty.getvalue()) is not quiet
+    assert ("six-bar and drive" in tty.getvalue()) is not quiet
+
+
+def test_help_shows_defaults_and_units(capsys):
+    with pytest.raises(SystemExit):
+        main(["design", "--help"])
+    out = capsys.readouterr().out
+    assert "(default: 40)" in out and "(default: chain)" in out
+    assert "(default: None)" not in out and "(default: False)" not in out
+    assert "wheelbase in m" in out and "in deg" in out

@@ -9,7 +9,7 @@ import pytest
 
 from kinsym.charts import design_chart
 from kinsym.errors import InputError
-from kinsym.fourbar.batch import BatchResult, synthesize_batch
+from kinsym.fourbar.batch import synthesize_batch
 from kinsym.fourbar.distributed import (
     chunk_bounds,
     concat_results,

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 from kinsym.charts.chart import N_RANGE, QUANTITIES, design_chart, write_csv
 from kinsym.charts.grid import COUNT_MAX, check_values, parse_spec
+from kinsym.design.cli import HelpFormatter
 from kinsym.errors import InputError
 
 __all__ = ["register", "run", "summary"]
@@ -22,7 +22,7 @@ def register(sub) -> None:
         "A valid cell is one where 'kinsym design' succeeds. With --scheduler "
         "the cells are synthesized on a Dask cluster (optional extra "
         "kinsym[dask]).",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     spec = f"START:STOP:COUNT (COUNT 2..{COUNT_MAX}) or one value"
     p.add_argument("--rho", default="0.3:0.8:101",

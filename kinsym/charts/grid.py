@@ -4,8 +4,9 @@ Convention (stated): the inner wheel is phi2 for right turns (phi1 > 0) and
 phi1 for left turns. A maximum inner-wheel angle m therefore gives the range
 lo = -m, hi = phi1 where phi2 = m, i.e. cot(hi) = cot(m) + rho (eq. 3a; the
 one derivation is :mod:`kinsym.design.derive`, the kernel
-:mod:`kinsym.design.steering_range`, shared with ``kinsym design``). The outer wheel's extreme is then |phi2(lo)|
-= hi, so the range is symmetric in the sense of Sec. 2.4.1.
+:mod:`kinsym.design.steering_range`, shared with ``kinsym design``). The
+outer wheel's extreme is then |phi2(lo)| = hi, so the range is symmetric in
+the sense of Sec. 2.4.1.
 """
 
 from __future__ import annotations

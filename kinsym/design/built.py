@@ -34,6 +34,7 @@ THRESHOLDS = {
     "transmission_angle_min_deg": 30.0,  # any loop, anywhere in the range
     "balance_max": 5.0,  # longest / shortest link of the built six-bar
     "ackermann_error_max_deg": 0.5,  # built outer wheel against the ideal
+    "drive_error_max_deg": 2.0,  # spherical drive against the six-bar's gamma
 }
 EXPLAIN = {
     "balance": "balance = longest link / shortest link of a mechanism (ground "
@@ -192,6 +193,10 @@ def warnings(design, extremes=None, curve=None) -> list[str]:
                    f"{t['transmission_quality_min']}: the spherical drive "
                    "drives poorly; try the default offsets (no "
                    "--optimize-offsets) or another --root")
+    if sph is not None and sph.max_error_deg > t["drive_error_max_deg"]:
+        out.append(f"drive max error {sph.max_error_deg:.2f} deg > "
+                   f"{t['drive_error_max_deg']:g} deg: the steering wheel and the "
+                   "six-bar disagree by that much; try --optimize-offsets")
     for loop, e in ext.items():
         if "theoretical" in loop:
             continue  # not built

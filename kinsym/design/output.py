@@ -1,15 +1,26 @@
-"""Write a vehicle design as a one-page summary: design.md, design.png,
-design.json (same dict as ``to_dict()``)."""
+"""Write a vehicle design: design.md (one-page summary), design.json (the dict
+of ``to_dict()``), joints.csv (joint coordinates over the steering range),
+design.png (overview), design.svg (dimensioned drawing) and design.gif (the
+four-bar and six-bar moving with the wheels)."""
 
 from __future__ import annotations
 
+import csv
 import json
 from pathlib import Path
 
-from kinsym.design.vehicle import VehicleDesign
+import numpy as np
+
+from kinsym.design.built import EXPLAIN, JOINTS, joint_states
+from kinsym.design.vehicle import VehicleDesign, rules
 from kinsym.errors import InputError
 
-__all__ = ["write_design", "markdown", "text_summary"]
+__all__ = ["write_design", "markdown", "text_summary", "write_joints_csv",
+           "FILES", "CSV_STEPS"]
+
+FILES = ("design.md", "design.json", "joints.csv", "design.png", "design.svg",
+         "design.gif")
+CSV_STEPS = 81  # rows of joints.csv, uniform in phi1 over the range
 
 
 def _row(name, value, unit="", fmt=".4f"):
@@ -17,27 +28,64 @@ def _row(name, value, unit="", fmt=".4f"):
     return f"| {name} | {v} | {unit} |"
 
 
+def _built_section(b: dict) -> list[str]:
+    L = ["## What gets built", "", b["mechanism"] + ".", "",
+         f"Frame: {b['frame']}.", "", "| link | length (mm) |", "|---|---|"]
+    L += [f"| {k} | {v:.1f} |" for k, v in b["link_lengths_mm"].items()]
+    L += ["", "Joint coordinates (mm; B and C belong to the theoretical "
+          "four-bar):", "", "| position | phi1 (deg) | phi2 (deg) | "
+          + " | ".join(JOINTS) + " |", "|---|---|---|" + "---|" * len(JOINTS)]
+    for pos, j in b["joints_mm"].items():
+        L.append(f"| {pos.replace('_', ' ')} | {j['phi1_deg']:.2f} | "
+                 f"{j['phi2_deg']:.2f} | "
+                 + " | ".join(f"{j[k][0]:.1f}, {j[k][1]:.1f}" for k in JOINTS)
+                 + " |")
+    L += ["", "| loop | min transmission angle (deg) | max (deg) |", "|---|---|---|"]
+    L += [f"| {k} | {v['min_deg']:.1f} | {v['max_deg']:.1f} |"
+          for k, v in b["transmission_angle_extremes_deg"].items()]
+    tc = b["turning_circle"]
+    err = np.abs(b["ackermann_curve"]["outer_error_deg"])
+    L += ["", f"Turning-circle diameter at the outer kingpin: "
+          f"{tc['diameter_m']:.2f} m (left lock {tc['left_lock_m']:.2f} m, right "
+          f"lock {tc['right_lock_m']:.2f} m).", "",
+          f"Ackermann error (outer wheel, built minus ideal): max "
+          f"{float(err.max()):.4f} deg over both turns; the curve is in "
+          "design.json (`built.ackermann_curve`) and design.png.", ""]
+    L += ["## Warnings", ""]
+    L += [f"- {w}" for w in b["warnings"]] or ["- none (thresholds: "
+                                               + ", ".join(f"{k} {v:g}" for k, v in
+                                                           b["thresholds"].items())
+                                               + ")"]
+    return L
+
+
 def markdown(d: VehicleDesign) -> str:
-    """The one-page summary: inputs, recommended linkage, six-bar, drive,
-    candidates and the rules/assumptions."""
+    """The one-page summary: inputs, what gets built, the theoretical
+    four-bar, six-bar, drive, candidates, rules and the words explained."""
     c, out = d.choice, d.to_dict()
     L = [f"# Steering design: wheelbase {d.wheelbase:g} m, track {d.track:g} m, "
          f"max inner {d.max_inner_deg:g} deg", "", "![design](design.png)", "",
-         "| quantity | value | unit |", "|---|---|---|",
-         _row("rho = track / wheelbase (eq. 3b)", d.rho),
-         _row("phi1 range", f"[{d.phi1_deg[0]:.4f}, {d.phi1_deg[1]:.4f}]", "deg"),
-         _row("phi2 range", f"[{-d.phi1_deg[1]:.4f}, {-d.phi1_deg[0]:.4f}]", "deg"),
-         _row("data points n", d.n),
-         _row("critical points of z", len(d.synthesis.critical_points)),
-         _row("recommended", c.label),
-         _row("a1 (kingpin track)", c.a1, "m"), _row("a2 = a4", c.a2, "m"),
-         _row("a3 (negative: crossed)", c.a3, "m"), _row("beta", c.beta_deg, "deg"),
-         _row("structural error rms", c.rms_deg, "deg", ".5f"),
-         _row("structural error max", c.max_deg, "deg", ".5f"),
-         _row("four-bar balance (incl. a1)", c.fourbar_balance)]
+         "![drawing](design.svg)", "", "![animation](design.gif)", ""]
+    L += _built_section(out["built"])
+    L += ["", "## Numbers", "", "| quantity | value | unit |", "|---|---|---|",
+          _row("rho = track / wheelbase (eq. 3b)", d.rho),
+          _row("phi1 range", f"[{d.phi1_deg[0]:.4f}, {d.phi1_deg[1]:.4f}]", "deg"),
+          _row("phi2 range", f"[{-d.phi1_deg[1]:.4f}, {-d.phi1_deg[0]:.4f}]",
+               "deg"),
+          _row("data points n", d.n),
+          _row("critical points of z", len(d.synthesis.critical_points)),
+          _row("recommended", c.label),
+          _row("theoretical four-bar (not built): a1 (kingpin track)", c.a1, "m"),
+          _row("theoretical four-bar: a2 = a4", c.a2, "m"),
+          _row("theoretical four-bar: a3 (negative: crossed)", c.a3, "m"),
+          _row("theoretical four-bar: beta", c.beta_deg, "deg"),
+          _row("structural error rms", c.rms_deg, "deg", ".5f"),
+          _row("structural error max", c.max_deg, "deg", ".5f"),
+          _row("four-bar balance (incl. a1)", c.fourbar_balance)]
     sb = out["sixbar"]
     if sb:
-        L += [_row("six-bar s", sb["s"], "m"), _row("six-bar lambda", sb["lambda"]),
+        L += [_row("six-bar lambda root", d.root),
+              _row("six-bar s", sb["s"], "m"), _row("six-bar lambda", sb["lambda"]),
               *(_row(k, sb[k], "m") for k in "mnpqr"),
               _row("six-bar balance (incl. ground)", sb["balance"]),
               _row("transmission quality Q_l, Q_r (eq. 30)",
@@ -66,45 +114,88 @@ def markdown(d: VehicleDesign) -> str:
     for i, k in enumerate(d.candidates):
         L.append(f"| {i} | {k.label} | {k.beta_deg:.4f} | {k.a2:.4f} | {k.a3:.4f} | "
                  f"{k.rms_deg:.5f} | {k.max_deg:.5f} | {k.built_balance:.3f} |")
-    L += ["", "## Rules and assumptions", ""] + [f"- {r}" for r in out["rules"]]
+    L += ["", "## The words", ""] + [f"- {v}" for v in EXPLAIN.values()]
+    L += ["", "## Rules and assumptions", ""] + [f"- {r}" for r in rules(d.root_mode)]
     L += [f"- note: {n}" for n in d.notes]
     return "\n".join(L) + "\n"
 
 
 def text_summary(d: VehicleDesign, paths: list[Path] | None = None) -> str:
-    c = d.choice
+    """A few lines for the terminal: what gets built first."""
+    from kinsym.design.built import (
+        sixbar_lengths_mm,
+        transmission_extremes,
+        turning_circle,
+        warnings,
+    )
+
+    c, sb = d.choice, d.sixbar
+    ext = transmission_extremes(d)
     L = [f"rho = {d.rho:.4f}, phi1 in [{d.phi1_deg[0]:.4f}, {d.phi1_deg[1]:.4f}] deg",
-         f"recommended: {c.label}: a1 = {c.a1:.4f} m, a2 = a4 = {c.a2:.4f} m, "
-         f"a3 = {c.a3:.4f} m, beta = {c.beta_deg:.4f} deg",
-         f"structural error: rms {c.rms_deg:.5f} deg, max {c.max_deg:.5f} deg"]
-    if d.sixbar is not None:
-        sb = d.sixbar
-        L.append(f"focal six-bar: lambda = {sb.lambda_:.4f}, m n p q r = "
-                 + " ".join(f"{v:.4f}" for v in sb.lengths().values())
-                 + f" m, balance {sb.balance():.3f}")
+         f"built: focal six-bar ({d.root} lambda root = {sb.lambda_:.4f}), link "
+         "lengths in mm:",
+         "  " + ", ".join(f"{k} {v:.1f}" for k, v in sixbar_lengths_mm(sb).items()),
+         f"  balance {sb.balance():.2f} (longest / shortest link); transmission "
+         f"quality Q_l {c.sixbar_quality[0]:.3f}, Q_r {c.sixbar_quality[1]:.3f}",
+         "transmission angle min..max (deg): "
+         + "; ".join(f"{k} {v['min_deg']:.1f}..{v['max_deg']:.1f}"
+                     for k, v in ext.items()),
+         f"turning-circle diameter {turning_circle(d)['diameter_m']:.2f} m (outer "
+         "kingpin)",
+         f"steering error ({c.label}): rms {c.rms_deg:.5f} deg, max "
+         f"{c.max_deg:.5f} deg",
+         f"theoretical four-bar equivalent (not built): a2 = a4 = {c.a2:.4f} m, "
+         f"a3 = {c.a3:.4f} m, beta = {c.beta_deg:.4f} deg"]
     if d.spherical is not None:
         L.append(f"spherical drive: max error {d.spherical.max_error_deg:.4f} deg, "
-                 f"quality {d.spherical.quality:.4f}")
+                 f"transmission quality {d.spherical.quality:.4f}")
+    L += [f"warning: {w}" for w in warnings(d, ext)]
+    L += [f"note: {n}" for n in d.notes]
     L += [f"wrote {p}" for p in paths or []]
     return "\n".join(L)
 
 
-def write_design(d: VehicleDesign, out_dir: str | Path) -> list[Path]:
-    """Write design.md, design.png and design.json into ``out_dir``."""
+def write_joints_csv(d: VehicleDesign, path: str | Path,
+                     steps: int = CSV_STEPS) -> Path:
+    """Joint coordinates (mm) and wheel angles (deg) over the steering range,
+    one row per phi1, uniform from lo to hi."""
+    js = joint_states(d, np.linspace(*d.phi1_deg, steps))
+    cols = ["phi1_deg", "phi2_deg", "phi2_ideal_deg", "gamma_deg"] + [
+        f"{k}_{a}_mm" for k in JOINTS for a in "xy"]
+    path = Path(path)
+    with path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(cols)
+        for i in range(steps):
+            w.writerow([f"{float(js[c][i]):.6f}" for c in cols])
+    return path
+
+
+def write_design(d: VehicleDesign, out_dir: str | Path, progress=None) -> list[Path]:
+    """Write FILES into ``out_dir``; return their paths."""
     import matplotlib.pyplot as plt
 
-    from kinsym.plotting.design import plot_design
+    from kinsym.plotting.design import animate_design, plot_design, plot_drawing
 
+    step = progress.step if progress is not None else (lambda _label: None)
     out = Path(out_dir)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise InputError(f"out={str(out)!r}: {exc.strerror}; allowed: a writable "
                          "directory") from None
-    paths = [out / "design.md", out / "design.png", out / "design.json"]
+    paths = [out / f for f in FILES]
+    step("writing design.md, design.json, joints.csv")
     paths[0].write_text(markdown(d))
+    paths[1].write_text(json.dumps(d.to_dict(), indent=2))
+    write_joints_csv(d, paths[2])
+    step("drawing design.png and design.svg")
     fig, _axes = plot_design(d, name=None)
-    fig.savefig(paths[1], dpi=120)
+    fig.savefig(paths[3], dpi=100)
     plt.close(fig)
-    paths[2].write_text(json.dumps(d.to_dict(), indent=2))
+    fig, _ax = plot_drawing(d, name=None)
+    fig.savefig(paths[4])
+    plt.close(fig)
+    step("animating design.gif")
+    animate_design(d, paths[5])
     return paths

@@ -55,12 +55,15 @@ from kinsym.spherical import synthesize as spherical_synthesize
 
 __all__ = ["VehicleDesign", "Candidate", "DesignRefusal", "design_vehicle",
            "phi1_range_deg", "rules", "BALANCE_MAX", "REDUCTION", "RULES",
-           "MAX_INNER_RANGE", "ROOTS", "STAGES"]
+           "MAX_INNER_RANGE", "ROOTS", "STAGES", "DRIVE_ERROR_LIMIT_DEG"]
 
 BALANCE_MAX = 5.0  # longest / shortest link of the built mechanism
 REDUCTION = 2.0  # N of the N:1 drive (Sec. 1)
 ROOTS = ("chain", "quality", "short", "long")
 STAGES = ("four-bar", "six-bar root", "drive")
+# A drive whose max error (in the six-bar's input gamma) exceeds this does not
+# follow the six-bar at all; it is refused, not built.
+DRIVE_ERROR_LIMIT_DEG = 45.0
 
 _ROOT_RULE = {
     "chain": "both lambda roots are carried through the drive stage; a root "
@@ -314,7 +317,7 @@ def _attach_sixbar(c: Candidate, rng, root: str = "quality") -> None:
 
 
 def _complete(cands: list[Candidate], root: str, rho_v, tr, rng, spherical: bool,
-              optimize: bool) -> _Completion:
+              optimize: bool, chain: bool = False) -> _Completion:
     """Stages 2-3 for one root mode on fresh copies of the candidates."""
     cands = [replace(c, sixbar=None, sixbar_quality=None, sixbar_note="")
              for c in cands]
@@ -327,7 +330,8 @@ def _complete(cands: list[Candidate], root: str, rho_v, tr, rng, spherical: bool
             "six-bar root",
             f"no candidate's focal six-bar on the {root} lambda root assembles "
             f"over the steering range ({why})",
-            "--root chain (tries both roots), or a smaller --max-inner")
+            ("a smaller --max-inner" if chain else
+             "--root chain (tries both roots), or a smaller --max-inner"))
     notes: list[str] = []
     ok = [i for i in built if cands[i].built_balance <= BALANCE_MAX]
     if ok:
@@ -341,7 +345,7 @@ def _complete(cands: list[Candidate], root: str, rho_v, tr, rng, spherical: bool
         try:
             sph, k = _spherical(cands[rec].sixbar, rho_v, tr, rng, optimize)
         except NumericalError as exc:
-            fix = ("--root chain (tries both roots)" if root != "chain" else "")
+            fix = "" if chain else "--root chain (tries both roots)"
             if not optimize:
                 fix += (", " if fix else "") + "--optimize-offsets"
             raise DesignRefusal(
@@ -349,6 +353,16 @@ def _complete(cands: list[Candidate], root: str, rho_v, tr, rng, spherical: bool
                 f"the spherical drive of the {root} lambda root's six-bar "
                 f"cannot be built: {exc}",
                 f"{fix}, or a smaller --max-inner") from None
+        if sph.max_error_deg > DRIVE_ERROR_LIMIT_DEG:
+            fix = "" if chain else "--root chain (tries both roots), "
+            if not optimize:
+                fix += "--optimize-offsets, "
+            raise DesignRefusal(
+                "drive",
+                f"the spherical drive of the {root} lambda root's six-bar has a "
+                f"max error of {sph.max_error_deg:.1f} deg > "
+                f"{DRIVE_ERROR_LIMIT_DEG:g} deg (it does not follow the six-bar)",
+                f"{fix}or a smaller --max-inner")
     return _Completion(root, cands, rec, sph, k, notes)
 
 
@@ -401,7 +415,7 @@ def design_vehicle(wheelbase: float, track: float, max_inner_deg: float, *,
         step(f"six-bar and drive: {r} root")
         try:
             done.append(_complete(cands, r, rho_v, tr, rng, spherical,
-                                  optimize_offsets))
+                                  optimize_offsets, chain=len(modes) > 1))
         except DesignRefusal as exc:
             if len(modes) == 1:
                 raise

@@ -8,7 +8,7 @@ import math
 from kinsym.errors import InputError
 from kinsym.fourbar.synthesis import DIGITS_RANGE, FourBarSynthesis, synthesize
 
-__all__ = ["register", "run", "format_table"]
+__all__ = ["register", "run", "format_table", "format_certificate"]
 
 
 def _real(text: str) -> float:
@@ -32,32 +32,44 @@ def _digits(text: str) -> int | None:
     return _int(text)
 
 
+class _Help(argparse.ArgumentDefaultsHelpFormatter):
+    """Show a default only where there is one to show."""
+
+    def _get_help_string(self, action):
+        if action.required or action.default in (None, False, argparse.SUPPRESS):
+            return action.help
+        return super()._get_help_string(action)
+
+
 def register(sub) -> None:
     p = sub.add_parser(
         "fourbar",
         help="all critical points of the steering four-bar (paper Sec. 2)",
         description="Synthesize the symmetric steering four-bar by the octic "
         "route: every real critical point of the least-squares design error, "
-        "classified, polished and turned into link lengths.",
+        "classified, polished and turned into link lengths. The number of real "
+        "roots of the octic is always proven by exact isolation; --certify "
+        "prints that proof.",
+        formatter_class=_Help,
     )
     p.add_argument("--rho", type=_real, required=True,
                    help="b/a, kingpin track over wheelbase (dimensionless, eq. 3b)")
     p.add_argument("--phi1", type=_real, nargs=2, metavar=("LO", "HI"),
                    default=(-40.0, 31.1918),
-                   help="range of the wheel angle phi1 in degrees, LO < 0 < HI "
-                   "(default: -40 31.1918)")
+                   help="range of the wheel angle phi1 in degrees, LO < 0 < HI")
     p.add_argument("--n", type=_int, default=40,
-                   help="number of data points, uniform in phi1, ends included "
-                   "(default 40)")
+                   help="number of data points, uniform in phi1, ends included")
     p.add_argument("--digits", type=_digits, default=50,
                    help=f"mpmath polishing precision in decimal digits "
                    f"({DIGITS_RANGE[0]}..{DIGITS_RANGE[1]}), or 'none' for the "
-                   "float64 fast path (default 50)")
+                   "float64 fast path")
     p.add_argument("--a1", type=_real, default=1.0,
-                   help="kingpin distance AD in metres (default 1)")
+                   help="kingpin distance AD in metres; the link lengths are in "
+                   "its unit")
     p.add_argument("--certify", action="store_true",
-                   help="prove the number of real roots by exact isolation "
-                   "and add a 'certificate' to the output")
+                   help="add the proof of the real-root count (exact isolation, "
+                   "always computed) to the output: a 'certificate' in JSON, "
+                   "its intervals in the table")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=run)
 
@@ -70,7 +82,25 @@ def run(args) -> dict | str:
         raise InputError(f"{', '.join(bad)} not finite; allowed: finite reals")
     res = synthesize(args.rho, phi1_deg=tuple(args.phi1), n=args.n,
                      digits=args.digits, a1=args.a1, certify=args.certify)
-    return res.to_dict() if args.json else format_table(res)
+    if args.json:
+        out = res.to_dict()
+        if not args.certify:
+            out.pop("certificate", None)
+        return out
+    table = format_table(res)
+    if args.certify and res.certificate is not None:
+        table += "\n" + format_certificate(res.certificate.to_dict())
+    return table
+
+
+def format_certificate(cert: dict) -> str:
+    """The real-root proof of the octic (16) as lines of text."""
+    lines = [f"certificate: {cert['method']}; degree {cert['degree']}, "
+             f"{cert['real_roots_proven']} real roots proven, "
+             f"{cert['complex_roots']} non-real"]
+    lines += [f"  y in [{lo:.15g}, {hi:.15g}] (multiplicity {m})"
+              for lo, hi, m in cert["isolating_intervals"]]
+    return "\n".join(lines)
 
 
 def _fmt(v, spec: str) -> str:

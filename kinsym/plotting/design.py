@@ -1,23 +1,28 @@
-"""The one-page drawing of a vehicle design: four-bar, six-bar, error curves."""
+"""Pictures of a vehicle design: the one-page figure, the dimensioned drawing
+of what gets built, the Ackermann error curve and the steering animation.
+
+Geometry comes from :mod:`kinsym.design.built` (joint coordinates in mm in
+the frame of Fig. 7: A at the origin, D on +x, +y forward)."""
 
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
 
+from kinsym.design.built import JOINTS, ackermann_curve, joint_states
 from kinsym.fourbar.structural import structural_error
-from kinsym.plotting.focal import plot_focal_linkage
-from kinsym.plotting.fourbar import plot_fourbar
-from kinsym.plotting.style import COLORS, finish, house_style
+from kinsym.plotting.style import COLORS, finish, house_style, new_axes
 
-__all__ = ["plot_design", "plot_candidate_errors"]
+__all__ = ["plot_design", "plot_candidate_errors", "plot_ackermann",
+           "plot_drawing", "animate_design"]
+
+_SIX = (("A", "P"), ("P", "F"), ("S", "F"), ("D", "Q"), ("Q", "F"))
+_FOUR = (("A", "B"), ("B", "C"), ("D", "C"))
 
 
 def plot_candidate_errors(design, ax=None, name: str | None = None):
     """Structural error phi2_linkage - phi2_steering (deg) of every candidate,
     the recommended one bold."""
-    from kinsym.plotting.style import new_axes
-
     fig, ax = new_axes(ax)
     lo, hi = design.phi1_deg
     for i, c in enumerate(design.candidates):
@@ -28,34 +33,216 @@ def plot_candidate_errors(design, ax=None, name: str | None = None):
                 label=f"{c.label}{' (recommended)' if rec else ''}: max "
                 f"{c.max_deg:.4f} deg")
     ax.axhline(0, color="0.5", lw=0.8)
-    ax.set_xlabel("phi1 (deg)")
+    ax.set_xlabel("phi1, left wheel angle (deg)")
     ax.set_ylabel("structural error (deg)")
+    ax.set_title("candidates: steering error over the range", fontsize=9)
     ax.legend(fontsize=7)
     return finish(fig, ax, name)
 
 
+def plot_ackermann(design, ax=None, name: str | None = None):
+    """Outer wheel angle against inner wheel angle (deg): the built linkage
+    and the ideal of the steering condition (3a), with the error (deg) on a
+    second axis."""
+    fig, ax = new_axes(ax)
+    cur = ackermann_curve(design)
+    inner, outer = np.array(cur["inner_deg"]), np.array(cur["outer_deg"])
+    ideal, err = np.array(cur["outer_ideal_deg"]), np.array(cur["outer_error_deg"])
+    right = np.array(cur["phi1_deg"]) >= 0
+    for sel, side, ls in ((right, "right turn", "-"), (~right, "left turn", "--")):
+        ax.plot(inner[sel], outer[sel], ls, color=COLORS[0],
+                label=f"built, {side}")
+    ax.plot(inner, ideal, ":", color="k", lw=1.2, label="ideal (eq. 3a)")
+    ax.set_xlabel("inner wheel angle (deg)")
+    ax.set_ylabel("outer wheel angle (deg)")
+    ax2 = ax.twinx()
+    for sel, ls in ((right, "-"), (~right, "--")):
+        ax2.plot(inner[sel], err[sel], ls, color=COLORS[1], lw=1.0)
+    ax2.set_ylabel("outer angle error, built - ideal (deg)", color=COLORS[1])
+    ax.set_title("Ackermann error curve", fontsize=9)
+    ax.legend(fontsize=7, loc="upper left")
+    return finish(fig, ax, name)
+
+
+def _z(js, i):
+    return {k: complex(js[f"{k}_x_mm"][i], js[f"{k}_y_mm"][i]) for k in JOINTS}
+
+
+def _wheel(ax, centre: complex, heading_deg: float, length: float, width: float,
+           **kw):
+    """A wheel outline at ``centre``, heading measured from +y clockwise."""
+    h = np.radians(heading_deg)
+    fwd = complex(np.sin(h), np.cos(h))
+    side = complex(np.cos(h), -np.sin(h))
+    pts = [centre + 0.5 * length * u * fwd + 0.5 * width * v * side
+           for u, v in ((1, 1), (1, -1), (-1, -1), (-1, 1), (1, 1))]
+    return ax.plot([p.real for p in pts], [p.imag for p in pts], **kw)[0]
+
+
+def _links(ax, z, pairs, **kw):
+    return [ax.plot([z[a].real, z[b].real], [z[a].imag, z[b].imag], **kw)[0]
+            for a, b in pairs]
+
+
 def plot_design(design, name: str | None = "design"):
-    """Three panels: the recommended four-bar and its focal six-bar straight
-    ahead (lengths in m), and the candidates' structural-error curves.
-    Returns (fig, axes)."""
+    """Four panels: the four-bar (theoretical equivalent) and the focal
+    six-bar that is built, straight ahead (mm); the Ackermann error curve;
+    the candidates' structural errors. Returns (fig, axes)."""
     house_style()
-    fig, axes = plt.subplots(1, 3, figsize=(16, 4.8))
+    fig, axes = plt.subplots(2, 2, figsize=(12, 8.4))
+    axes = axes.ravel()
     c = design.choice
-    plot_fourbar(c.x, c.y, 0.0, c.a1, ax=axes[0], label=c.label)
-    axes[0].set_aspect("equal", adjustable="datalim")
-    axes[0].set_title(f"four-bar, a1 = {c.a1:.3f} m, a2 = a4 = {c.a2:.3f} m, "
-                      f"a3 = {c.a3:.3f} m", fontsize=9)
+    js = joint_states(design, [0.0])
+    z = _z(js, 0)
+    _links(axes[0], z, _FOUR, color=COLORS[1], marker="o", ms=3)
+    axes[0].plot([0, z["D"].real], [0, 0], color="k", lw=2)
+    for k in "ABCD":
+        axes[0].annotate(k, (z[k].real, z[k].imag), xytext=(4, 4),
+                         textcoords="offset points")
+    axes[0].set_title(f"four-bar: theoretical equivalent (not built)\na2 = a4 = "
+                      f"{c.a2 * 1e3:.0f} mm, a3 = {c.a3 * 1e3:.0f} mm, beta = "
+                      f"{c.beta_deg:.2f} deg", fontsize=9)
     if design.sixbar is not None:
-        plot_focal_linkage(design.sixbar, 0.0, ax=axes[1], name=None)
+        _links(axes[1], z, _SIX, color=COLORS[0], marker="o", ms=4, lw=2)
+        axes[1].plot([0, z["D"].real], [0, 0], color="k", lw=2)
+        for k in "ASDPQF":
+            axes[1].annotate(k, (z[k].real, z[k].imag), xytext=(4, 4),
+                             textcoords="offset points")
         sb = design.sixbar
-        axes[1].set_title(f"focal six-bar, s = {sb.s:.3f} m, lambda = "
-                          f"{sb.lambda_:.3f}", fontsize=9)
-    else:
-        axes[1].text(0.5, 0.5, "no focal six-bar", ha="center",
-                     transform=axes[1].transAxes)
-    plot_candidate_errors(design, ax=axes[2])
+        axes[1].set_title(f"focal six-bar: what gets built ({design.root} root)\n"
+                          f"s = {sb.s * 1e3:.0f} mm, lambda = {sb.lambda_:.3f}, "
+                          f"balance {sb.balance():.2f}", fontsize=9)
+    for ax in axes[:2]:
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("x (mm)")
+        ax.set_ylabel("y, forward (mm)")
+    plot_ackermann(design, ax=axes[2])
+    plot_candidate_errors(design, ax=axes[3])
     fig.suptitle(f"steering design: wheelbase {design.wheelbase:g} m, track "
                  f"{design.track:g} m, max inner {design.max_inner_deg:g} deg "
                  f"(rho = {design.rho:.4f})")
     fig.tight_layout()
     return finish(fig, axes, name)
+
+
+def _dim(ax, p: complex, q: complex, text: str, offset: float, **kw):
+    """A dimension line parallel to p-q, ``offset`` (mm) to its left."""
+    u = (q - p) / abs(q - p)
+    n = 1j * u * offset
+    a, b = p + n, q + n
+    ax.annotate("", (b.real, b.imag), (a.real, a.imag),
+                arrowprops=dict(arrowstyle="<->", lw=0.7, color="0.25",
+                                shrinkA=0, shrinkB=0))
+    for e, f in ((p, a), (q, b)):
+        ax.plot([e.real, f.real + 0.15 * n.real], [e.imag, f.imag + 0.15 * n.imag],
+                color="0.5", lw=0.5)
+    m = 0.5 * (a + b) + 0.12 * n
+    ang = np.degrees(np.angle(u))
+    if ang > 90 or ang < -90:
+        ang -= 180 * np.sign(ang)
+    ax.text(m.real, m.imag, text, rotation=ang, ha="center", va="center",
+            fontsize=8, color="0.1", **kw)
+
+
+def plot_drawing(design, ax=None, name: str | None = None):
+    """Dimensioned drawing of the built six-bar straight ahead: every link
+    length and the pivot spacing in mm, the wheels at the kingpins."""
+    fig, ax = new_axes(ax, equal=True, figsize=(8.0, 7.0))
+    sb = design.sixbar
+    z = _z(joint_states(design, [0.0]), 0)
+    track = abs(z["D"] - z["A"])
+    off = 0.06 * track
+    _links(ax, z, _SIX, color=COLORS[0], marker="o", ms=5, lw=2.2)
+    ax.plot([0, track], [0, 0], color="k", lw=2.5)
+    for k in "ASD":
+        ax.plot([z[k].real], [z[k].imag], marker="^", ms=10, color="k")
+    for k in "ASDPQF":
+        ax.annotate(k, (z[k].real, z[k].imag), xytext=(6, 6),
+                    textcoords="offset points", fontsize=10, weight="bold")
+    for K in ("A", "D"):
+        _wheel(ax, z[K], 0.0, 0.45 * track, 0.15 * track, color="0.35", lw=2)
+    lengths = {("A", "P"): sb.m, ("D", "Q"): sb.n, ("P", "F"): sb.p,
+               ("Q", "F"): sb.q, ("S", "F"): sb.r}
+    centre = np.mean([z[k] for k in "ASDPQF"])
+    for (a, b), L in lengths.items():
+        u = (z[b] - z[a]) / abs(z[b] - z[a])
+        mid = 0.5 * (z[a] + z[b])
+        out = abs(mid + 1j * u - centre) >= abs(mid - 1j * u - centre)
+        _dim(ax, z[a], z[b], f"{a}{b} = {L * 1e3:.1f}", off if out else -off)
+    _dim(ax, z["A"], z["S"], f"AS = {sb.s * 1e3:.1f}", -2.5 * off)
+    _dim(ax, z["S"], z["D"], f"SD = {(sb.d - sb.s) * 1e3:.1f}", -2.5 * off)
+    _dim(ax, z["A"], z["D"], f"AD = track = {sb.d * 1e3:.1f}", -4.0 * off)
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y, forward (mm)")
+    ax.set_title(f"focal six-bar straight ahead, dimensions in mm\n"
+                 f"wheelbase {design.wheelbase * 1e3:.0f} mm, lambda = "
+                 f"{sb.lambda_:.4f}; the four-bar is its theoretical equivalent",
+                 fontsize=9)
+    ax.grid(False)
+    return finish(fig, ax, name)
+
+
+def _cycle(lo: float, hi: float, frames: int) -> np.ndarray:
+    """phi1 (deg) through one steering cycle: 0 -> hi -> lo -> 0."""
+    t = np.linspace(0.0, 1.0, frames, endpoint=False)
+    return np.where(t < 0.25, 4 * t * hi,
+                    np.where(t < 0.75, hi + (t - 0.25) * 2 * (lo - hi),
+                             lo + (t - 0.75) * 4 * (-lo)))
+
+
+def animate_design(design, path, *, frames: int = 36, fps: int = 12,
+                   dpi: int = 60):
+    """Write a GIF (matplotlib's Pillow writer) of the four-bar (theoretical)
+    and the six-bar (built) moving through the steering range with the
+    wheels. Returns the path."""
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    house_style()
+    p1 = _cycle(*design.phi1_deg, frames)
+    js = joint_states(design, p1)
+    track = design.track * 1e3
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.6))
+    arts = []
+    for ax, pairs, title, col in ((axes[0], _FOUR, "four-bar: theoretical "
+                                   "equivalent", COLORS[1]),
+                                  (axes[1], _SIX, "focal six-bar: built",
+                                   COLORS[0])):
+        keys = sorted({k for pr in pairs for k in pr})
+        xs = np.concatenate([js[f"{k}_x_mm"] for k in keys])
+        ys = np.concatenate([js[f"{k}_y_mm"] for k in keys])
+        pad = 0.3 * track
+        ax.set_xlim(min(xs.min(), -pad), max(xs.max(), track + pad))
+        ax.set_ylim(min(ys.min(), -pad), max(ys.max(), pad))
+        ax.set_aspect("equal", adjustable="box")
+        ax.plot([0, track], [0, 0], color="k", lw=2)
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("x (mm)")
+        ax.set_ylabel("y, forward (mm)")
+        z = _z(js, 0)
+        lines = _links(ax, z, pairs, color=col, marker="o", ms=3, lw=1.8)
+        wheels = [_wheel(ax, z[K], 0.0, 0.45 * track, 0.15 * track,
+                         color="0.3", lw=2) for K in ("A", "D")]
+        arts.append((ax, pairs, lines, wheels))
+    label = fig.suptitle("")
+
+    def draw(i):
+        z = _z(js, i)
+        out = []
+        for ax, pairs, lines, wheels in arts:
+            for ln, (a, b) in zip(lines, pairs, strict=True):
+                ln.set_data([z[a].real, z[b].real], [z[a].imag, z[b].imag])
+            for w, K, ang in ((wheels[0], "A", js["phi1_deg"][i]),
+                              (wheels[1], "D", js["phi2_deg"][i])):
+                w.remove()
+                new = _wheel(ax, z[K], ang, 0.45 * track, 0.15 * track,
+                             color="0.3", lw=2)
+                wheels[wheels.index(w)] = new
+            out += lines + wheels
+        label.set_text(f"left wheel phi1 = {js['phi1_deg'][i]:6.2f} deg, right "
+                       f"wheel phi2 = {js['phi2_deg'][i]:6.2f} deg")
+        return out
+
+    anim = FuncAnimation(fig, draw, frames=frames, blit=False)
+    anim.save(str(path), writer=PillowWriter(fps=fps), dpi=dpi)
+    plt.close(fig)
+    return path
