@@ -142,3 +142,39 @@ def test_usage_error_with_newline_is_one_line(cli):
     code, _, err = cli(["fourbar", "--rho", "0.46", "a\nb"])
     assert code == 2
     assert len(err.splitlines()) == 1
+
+
+def test_certificate_is_opt_in(cli):
+    _, plain, _ = cli([*GOLDEN_ARGS, "--json", "--digits", "none"])
+    assert "certificate" not in json.loads(plain)
+    _, table, _ = cli([*GOLDEN_ARGS, "--digits", "none"])
+    _, proof, _ = cli([*GOLDEN_ARGS, "--digits", "none", "--certify"])
+    assert "certificate:" not in table and proof.startswith(table.rstrip("\n"))
+    assert "4 real roots proven" in proof and proof.count("y in [") == 4
+    _, out, _ = cli(["fourbar", "--help"])
+    out = " ".join(out.split())
+    assert "always" in out and "(default: 40)" in out
+
+
+# -- spherical: a table by default, --json for JSON ------------------------------
+
+def test_spherical_table_by_default_and_json_on_request(cli):
+    code, table, err = cli(["spherical", "--n", "20"])
+    assert code == 0 and err == ""
+    assert table.startswith("spherical drive (Sec. 4)")
+    assert "structural error: max" in table and "transmission quality" in table
+    code, out, _ = cli(["spherical", "--n", "20", "--json"])
+    d = json.loads(out)
+    keys = {"k1", "k2", "k3", "k4", "alpha1", "alpha2", "alpha3", "alpha4",
+            "theta0", "gamma0", "transmission_quality", "input_is_crank",
+            "output_is_crank", "max_error_deg", "rms_error_deg", "z", "n",
+            "spacing", "gamma_source"}
+    assert keys <= set(d)
+    assert f"{d['max_error_deg']:.5f}" in table
+
+
+def test_spherical_help_units(cli):
+    _, out, _ = cli(["spherical", "--help"])
+    out = " ".join(out.split())
+    assert "[-]" not in out and "(default: 50.0)" in out
+    assert "in deg" in out and "1/(m rad)" in out

@@ -188,6 +188,8 @@ def warnings(design, extremes=None, curve=None) -> list[str]:
                    f"< {t['transmission_quality_min']}: the linkage drives "
                    "poorly; try --root quality or another --root")
     sph = design.spherical
+    if design.drive_note:
+        out.append(f"no spherical drive: {design.drive_note}")
     if sph is not None and sph.quality < t["transmission_quality_min"]:
         out.append(f"drive transmission quality {sph.quality:.3f} < "
                    f"{t['transmission_quality_min']}: the spherical drive "

@@ -20,9 +20,13 @@ Pipeline, in three stages (each step a kinsym call; the rules are stated in
 
 ``root="chain"`` (default) runs stages 2-3 for both lambda roots; a root that
 cannot be completed is skipped with a note, and of the completed ones the
-root whose drive has the smaller max error is kept. A design that cannot be
-completed raises :class:`DesignRefusal`, naming the stage, the quantity and
-what to change.
+root whose drive has the smaller max error is kept. When neither root's drive
+can be built the six-bar is still what gets built: it is returned without a
+drive and ``drive_note`` (a warning) says why and what to change. A design
+that cannot be completed raises :class:`DesignRefusal`, naming the stage, the
+quantity and what to change; in chain mode only the four-bar stage (no
+assemblable minimum of z: a masked cell of ``kinsym chart``) or a six-bar
+that assembles on neither root can refuse.
 """
 
 from __future__ import annotations
@@ -183,6 +187,7 @@ class VehicleDesign:
     notes: list[str] = field(default_factory=list)
     root_mode: str = "chain"
     root: str = "short"  # the lambda root built ("short" or "long")
+    drive_note: str = ""  # why there is no spherical drive, when there is none
 
     @property
     def choice(self) -> Candidate:
@@ -217,6 +222,7 @@ class VehicleDesign:
             "spherical": (None if self.spherical is None else
                           {**self.spherical.to_dict(), "k": self.spherical_k}),
             "other_root": self.alternative,
+            "drive_note": self.drive_note,
             "rules": rules(self.root_mode),
             "notes": self.notes,
         }
@@ -421,6 +427,19 @@ def design_vehicle(wheelbase: float, track: float, max_inner_deg: float, *,
                 raise
             refusals.append(exc)
             notes.append(f"{r} lambda root skipped: {exc}")
+    drive_note = ""
+    if not done and len(modes) > 1 and all(e.stage == "drive" for e in refusals):
+        # chain mode: the six-bar is what gets built; without a drive that
+        # follows it, build the six-bar alone and say so
+        drive_note = ("drive stage: no lambda root's spherical drive can be "
+                      "built: " + " | ".join(e.quantity for e in refusals)
+                      + f"; to change: {refusals[0].fix}")
+        notes.append("six-bar built without a drive (the quality rule picks "
+                     "the lambda root)")
+        step("six-bar: quality root")
+        done.append(_complete(cands, "quality", rho_v, tr, rng, False,
+                              optimize_offsets, chain=True))
+        refusals = []
     if not done:
         first = refusals[0]
         raise DesignRefusal(first.stage, "no lambda root can be completed: "
@@ -446,6 +465,8 @@ def design_vehicle(wheelbase: float, track: float, max_inner_deg: float, *,
         alt = _other_root(c, rng, rho_v, tr)
     elif refusals:
         alt = {"error": str(refusals[0])}
+    elif drive_note:
+        alt = {"error": drive_note}
     if spherical and alt and "error" not in alt and root != "chain" and \
             alt["drive_max_error_deg"] < 0.5 * best.spherical.max_error_deg:
         notes.append(
@@ -463,7 +484,7 @@ def design_vehicle(wheelbase: float, track: float, max_inner_deg: float, *,
                          fourbar=fb, spherical=best.spherical,
                          spherical_k=best.k, io_deviation_deg=float(dev),
                          alternative=alt, notes=notes, root_mode=root,
-                         root=_built_root(best))
+                         root=_built_root(best), drive_note=drive_note)
 
 
 def _completion_summary(comp: _Completion, rng) -> dict:
