@@ -98,3 +98,40 @@ def test_batch_on_cluster_by_address(cluster):
     rho = np.linspace(0.3, 0.9, 9)
     _same(synthesize_chunks(rho, -35.0, 25.0, 20, client=addr, chunk=4),
           synthesize_batch(rho, -35.0, 25.0, 20), rtol=1e-10)
+
+
+def test_without_dask_everything_runs_locally(monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "distributed", None)  # import fails
+    with pytest.raises(InputError, match=r"kinsym\[dask\]"):
+        connect("tcp://127.0.0.1:8786")
+    assert design_chart([0.46], [40.0], n=20).valid.all()
+
+
+def test_chart_cli_with_scheduler_equals_local(cluster, tmp_path, capsys):
+    from kinsym.cli import main
+
+    args = ["chart", "--rho", "0.3:0.6:3", "--max-inner", "30:50:3", "--n", "20",
+            "--json"]
+    assert main([*args, "--out", str(tmp_path / "local")]) == 0
+    assert main([*args, "--out", str(tmp_path / "dask"), "--scheduler",
+                 cluster.scheduler.address]) == 0
+    capsys.readouterr()
+    local = (tmp_path / "local" / "chart.csv").read_text().splitlines()
+    remote = (tmp_path / "dask" / "chart.csv").read_text().splitlines()
+    assert len(local) == 10 and local[0] == remote[0]
+    for a, b in zip(local[1:], remote[1:], strict=True):
+        x, y = a.split(","), b.split(",")
+        assert x[:6] == y[:6]  # grid, range, validity, reason
+        for u, v in zip(x[6:], y[6:], strict=True):
+            assert float(u or 0) == pytest.approx(float(v or 0), rel=1e-9, abs=1e-12)
+
+
+def test_chart_cli_bad_scheduler_exits_2(capsys):
+    from kinsym.cli import main
+
+    rc = main(["chart", "--rho", "0.4", "--max-inner", "40", "--scheduler",
+               "127.0.0.1:8786"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1 and "scheduler" in err[0]
