@@ -20,9 +20,9 @@ import sympy as sp
 from kinsym.focal.position import fourbar_sigma2, gamma_from_phi1, joints
 from kinsym.focal.transmission import transmission_angles
 from kinsym.fourbar.kernels import kernels
-from kinsym.fourbar.structural import output_angle
 
 __all__ = ["THRESHOLDS", "EXPLAIN", "sixbar_lengths_mm", "joint_states",
+           "linkage_states",
            "transmission_extremes", "ackermann_curve", "turning_circle",
            "warnings", "built_dict", "JOINTS"]
 
@@ -62,30 +62,40 @@ def sixbar_lengths_mm(sb) -> dict[str, float]:
             "SD (d - s)": (sb.d - sb.s) * MM, "AD (track)": sb.d * MM}
 
 
-def joint_states(design, phi1_deg) -> dict[str, np.ndarray]:
-    """Joint coordinates (mm) and angles (deg) at the given phi1 (deg).
+def linkage_states(sixbar, phi1_deg, rho: float | None = None
+                   ) -> dict[str, np.ndarray]:
+    """Joint coordinates (mm, lengths taken in m) and angles (deg) of a focal
+    six-bar and its four-bar at the given phi1 (deg).
 
-    Keys: phi1_deg, phi2_deg (the linkage's, exact loop closure),
-    phi2_ideal_deg (eq. 3a), gamma_deg (SF from straight ahead), and
-    ``<J>_x_mm``, ``<J>_y_mm`` for every joint of JOINTS.
+    Keys: phi1_deg, phi2_deg (the four-bar's own output by exact loop
+    closure, eq. 7: sigma2 = pi/2 + beta - phi2), gamma_deg (SF from straight
+    ahead), ``<J>_x_mm`` and ``<J>_y_mm`` for every joint of JOINTS, and with
+    ``rho`` phi2_ideal_deg (eq. 3a).
     """
-    c, sb = design.choice, design.sixbar
     p1 = np.radians(np.atleast_1d(np.asarray(phi1_deg, dtype=float)))
-    p2 = output_angle(p1, c.x, c.y)[0]
-    ideal = np.asarray(kernels("numpy").phi2(p1, design.rho), dtype=float)
-    g = np.atleast_1d(gamma_from_phi1(sb, p1))
-    st = joints(sb, g)
-    fb = design.fourbar
+    g = np.atleast_1d(gamma_from_phi1(sixbar, p1))
+    st = joints(sixbar, g)
+    fb = sixbar.fourbar
     s1 = np.pi / 2 - (fb.beta + p1)  # eq. (7)
     s2 = np.asarray(fourbar_sigma2(fb, s1)[0], dtype=float)
+    p2 = np.angle(np.exp(1j * (np.pi / 2 + fb.beta - s2)))  # eq. (7), wrapped
     z = {"A": st.A, "D": st.D, "S": st.S, "P": st.P, "Q": st.Q, "F": st.F,
          "B": fb.a * np.exp(1j * s1), "C": fb.d + fb.b * np.exp(1j * s2)}
     out = {"phi1_deg": np.degrees(p1), "phi2_deg": np.degrees(p2),
-           "phi2_ideal_deg": np.degrees(ideal), "gamma_deg": np.degrees(g)}
+           "gamma_deg": np.degrees(g)}
+    if rho is not None:
+        ideal = np.asarray(kernels("numpy").phi2(p1, rho), dtype=float)
+        out["phi2_ideal_deg"] = np.degrees(ideal + 0 * p1)
     for k in JOINTS:
         out[f"{k}_x_mm"] = np.real(z[k]) * MM
         out[f"{k}_y_mm"] = np.imag(z[k]) * MM
     return out
+
+
+def joint_states(design, phi1_deg) -> dict[str, np.ndarray]:
+    """:func:`linkage_states` of the design's six-bar, with the ideal phi2
+    of its vehicle (eq. 3a)."""
+    return linkage_states(design.sixbar, phi1_deg, design.rho)
 
 
 def _angle(vertex, a, b):

@@ -9,12 +9,17 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from kinsym.design.built import JOINTS, ackermann_curve, joint_states
+from kinsym.design.built import (
+    JOINTS,
+    ackermann_curve,
+    joint_states,
+    linkage_states,
+)
 from kinsym.fourbar.structural import structural_error
 from kinsym.plotting.style import COLORS, finish, house_style, new_axes
 
 __all__ = ["plot_design", "plot_candidate_errors", "plot_ackermann",
-           "plot_drawing", "animate_design"]
+           "plot_drawing", "animate_design", "animate_linkage"]
 
 _SIX = (("A", "P"), ("P", "F"), ("S", "F"), ("D", "Q"), ("Q", "F"))
 _FOUR = (("A", "B"), ("B", "C"), ("D", "C"))
@@ -190,23 +195,23 @@ def _cycle(lo: float, hi: float, frames: int) -> np.ndarray:
                              lo + (t - 0.75) * 4 * (-lo)))
 
 
-def animate_design(design, path, *, frames: int = 36, fps: int = 12,
-                   dpi: int = 60):
-    """Write a GIF (matplotlib's Pillow writer) of the four-bar (theoretical)
-    and the six-bar (built) moving through the steering range with the
-    wheels. Returns the path."""
+def animate_linkage(sixbar, phi1_deg, path, *, frames: int = 36, fps: int = 12,
+                    dpi: int = 60, title: str = ""):
+    """Write a GIF (matplotlib's Pillow writer) of a four-bar (theoretical)
+    and its focal six-bar (built) moving through the steering range
+    ``phi1_deg`` = (lo, hi) in deg, with the wheels at A and D. Returns the
+    path."""
     from matplotlib.animation import FuncAnimation, PillowWriter
 
     house_style()
-    p1 = _cycle(*design.phi1_deg, frames)
-    js = joint_states(design, p1)
-    track = design.track * 1e3
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.6))
+    js = linkage_states(sixbar, _cycle(*phi1_deg, frames))
+    track = sixbar.d * 1e3
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.4))
     arts = []
-    for ax, pairs, title, col in ((axes[0], _FOUR, "four-bar: theoretical "
-                                   "equivalent", COLORS[1]),
-                                  (axes[1], _SIX, "focal six-bar: built",
-                                   COLORS[0])):
+    for ax, pairs, name, col in ((axes[0], _FOUR, "four-bar: theoretical "
+                                  "equivalent", COLORS[1]),
+                                 (axes[1], _SIX, "focal six-bar: built",
+                                  COLORS[0])):
         keys = sorted({k for pr in pairs for k in pr})
         xs = np.concatenate([js[f"{k}_x_mm"] for k in keys])
         ys = np.concatenate([js[f"{k}_y_mm"] for k in keys])
@@ -215,7 +220,7 @@ def animate_design(design, path, *, frames: int = 36, fps: int = 12,
         ax.set_ylim(min(ys.min(), -pad), max(ys.max(), pad))
         ax.set_aspect("equal", adjustable="box")
         ax.plot([0, track], [0, 0], color="k", lw=2)
-        ax.set_title(title, fontsize=9)
+        ax.set_title(name, fontsize=9)
         ax.set_xlabel("x (mm)")
         ax.set_ylabel("y, forward (mm)")
         z = _z(js, 0)
@@ -231,18 +236,28 @@ def animate_design(design, path, *, frames: int = 36, fps: int = 12,
         for ax, pairs, lines, wheels in arts:
             for ln, (a, b) in zip(lines, pairs, strict=True):
                 ln.set_data([z[a].real, z[b].real], [z[a].imag, z[b].imag])
-            for w, K, ang in ((wheels[0], "A", js["phi1_deg"][i]),
-                              (wheels[1], "D", js["phi2_deg"][i])):
-                w.remove()
-                new = _wheel(ax, z[K], ang, 0.45 * track, 0.15 * track,
-                             color="0.3", lw=2)
-                wheels[wheels.index(w)] = new
+            for j, (K, ang) in enumerate((("A", js["phi1_deg"][i]),
+                                          ("D", js["phi2_deg"][i]))):
+                wheels[j].remove()
+                wheels[j] = _wheel(ax, z[K], ang, 0.45 * track, 0.15 * track,
+                                   color="0.3", lw=2)
             out += lines + wheels
-        label.set_text(f"left wheel phi1 = {js['phi1_deg'][i]:6.2f} deg, right "
-                       f"wheel phi2 = {js['phi2_deg'][i]:6.2f} deg")
+        label.set_text(f"{title}{'; ' if title else ''}left wheel phi1 = "
+                       f"{js['phi1_deg'][i]:6.2f} deg, right wheel phi2 = "
+                       f"{js['phi2_deg'][i]:6.2f} deg")
         return out
 
     anim = FuncAnimation(fig, draw, frames=frames, blit=False)
     anim.save(str(path), writer=PillowWriter(fps=fps), dpi=dpi)
     plt.close(fig)
     return path
+
+
+def animate_design(design, path, *, frames: int = 36, fps: int = 12,
+                   dpi: int = 60):
+    """:func:`animate_linkage` of a vehicle design's six-bar over its
+    steering range. Returns the path."""
+    return animate_linkage(design.sixbar, design.phi1_deg, path, frames=frames,
+                           fps=fps, dpi=dpi,
+                           title=f"wheelbase {design.wheelbase:g} m, track "
+                           f"{design.track:g} m")
