@@ -75,6 +75,8 @@ def test_design_recommendation_rule(design):
 @pytest.mark.parametrize("kw, name", [
     ({"wheelbase": -1.0, "track": 1.5, "max_inner_deg": 40}, "wheelbase"),
     ({"wheelbase": 2.6, "track": 30.0, "max_inner_deg": 40}, "track"),
+    ({"wheelbase": 1e-300, "track": 2e-301, "max_inner_deg": 40}, "wheelbase"),
+    ({"wheelbase": 1e300, "track": 2e299, "max_inner_deg": 40}, "track"),
     ({"wheelbase": 2.6, "track": 1.5, "max_inner_deg": 89.5}, "max_inner"),
     ({"wheelbase": 2.6, "track": 1.5, "max_inner_deg": float("nan")}, "max_inner"),
 ])

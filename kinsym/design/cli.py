@@ -32,10 +32,10 @@ def register(subparsers) -> None:
         "stage, the quantity and what to change. With --out DIR: "
         + ", ".join(FILES) + ".")
     p.add_argument("--wheelbase", type=float, required=True,
-                   help="wheelbase in m, > 0")
+                   help="wheelbase in m, 0.001..1000")
     p.add_argument("--track", type=float, required=True,
-                   help="kingpin track in m, 0 < track < 10 * wheelbase (the "
-                   "four-bar's a1)")
+                   help="kingpin track in m, 0.001..1000 and < 10 * wheelbase "
+                   "(the four-bar's a1)")
     p.add_argument("--max-inner", type=float, required=True,
                    help="maximum inner-wheel angle in deg, in (0, 89)")
     p.add_argument("--n", type=int, default=40,

@@ -185,17 +185,25 @@ def write_design(d: VehicleDesign, out_dir: str | Path, progress=None) -> list[P
         raise InputError(f"out={str(out)!r}: {exc.strerror}; allowed: a writable "
                          "directory") from None
     paths = [out / f for f in FILES]
-    step("writing design.md, design.json, joints.csv")
-    paths[0].write_text(markdown(d))
-    paths[1].write_text(json.dumps(d.to_dict(), indent=2))
-    write_joints_csv(d, paths[2])
-    step("drawing design.png and design.svg")
-    fig, _axes = plot_design(d, name=None)
-    fig.savefig(paths[3], dpi=100)
-    plt.close(fig)
-    fig, _ax = plot_drawing(d, name=None)
-    fig.savefig(paths[4])
-    plt.close(fig)
-    step("animating design.gif")
-    animate_design(d, paths[5])
+    try:
+        step("writing design.md, design.json, joints.csv")
+        paths[0].write_text(markdown(d))
+        paths[1].write_text(json.dumps(d.to_dict(), indent=2))
+        write_joints_csv(d, paths[2])
+        step("drawing design.png and design.svg")
+        fig, _axes = plot_design(d, name=None)
+        try:
+            fig.savefig(paths[3], dpi=100)
+        finally:
+            plt.close(fig)
+        fig, _ax = plot_drawing(d, name=None)
+        try:
+            fig.savefig(paths[4])
+        finally:
+            plt.close(fig)
+        step("animating design.gif")
+        animate_design(d, paths[5])
+    except OSError as exc:
+        raise InputError(f"out={str(out)!r}: cannot write ({exc.strerror or exc}); "
+                         "allowed: a writable directory with free space") from None
     return paths

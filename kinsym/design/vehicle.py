@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import partial
 
 import numpy as np
 
@@ -42,7 +43,6 @@ from kinsym.errors import (
     NumericalError,
     check_int,
     check_interval,
-    check_positive,
     collect,
 )
 from kinsym.focal import FocalSixBar, FourBar, fourbar_from_lengths, gamma_from_phi1
@@ -62,6 +62,7 @@ __all__ = ["VehicleDesign", "Candidate", "DesignRefusal", "design_vehicle",
            "MAX_INNER_RANGE", "ROOTS", "STAGES", "DRIVE_ERROR_LIMIT_DEG"]
 
 BALANCE_MAX = 5.0  # longest / shortest link of the built mechanism
+LENGTH_RANGE_M = (1e-3, 1e3)  # wheelbase and track, m, closed
 REDUCTION = 2.0  # N of the N:1 drive (Sec. 1)
 ROOTS = ("chain", "quality", "short", "long")
 STAGES = ("four-bar", "six-bar root", "drive")
@@ -230,10 +231,13 @@ class VehicleDesign:
         return out
 
 
+_length = partial(check_interval, closed=True)
+
+
 def _check(wheelbase, track, max_inner_deg, n):
     wb, tr, mi, n = collect([
-        (check_positive, "wheelbase", wheelbase),
-        (check_positive, "track", track),
+        (_length, "wheelbase", wheelbase, *LENGTH_RANGE_M),
+        (_length, "track", track, *LENGTH_RANGE_M),
         (check_interval, "max_inner", max_inner_deg, *MAX_INNER_RANGE),
         (check_int, "n", n, 5, 100_000),
     ])
@@ -385,7 +389,8 @@ def design_vehicle(wheelbase: float, track: float, max_inner_deg: float, *,
 
     Parameters
     ----------
-    wheelbase : a (m), > 0.        track : kingpin track b (m), 0 < b < 10 a.
+    wheelbase : a (m), in [1e-3, 1e3].
+    track : kingpin track b (m), in [1e-3, 1e3] and b < 10 a.
     max_inner_deg : maximum inner-wheel angle (deg), in (0, 89).
     n : data points for the design error (>= 5).
     refine : add the rms-structural and minimax refinements as candidates.
