@@ -3,9 +3,12 @@ CLI contract and the full example."""
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import io
 import json
 import math
+import sys
 
 import numpy as np
 import pytest
@@ -183,3 +186,21 @@ def test_cli_full_example(cli, tmp_path):
     assert float(rows[0]["rho"]) == 0.3 and float(rows[0]["max_inner_deg"]) == 30.0
     assert float(rows[41]["rho"]) == pytest.approx(0.305)
     assert float(rows[-1]["max_inner_deg"]) == 50.0
+
+
+class _Tty(io.StringIO):
+    def isatty(self):
+        return True
+
+
+@pytest.mark.parametrize("quiet", [False, True])
+def test_chart_progress_on_a_terminal_only(monkeypatch, tmp_path, quiet):
+    from kinsym.cli import main
+
+    tty = _Tty()
+    monkeypatch.setattr(sys, "stderr", tty)
+    args = ["chart", "--rho", "0.3:0.6:4", "--max-inner", "30:40:3", "--n", "20",
+            "--out", str(tmp_path), "--json", *(["--quiet"] if quiet else [])]
+    with contextlib.redirect_stdout(io.StringIO()):
+        assert main(args) == 0
+    assert ("cell" in tty.getvalue()) is not quiet
