@@ -85,14 +85,22 @@ def test_bad_inputs_raise(kw, name):
         design_vehicle(**kw)
 
 
-def test_cli_in_process_writes_every_file(tmp_path):
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory):
+    """The acceptance example written with --out and printed with --json."""
+    out_dir = tmp_path_factory.mktemp("design")
     buf = io.StringIO()
     with contextlib.redirect_stdout(buf):
-        rc = main([*ARGS, "--out", str(tmp_path), "--json"])
+        rc = main(["design", "--wheelbase", "2.6", "--track", "1.2", "--max-inner",
+                   "45", "--out", str(out_dir), "--json"])
+    return rc, json.loads(buf.getvalue()), out_dir
+
+
+def test_cli_in_process_writes_every_file(exported):
+    rc, out, tmp_path = exported
     assert rc == 0
-    out = json.loads(buf.getvalue())
     for key in ("rho", "phi1_range_deg", "recommended", "fourbar", "sixbar",
-                "spherical", "rules", "files"):
+                "spherical", "rules", "files", "built"):
         assert key in out
     for f in FILES:
         assert (tmp_path / f).stat().st_size > 0
@@ -120,14 +128,13 @@ def test_cli_in_process_bad_track_exits_2(capsys):
 
 
 def test_cli_subprocess_writes_files(tmp_path):
-    p = subprocess.run([sys.executable, "-m", "kinsym", *ARGS, "--no-refine",
-                        "--out", str(tmp_path)], capture_output=True, text=True,
-                       timeout=300)
+    p = subprocess.run([sys.executable, "-m", "kinsym", *ARGS, "--no-refine"],
+                       capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
-    assert "built: focal six-bar" in p.stdout and "wrote" in p.stdout
+    assert "built: focal six-bar" in p.stdout and "wrote" not in p.stdout
     assert "theoretical four-bar equivalent (not built)" in p.stdout
     assert p.stderr == ""  # no progress bar when stderr is not a terminal
-    assert {f.name for f in tmp_path.iterdir()} >= set(FILES)
+    assert not any(tmp_path.iterdir())
 
 
 # -- refusals and the chain mode ---------------------------------------------
@@ -237,23 +244,21 @@ def test_warnings_below_stated_thresholds(car45):
     assert any("transmission quality min(Q_l, Q_r) = 0.300 < 0.5" in x for x in w)
     assert THRESHOLDS["transmission_quality_min"] == 0.5
     assert not any("transmission quality min" in x for x in warnings(car45))
+    weak = replace(car45, spherical=replace(car45.spherical, quality=0.25))
+    assert any(x.startswith("drive transmission quality 0.250 < 0.5")
+               for x in warnings(weak))
 
 
-def test_exports_of_the_acceptance_example(tmp_path):
+def test_exports_of_the_acceptance_example(exported):
     import xml.etree.ElementTree as ET
 
     from PIL import Image
 
-    buf = io.StringIO()
-    with contextlib.redirect_stdout(buf):
-        rc = main(["design", "--wheelbase", "2.6", "--track", "1.2", "--max-inner",
-                   "45", "--out", str(tmp_path)])
+    rc, _out, tmp_path = exported
     assert rc == 0
-    assert "wrote" in buf.getvalue()
     svg = ET.parse(tmp_path / "design.svg").getroot()
     assert svg.tag.endswith("svg")
-    text = (tmp_path / "design.svg").read_text()
-    assert "dimensions in mm" in text or "dimensions" in text
+    assert "dimensions in mm" in (tmp_path / "design.svg").read_text()
     with Image.open(tmp_path / "design.gif") as im:
         assert im.format == "GIF" and im.n_frames >= 12
     header = (tmp_path / "joints.csv").read_text().splitlines()[0].split(",")

@@ -21,7 +21,8 @@ from kinsym.focal.position import fourbar_sigma2, gamma_from_phi1, joints
 from kinsym.focal.transmission import transmission_angles
 from kinsym.fourbar.kernels import kernels
 
-__all__ = ["THRESHOLDS", "EXPLAIN", "sixbar_lengths_mm", "joint_states",
+__all__ = ["THRESHOLDS", "EXPLAIN", "explain_label", "sixbar_lengths_mm",
+           "joint_states",
            "linkage_states",
            "transmission_extremes", "ackermann_curve", "turning_circle",
            "warnings", "built_dict", "JOINTS"]
@@ -53,6 +54,18 @@ EXPLAIN = {
     "transmission angle": "transmission angle = angle between the coupler and "
     "the driven link; 90 deg is ideal, near 0 or 180 deg the loop locks",
 }
+
+
+def explain_label(label: str) -> str:
+    """A candidate's label in plain words."""
+    i = label.split("#")[-1]
+    if label.startswith("minimax"):
+        return (f"the largest steering error made as small as possible, started "
+                f"from critical point {i} of the design error")
+    if label.startswith("rms optimum"):
+        return (f"the least rms steering error, started from critical point {i} "
+                "of the design error")
+    return f"critical point {i} of the design error z, a minimum (eq. 10a)"
 
 
 def sixbar_lengths_mm(sb) -> dict[str, float]:

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from kinsym.design.built import EXPLAIN, JOINTS, joint_states
+from kinsym.design.built import EXPLAIN, JOINTS, explain_label, joint_states
 from kinsym.design.vehicle import VehicleDesign, rules
 from kinsym.errors import InputError
 
@@ -115,6 +115,7 @@ def markdown(d: VehicleDesign) -> str:
         L.append(f"| {i} | {k.label} | {k.beta_deg:.4f} | {k.a2:.4f} | {k.a3:.4f} | "
                  f"{k.rms_deg:.5f} | {k.max_deg:.5f} | {k.built_balance:.3f} |")
     L += ["", "## The words", ""] + [f"- {v}" for v in EXPLAIN.values()]
+    L += [f"- '{k.label}': {explain_label(k.label)}" for k in d.candidates]
     L += ["", "## Rules and assumptions", ""] + [f"- {r}" for r in rules(d.root_mode)]
     L += [f"- note: {n}" for n in d.notes]
     return "\n".join(L) + "\n"
@@ -123,6 +124,7 @@ def markdown(d: VehicleDesign) -> str:
 def text_summary(d: VehicleDesign, paths: list[Path] | None = None) -> str:
     """A few lines for the terminal: what gets built first."""
     from kinsym.design.built import (
+        explain_label,
         sixbar_lengths_mm,
         transmission_extremes,
         turning_circle,
@@ -142,8 +144,8 @@ def text_summary(d: VehicleDesign, paths: list[Path] | None = None) -> str:
                      for k, v in ext.items()),
          f"turning-circle diameter {turning_circle(d)['diameter_m']:.2f} m (outer "
          "kingpin)",
-         f"steering error ({c.label}): rms {c.rms_deg:.5f} deg, max "
-         f"{c.max_deg:.5f} deg",
+         f"steering error of '{c.label}' ({explain_label(c.label)}): rms "
+         f"{c.rms_deg:.5f} deg, max {c.max_deg:.5f} deg",
          f"theoretical four-bar equivalent (not built): a2 = a4 = {c.a2:.4f} m, "
          f"a3 = {c.a3:.4f} m, beta = {c.beta_deg:.4f} deg"]
     if d.spherical is not None:

@@ -195,7 +195,7 @@ def _cycle(lo: float, hi: float, frames: int) -> np.ndarray:
                              lo + (t - 0.75) * 4 * (-lo)))
 
 
-def animate_linkage(sixbar, phi1_deg, path, *, frames: int = 36, fps: int = 12,
+def animate_linkage(sixbar, phi1_deg, path, *, frames: int = 24, fps: int = 8,
                     dpi: int = 60, title: str = ""):
     """Write a GIF (matplotlib's Pillow writer) of a four-bar (theoretical)
     and its focal six-bar (built) moving through the steering range
@@ -221,6 +221,7 @@ def animate_linkage(sixbar, phi1_deg, path, *, frames: int = 36, fps: int = 12,
         ax.set_aspect("equal", adjustable="box")
         ax.plot([0, track], [0, 0], color="k", lw=2)
         ax.set_title(name, fontsize=9)
+        ax.locator_params(nbins=4)
         ax.set_xlabel("x (mm)")
         ax.set_ylabel("y, forward (mm)")
         z = _z(js, 0)
@@ -253,7 +254,7 @@ def animate_linkage(sixbar, phi1_deg, path, *, frames: int = 36, fps: int = 12,
     return path
 
 
-def animate_design(design, path, *, frames: int = 36, fps: int = 12,
+def animate_design(design, path, *, frames: int = 24, fps: int = 8,
                    dpi: int = 60):
     """:func:`animate_linkage` of a vehicle design's six-bar over its
     steering range. Returns the path."""
