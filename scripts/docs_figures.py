@@ -32,7 +32,7 @@ def main(out: Path) -> list[Path]:
     paths.append(out / "design.png")
     fig.savefig(paths[-1], dpi=DPI)
     plt.close(fig)
-    paths.append(animate_design(d, out / "design.gif", frames=24, dpi=48))
+    paths.append(animate_design(d, out / "design.gif", frames=24, dpi=60))
     chart = design_chart(*(list(v) for v in ([0.3 + 0.05 * i for i in range(11)],
                                              [30.0 + 2.0 * j for j in range(11)])))
     fig, _ = plot_design_chart(chart, "max_err")
