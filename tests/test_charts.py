@@ -1,11 +1,14 @@
-"""Design charts (issue 6): range convention, agreement with synthesize,
-masking, CSV, CLI contract and the full example."""
+"""Design charts: range convention, agreement with synthesize, masking, CSV,
+CLI contract and the full example."""
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import io
 import json
 import math
+import sys
 
 import numpy as np
 import pytest
@@ -14,7 +17,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from kinsym.charts import CSV_COLUMNS, QUANTITIES, design_chart, range_for_max_inner
-from kinsym.charts.derivation import m, mirror_defect, range_ends
+from kinsym.design.derive import delta as m
+from kinsym.design.derive import range_ends, symmetry_residual
 from kinsym.errors import InputError
 from kinsym.fourbar import synthesize
 from kinsym.fourbar.derive_steering import steering_condition
@@ -24,7 +28,7 @@ from kinsym.symbols import phi1, phi2, rho
 # -- the range convention, derived -------------------------------------------
 
 def test_mirror_symmetry_of_steering_condition():
-    assert sp.simplify(mirror_defect()) == 0
+    assert symmetry_residual() == 0
 
 
 def test_range_ends_satisfy_steering_condition_and_cot_form():
@@ -182,3 +186,21 @@ def test_cli_full_example(cli, tmp_path):
     assert float(rows[0]["rho"]) == 0.3 and float(rows[0]["max_inner_deg"]) == 30.0
     assert float(rows[41]["rho"]) == pytest.approx(0.305)
     assert float(rows[-1]["max_inner_deg"]) == 50.0
+
+
+class _Tty(io.StringIO):
+    def isatty(self):
+        return True
+
+
+@pytest.mark.parametrize("quiet", [False, True])
+def test_chart_progress_on_a_terminal_only(monkeypatch, tmp_path, quiet):
+    from kinsym.cli import main
+
+    tty = _Tty()
+    monkeypatch.setattr(sys, "stderr", tty)
+    args = ["chart", "--rho", "0.3:0.6:4", "--max-inner", "30:40:3", "--n", "20",
+            "--out", str(tmp_path), "--json", *(["--quiet"] if quiet else [])]
+    with contextlib.redirect_stdout(io.StringIO()):
+        assert main(args) == 0
+    assert ("cell" in tty.getvalue()) is not quiet
