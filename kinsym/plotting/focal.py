@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from kinsym.plotting.style import COLORS, finish, new_axes
+from kinsym.plotting.style import COLORS, finish, fit_title, new_axes
+from kinsym.plotting.style import label as _L
 
 __all__ = [
     "plot_focal_linkage",
@@ -20,11 +21,16 @@ def _seg(ax, z1, z2, **kw):
     ax.plot([z1.real, z2.real], [z1.imag, z2.imag], **kw)
 
 
-def _pivot(ax, z, label=None):
-    ax.plot([z.real], [z.imag], marker="^", ms=8, color="k", ls="none")
+def _pivot(ax, z, label=None, ms=8):
+    ax.plot([z.real], [z.imag], marker="^", ms=ms, color="k", ls="none")
     if label:
-        ax.annotate(label, (z.real, z.imag), xytext=(4, -12),
-                    textcoords="offset points")
+        ax.annotate(label, (z.real, z.imag), xytext=(0, -6), ha="center",
+                    va="top", textcoords="offset points")
+
+
+def _xy_labels(ax):
+    ax.set_xlabel(_L("x", "m"))
+    ax.set_ylabel(_L("y", "m"))
 
 
 def _draw_sixbar(ax, st, i=0, color=COLORS[0], labels=True, alpha=1.0):
@@ -40,13 +46,15 @@ def _draw_sixbar(ax, st, i=0, color=COLORS[0], labels=True, alpha=1.0):
 
 
 def plot_focal_linkage(sixbar, gamma: float = 0.0, *, show_fourbar: bool = True,
-                       ax=None, name: str | None = "focal_linkage"):
-    """Figs. 7/8: the four-bar ABCD (dashed) and its focal six-bar APFSDQF."""
+                       ax=None, name: str | None = "focal_linkage",
+                       labels: bool = True):
+    """Figs. 7/8: the four-bar ABCD (dashed) and its focal six-bar APFSDQF.
+    ``labels=False`` leaves the joint letters off (small panels)."""
     from kinsym.focal.position import fourbar_sigma2, joints
 
     fig, ax = new_axes(ax, equal=True)
     st = joints(sixbar, gamma)
-    z = _draw_sixbar(ax, st)
+    z = _draw_sixbar(ax, st, labels=labels)
     fb = sixbar.fourbar
     if show_fourbar:
         s1 = float(st.theta1[0])
@@ -57,15 +65,16 @@ def plot_focal_linkage(sixbar, gamma: float = 0.0, *, show_fourbar: bool = True,
         _seg(ax, 0j, B, **kw)
         _seg(ax, B, C, **kw)
         _seg(ax, fb.d + 0j, C, **kw)
-        for k, w in (("B", B), ("C", C)):
-            ax.annotate(k, (w.real, w.imag), xytext=(4, 4), textcoords="offset points")
+        if labels:
+            for k, w in (("B", B), ("C", C)):
+                ax.annotate(k, (w.real, w.imag), xytext=(4, 4),
+                            textcoords="offset points")
     _seg(ax, 0j, fb.d + 0j, color="k", lw=1)
     for k in "ADS":
-        _pivot(ax, z[k], k)
-    ax.set_title(f"focal six-bar, s = {sixbar.s:g}, "
-                 f"gamma = {np.degrees(gamma):.1f} deg")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
+        _pivot(ax, z[k], k if labels else None, ms=8 if labels else 6)
+    fit_title(ax, rf"focal six-bar, $s$ = {sixbar.s:g} m, "
+              rf"$\gamma$ = {np.degrees(gamma):.1f}°")
+    _xy_labels(ax)
     return finish(fig, ax, name)
 
 
@@ -87,10 +96,9 @@ def plot_focal_extremes(sixbar, phi1_deg=None, *, ax=None,
     _draw_sixbar(ax, st0, color="0.6", labels=False, alpha=0.5)
     for k, w in (("A", 0j), ("S", sixbar.s + 0j), ("D", sixbar.d + 0j)):
         _pivot(ax, w, k)
-    ax.set_title(f"extreme positions: gamma1 = {np.degrees(g1):.2f}, "
-                 f"gamma2 = {np.degrees(g2):.2f} deg")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
+    fit_title(ax, rf"extreme positions: $\gamma_1$ = {np.degrees(g1):.2f}°, "
+              rf"$\gamma_2$ = {np.degrees(g2):.2f}°")
+    _xy_labels(ax)
     return finish(fig, ax, name)
 
 
@@ -114,30 +122,57 @@ def plot_general_focal(gf, gamma: float = 0.0, *, ax=None,
                     textcoords="offset points")
     for k in ("A", "D", "S'"):
         _pivot(ax, J[k], k)
-    ax.set_title(f"general form: mu = {gf.mu_g:.4f}, varphi1 = "
-                 f"{np.degrees(gf.varphi1):.0f}, "
-                 f"varphi2 = {np.degrees(gf.varphi2):.0f} deg")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
+    fit_title(ax, rf"general form: $\mu$ = {gf.mu_g:.4f}, "
+              rf"$\varphi_1'$ = {np.degrees(gf.varphi1):.0f}°, "
+              rf"$\varphi_2'$ = {np.degrees(gf.varphi2):.0f}°")
+    _xy_labels(ax)
     return finish(fig, ax, name)
 
 
 def plot_focal_strip(sixbar, phi1_values_deg=(-40, -20, 0, 15, 31.1918), *,
                      name: str | None = "focal_strip"):
-    """A strip of configurations across the steering range (four-bar dashed)."""
+    """A strip of configurations across the steering range: the six-bar solid,
+    its four-bar dashed; joint letters on the first panel only, one legend."""
     import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
 
     from kinsym.focal.position import gamma_from_phi1
+    from kinsym.plotting.style import house_style
 
-    fig, axes = plt.subplots(1, len(phi1_values_deg),
-                             figsize=(2.6 * len(phi1_values_deg), 3.2))
-    for ax, ph in zip(axes, phi1_values_deg, strict=True):
+    house_style()
+    k = len(phi1_values_deg)
+    cols = min(k, 3)
+    rows = -(-k // cols)
+    fig, grid = plt.subplots(rows, cols, figsize=(3.6 * cols, 3.1 * rows + 0.4),
+                             squeeze=False)
+    axes = list(grid.ravel()[:k])
+    for ax in grid.ravel()[k:]:
+        ax.set_axis_off()
+    for j, (ax, ph) in enumerate(zip(axes, phi1_values_deg, strict=True)):
         g = gamma_from_phi1(sixbar, np.radians(ph))
-        plot_focal_linkage(sixbar, g, ax=ax, name=None)
-        ax.set_title(f"phi1 = {ph:g} deg", fontsize=9)
-        ax.set_xlabel("")
-        ax.set_ylabel("")
-    fig.tight_layout()
+        plot_focal_linkage(sixbar, g, ax=ax, name=None, labels=j == 0)
+        fit_title(ax, rf"$\varphi_1$ = {ph:g}°, $\gamma$ = {np.degrees(g):.1f}°",
+                  fontsize=10)
+        ax.xaxis.set_major_locator(plt.MaxNLocator(3))
+        ax.yaxis.set_major_locator(plt.MaxNLocator(4))
+        _xy_labels(ax)
+    lims = np.array([ax.dataLim.extents for ax in axes])  # one scale for all
+    pad = 0.06 * max(np.ptp(lims[:, [0, 2]]), np.ptp(lims[:, [1, 3]]))
+    for ax in axes:
+        ax.set_aspect("equal", adjustable="box")
+        ax.set_xlim(lims[:, 0].min() - pad, lims[:, 2].max() + pad)
+        ax.set_ylim(lims[:, 1].min() - pad, lims[:, 3].max() + pad)
+    handles = [Line2D([], [], color=COLORS[0], lw=2, label="focal six-bar"),
+               Line2D([], [], color=COLORS[1], lw=1.2, ls="--",
+                      label="four-bar ABCD"),
+               Line2D([], [], color="k", marker="^", ls="none",
+                      label="ground pivots A, S, D")]
+    if k < rows * cols:  # the legend takes the first free cell
+        grid.ravel()[k].legend(handles=handles, loc="center")
+        fig.tight_layout()
+    else:
+        fig.legend(handles=handles, loc="lower center", ncol=3)
+        fig.tight_layout(rect=(0, 0.08, 1, 1))
     return finish(fig, axes, name)
 
 
@@ -146,25 +181,43 @@ def plot_quality_curve(curve, *, paper_max: float | None = 0.83, ax=None,
     """Fig. 11: transmission quality Q_l, Q_r against s."""
     fig, ax = new_axes(ax)
     ok = curve.ok
-    ax.plot(curve.s[ok], curve.Q_l[ok], label="Q_l")
-    ax.plot(curve.s[ok], curve.Q_r[ok], ls="--", label="Q_r")
+    ax.plot(curve.s[ok], curve.Q_l[ok], label=r"$Q_l$ (left)")
+    ax.plot(curve.s[ok], curve.Q_r[ok], ls="--", label=r"$Q_r$ (right)")
     i = curve.argmax()
     ax.plot([curve.s[i]], [curve.Q_l[i]], "o", color=COLORS[2],
-            label=f"max {curve.Q_l[i]:.4f} at s = {curve.s[i]:.3f}")
+            label=f"max {curve.Q_l[i]:.4f} at s = {curve.s[i]:.3f} m")
     if paper_max is not None:
         ax.axhline(paper_max, color="0.5", lw=0.8, ls=":", label=f"paper {paper_max}")
-    ax.set_xlabel("s (m)")
-    ax.set_ylabel("transmission quality")
-    ax.legend()
+    ax.set_xlabel(_L("s", "m"))
+    ax.set_ylabel(_L("transmission quality Q", "-"))
+    fit_title(ax, "transmission quality against the position s of S")
+    ax.legend(loc="lower center")
     return finish(fig, ax, name)
 
 
 def plot_io_deviation(check, *, ax=None, name: str | None = "focal_io_deviation"):
-    """Simulated six-bar DQ angle minus the four-bar's DC angle vs gamma."""
+    """|six-bar DQ angle - four-bar DC angle| against gamma on a log axis, with
+    the float64 round-off floor (machine epsilon times the largest angle)
+    marked; exact zeros are drawn at the bottom edge."""
     fig, ax = new_axes(ax)
-    dev = np.degrees(np.angle(np.exp(1j * (check.theta2 - check.sigma2))))
-    ax.plot(np.degrees(check.gamma), dev)
-    ax.set_xlabel("gamma (deg)")
-    ax.set_ylabel("theta2 - sigma2 (deg)")
-    ax.set_title(f"max |deviation| = {check.max_io_deviation_deg:.2e} deg")
+    dev = np.abs(np.degrees(np.angle(np.exp(1j * (check.theta2 - check.sigma2)))))
+    g = np.degrees(check.gamma)
+    eps = np.finfo(float).eps
+    floor = eps * float(np.max(np.abs(np.degrees(check.theta2)))) or eps
+    bottom = 0.1 * min(floor, float(dev[dev > 0].min()) if (dev > 0).any() else floor)
+    zero = dev == 0
+    ax.semilogy(g[~zero], dev[~zero], ".", ms=2.5, color=COLORS[0],
+                label=r"$|\theta_2 - \sigma_2|$")
+    if zero.any():
+        ax.plot(g[zero], np.full(zero.sum(), bottom), "|", ms=5, color=COLORS[2],
+                label=f"exactly 0 ({zero.sum()} of {dev.size})")
+    ax.axhline(floor, color=COLORS[1], ls="--", lw=1.2,
+               label=f"float64 floor: eps × max angle = {floor:.1e}°")
+    top = max(float(dev.max()), floor) * 1e3
+    ax.set_ylim(bottom * 0.5, top)
+    ax.set_xlabel(_L("gamma", "deg"))
+    ax.set_ylabel(_L(r"$|\theta_2 - \sigma_2|$", "deg"))
+    fit_title(ax, "six-bar DQ vs four-bar DC angle: max "
+              f"{check.max_io_deviation_deg:.1e}°")
+    ax.legend(loc="upper right", fontsize=8)
     return finish(fig, ax, name)

@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 
 from kinsym.fourbar.structural import structural_error
-from kinsym.plotting.style import COLORS, finish, new_axes
+from kinsym.plotting.style import COLORS, finish, fit_title, new_axes
+from kinsym.plotting.style import label as _L
 
 __all__ = ["plot_convergence", "plot_refined_errors"]
 
@@ -23,10 +24,10 @@ def plot_convergence(conv, ax=None, name: str | None = "refine_convergence"):
     ax.loglog(n, s, "s--", color=COLORS[2], ms=4,
               label="design(n) vs structural optimum on the same n points")
     ax.axhline(conv.limit_distance_xy, color=COLORS[1], ls=":",
-               label=f"limit n -> inf: {conv.limit_distance_xy:.2e}")
-    ax.set_xlabel("n (data points)")
-    ax.set_ylabel("distance in (x, y)")
-    ax.set_title(f"design vs structural optimum, rho = {conv.rho:g}")
+               label=f"limit n → ∞: {conv.limit_distance_xy:.2e}")
+    ax.set_xlabel(_L("number of data points n", "-"))
+    ax.set_ylabel(_L("distance in (x, y)", "-"))
+    fit_title(ax, rf"design vs structural optimum, $\rho$ = {conv.rho:g}")
     ax.legend(fontsize=8)
     return finish(fig, ax, name)
 
@@ -39,9 +40,10 @@ def plot_refined_errors(rho: float, phi1_deg, linkages, ax=None,
     for i, (label, x, y) in enumerate(linkages):
         se = structural_error(x, y, rho, *phi1_deg)
         ax.plot(np.degrees(se.phi1), np.degrees(se.error), color=COLORS[i % 8],
-                label=f"{label}: max {se.max_deg:.4f} deg, rms {se.rms_deg:.5f} deg")
+                label=f"{label}: max {se.max_deg:.4f}°, rms {se.rms_deg:.5f}°")
     ax.axhline(0, color="0.5", lw=0.8)
-    ax.set_xlabel("phi1 (deg)")
-    ax.set_ylabel("structural error (deg)")
+    ax.set_xlabel(_L("phi1", "deg"))
+    ax.set_ylabel(_L("structural error", "deg"))
+    fit_title(ax, "structural error of the design, rms and minimax optima")
     ax.legend(fontsize=8)
     return finish(fig, ax, name)
