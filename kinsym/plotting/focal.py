@@ -21,11 +21,17 @@ def _seg(ax, z1, z2, **kw):
     ax.plot([z1.real, z2.real], [z1.imag, z2.imag], **kw)
 
 
+_PIVOT_TEXT = {"S": dict(xytext=(5, 4), ha="left", va="bottom"),
+               "S'": dict(xytext=(7, 0), ha="left", va="center"),
+               "A": dict(xytext=(-3, -6), ha="right", va="top"),
+               "D": dict(xytext=(3, -6), ha="left", va="top")}
+
+
 def _pivot(ax, z, label=None, ms=8):
     ax.plot([z.real], [z.imag], marker="^", ms=ms, color="k", ls="none")
     if label:
-        ax.annotate(label, (z.real, z.imag), xytext=(0, -6), ha="center",
-                    va="top", textcoords="offset points")
+        kw = _PIVOT_TEXT.get(label, dict(xytext=(0, -6), ha="center", va="top"))
+        ax.annotate(label, (z.real, z.imag), textcoords="offset points", **kw)
 
 
 def _xy_labels(ax):
@@ -40,8 +46,11 @@ def _draw_sixbar(ax, st, i=0, color=COLORS[0], labels=True, alpha=1.0):
         _seg(ax, z[a], z[b], **kw)
     if labels:
         for k in "PQF":
-            ax.annotate(k, (z[k].real, z[k].imag), xytext=(4, 4),
+            side = k == "F"  # F hangs under S: its letter goes to the right
+            ax.annotate(k, (z[k].real, z[k].imag), xytext=(6, 0) if side else (4, 4),
+                        va="center" if side else "bottom",
                         textcoords="offset points")
+    ax.margins(0.1)  # keep the joint letters inside the axes
     return z
 
 
@@ -157,7 +166,7 @@ def plot_focal_strip(sixbar, phi1_values_deg=(-40, -20, 0, 15, 31.1918), *,
         ax.yaxis.set_major_locator(plt.MaxNLocator(4))
         _xy_labels(ax)
     lims = np.array([ax.dataLim.extents for ax in axes])  # one scale for all
-    pad = 0.06 * max(np.ptp(lims[:, [0, 2]]), np.ptp(lims[:, [1, 3]]))
+    pad = 0.1 * max(np.ptp(lims[:, [0, 2]]), np.ptp(lims[:, [1, 3]]))
     for ax in axes:
         ax.set_aspect("equal", adjustable="box")
         ax.set_xlim(lims[:, 0].min() - pad, lims[:, 2].max() + pad)

@@ -82,6 +82,7 @@ def plot_fourbar(x: float, y: float, phi1_deg: float = 0.0, a1: float = 1.0,
     fit_title(ax, rf"four-bar at $\varphi_1$ = {phi1_deg:.1f}°, $\varphi_2$ = "
               rf"{np.degrees(p2):.2f}°, $\beta$ = {np.degrees(beta):.2f}°, "
               rf"$a_2 = a_4$ = {a1 * a2n:.4f}")
+    ax.margins(0.12)  # room for the joint letters inside the axes
     unit = length_unit or ("a1" if a1 == 1.0 else "m")
     ax.set_xlabel(_L("X", "$a_1$" if unit == "a1" else unit))
     ax.set_ylabel(_L("Y", "$a_1$" if unit == "a1" else unit))
@@ -104,6 +105,8 @@ def plot_structural_errors(result, indices=None, ax=None, name: str | None = Non
     ax.axhline(0, color="0.5", lw=0.8)
     ax.set_xlabel(_L("phi1", "deg"))
     ax.set_ylabel(_L("structural error", "deg"))
+    fit_title(ax, rf"structural error over $\varphi_1$ in [{p.lo_deg:g}°, "
+              rf"{p.hi_deg:g}°], $\rho$ = {p.rho:g}")
     ax.legend()
     return finish(fig, ax, name)
 

@@ -133,19 +133,23 @@ def fit_title(ax, text: str, *, min_size: float = 7.0, width: float = 0.98,
     if fits():
         return t
     parts = text.split(", ")
-    for lines in (2, 3):
-        if len(parts) >= lines:
-            per = -(-len(parts) // lines)
-            wrapped = "\n".join(", ".join(parts[i:i + per])
-                                for i in range(0, len(parts), per))
-            t.set_text(wrapped)
-            if fits():
-                return t
-    if "\n" not in t.get_text() and len(parts) == 1:
+
+    def wrap(lines: int) -> None:
+        per = -(-len(parts) // lines)
+        t.set_text("\n".join(", ".join(parts[i:i + per])
+                             for i in range(0, len(parts), per)))
+
+    for lines in range(2, min(3, len(parts)) + 1):
+        wrap(lines)
+        if fits():
+            return t
+    if len(parts) == 1:
         t.set_text(textwrap.fill(text, max(20, len(text) // 2 + 1)))
     while not fits() and size > min_size:
         size -= 0.5
         t.set_fontsize(size)
+    if not fits() and len(parts) > 3:  # last resort: one line per part
+        wrap(len(parts))
     return t
 
 
@@ -176,13 +180,29 @@ def _is_colorbar(ax) -> bool:
     return ax.get_label() == "<colorbar>"
 
 
+def _hidden_tick_labels(fig) -> set[int]:
+    """ids of tick labels whose tick lies outside the view (never drawn)."""
+    hidden: set[int] = set()
+    for ax in fig.axes:
+        for axis in ax._axis_map.values() if hasattr(ax, "_axis_map") else ():
+            lo, hi = sorted(axis.get_view_interval())
+            tol = 1e-9 * max(1.0, abs(hi - lo))
+            for ticks, locs in ((axis.get_major_ticks(), axis.get_majorticklocs()),
+                                (axis.get_minor_ticks(), axis.get_minorticklocs())):
+                for tick, loc in zip(ticks, locs, strict=False):
+                    if not lo - tol <= loc <= hi + tol:
+                        hidden.update({id(tick.label1), id(tick.label2)})
+    return hidden
+
+
 def _texts(fig, r):
     """Visible, non-empty text artists of ``fig`` with their window boxes."""
     from matplotlib.text import Text
 
+    hidden = _hidden_tick_labels(fig)
     out = []
     for t in fig.findobj(Text):
-        if not t.get_visible() or not t.get_text().strip():
+        if not t.get_visible() or not t.get_text().strip() or id(t) in hidden:
             continue
         if t.figure is None:
             continue
@@ -212,7 +232,10 @@ def figure_problems(fig, *, overlap: float = 0.2, zlabel: bool = True
       (or, for 3-D axes, a z label);
     - two pieces of text whose boxes overlap by more than ``overlap`` of the
       smaller one (tick labels, labels, titles, annotations, legend entries);
-    - text reaching outside the figure, or an annotation outside its axes.
+    - an annotation reaching outside its axes (a neighbour may hide it).
+
+    Figures are written with a tight bounding box, so text beyond the
+    figure's nominal edge is kept and not reported.
     """
     problems: list[str] = []
     for i, ax in enumerate(fig.axes):
@@ -229,11 +252,6 @@ def figure_problems(fig, *, overlap: float = 0.2, zlabel: bool = True
     if r is None:
         return problems
     texts = _texts(fig, r)
-    fb = fig.bbox
-    for t, bb in texts:
-        if (bb.x0 < fb.x0 - 1 or bb.y0 < fb.y0 - 1 or bb.x1 > fb.x1 + 1
-                or bb.y1 > fb.y1 + 1):
-            problems.append(f"text {t.get_text()!r} reaches outside the figure")
     from matplotlib.text import Annotation
 
     for t, bb in texts:
