@@ -6,7 +6,13 @@ STAMP  := $(VENV)/.installed
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
 
-.PHONY: setup test test-steps reproduce lab bench lint clean
+.PHONY: setup test test-steps notebooks reproduce lab bench lint clean
+
+# nbval, non-lax: every committed output of an executed cell must be what the
+# current code prints (volatile parts sanitized); unexecuted cells only run.
+INLINE := module://matplotlib_inline.backend_inline
+NBVAL  := $(PY) -m pytest -p no:cacheprovider --nbval --nbval-current-env \
+          --nbval-sanitize-with notebooks/nbval_sanitize.cfg notebooks
 
 setup: $(STAMP)
 
@@ -23,7 +29,12 @@ test: $(STAMP)
 test-steps:
 	$(PY) -m ruff check kinsym tests scripts benchmarks
 	$(PY) -m pytest tests
-	$(PY) -m pytest --nbval-lax --nbval-current-env notebooks
+	MPLBACKEND=$(INLINE) $(NBVAL)
+
+# execute every notebook in place on the kinsym kernel (outputs committed so a
+# code host shows them); make test then fails when one goes stale
+notebooks: $(STAMP)
+	$(PY) scripts/notebooks.py
 
 reproduce: $(STAMP)
 	$(PY) scripts/timed.py reproduce -- $(PY) scripts/reproduce.py
