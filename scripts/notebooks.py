@@ -43,10 +43,14 @@ def find(paths: list[str]) -> list[Path]:
     out = []
     for p in map(Path, paths):
         if p.suffix != ".ipynb" or not p.is_file():
-            raise SystemExit(f"notebooks.py: notebook={str(p)!r} is not an .ipynb "
-                             "file; allowed: paths of existing notebooks")
+            raise BadInput(f"notebooks.py: notebook={str(p)!r} is not an .ipynb "
+                           "file; allowed: paths of existing notebooks")
         out.append(p)
     return out
+
+
+class BadInput(ValueError):
+    """A bad command-line argument: one line on stderr, exit code 2."""
 
 
 def read(path: Path):
@@ -178,7 +182,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.max_kb <= 0 or args.timeout <= 0:
         ap.error(f"--max-kb={args.max_kb} / --timeout={args.timeout}: both must "
                  "be > 0")
-    paths = find(args.notebooks)
+    try:
+        paths = find(args.notebooks)
+    except BadInput as exc:
+        print(exc, file=sys.stderr)
+        return 2
     if args.kernelspec_only:
         for p in paths:
             nb = read(p)

@@ -84,8 +84,8 @@ def plot_fourbar(x: float, y: float, phi1_deg: float = 0.0, a1: float = 1.0,
               rf"$a_2 = a_4$ = {a1 * a2n:.4f}")
     ax.margins(0.12)  # room for the joint letters inside the axes
     unit = length_unit or ("a1" if a1 == 1.0 else "m")
-    ax.set_xlabel(_L("X", "$a_1$" if unit == "a1" else unit))
-    ax.set_ylabel(_L("Y", "$a_1$" if unit == "a1" else unit))
+    ax.set_xlabel(_L("$X$", "$a_1$" if unit == "a1" else unit))
+    ax.set_ylabel(_L("$Y$", "$a_1$" if unit == "a1" else unit))
     return finish(fig, ax, name)
 
 
