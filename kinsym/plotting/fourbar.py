@@ -152,7 +152,7 @@ def plot_octic(result, ax=None, name: str | None = None):
     ax.set_ylabel(_L("octic / max |octic|", "-"))
     fit_title(ax, f"octic (16): {len(cps)} real roots (signed-log axis, "
               f"linear within ±{lin:.0e})")
-    ax.legend(loc="lower left", fontsize=8)
+    ax.legend(loc="upper left", fontsize=8)
     return finish(fig, ax, name)
 
 

@@ -184,7 +184,8 @@ def _hidden_tick_labels(fig) -> set[int]:
     """ids of tick labels whose tick lies outside the view (never drawn)."""
     hidden: set[int] = set()
     for ax in fig.axes:
-        for axis in ax._axis_map.values() if hasattr(ax, "_axis_map") else ():
+        for axis in (getattr(ax, n) for n in ("xaxis", "yaxis", "zaxis")
+                     if hasattr(ax, n)):
             lo, hi = sorted(axis.get_view_interval())
             tol = 1e-9 * max(1.0, abs(hi - lo))
             for ticks, locs in ((axis.get_major_ticks(), axis.get_majorticklocs()),
