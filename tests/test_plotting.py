@@ -123,6 +123,17 @@ def test_figure_problems_sees_what_a_reader_would():
     assert any("cut off" in p and "outside its axes" in p for p in problems)
 
 
+def test_figure_problems_sees_crowded_tick_labels():
+    fig, ax = plt.subplots(figsize=(2.0, 2.0))
+    ax.set_xticks(np.linspace(0, 1, 15))
+    ax.set_xticklabels([f"{v:.3f}" for v in np.linspace(0, 1, 15)])
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    problems = style.figure_problems(fig)
+    plt.close(fig)
+    assert any("overlaps" in p for p in problems)
+
+
 def test_fit_title_wraps_then_shrinks_to_the_axes_width():
     fig, axes = plt.subplots(1, 2, figsize=(6, 3))
     text = ", ".join(f"quantity{i} = {i}.000 deg" for i in range(6))

@@ -225,7 +225,7 @@ def _overlap(a, b) -> float:
     return w * h / min(a.width * a.height, b.width * b.height)
 
 
-def figure_problems(fig, *, overlap: float = 0.2, zlabel: bool = True
+def figure_problems(fig, *, overlap: float = 0.05, zlabel: bool = True
                     ) -> list[str]:
     """What a reader would trip over in ``fig``, as messages (empty: none).
 
