@@ -112,12 +112,11 @@ def test_staleness_check_passes_fresh_outputs_and_fails_a_changed_number(tmp_pat
     nb = nbformat.v4.new_notebook()
     nb.cells = [
         nbformat.v4.new_code_cell("import numpy as np\n"
-                                  "import matplotlib.pyplot as plt\n"
-                                  "from kinsym.fourbar import synthesize"),
+                                  "import matplotlib.pyplot as plt"),
         nbformat.v4.new_code_cell(
-            "res = synthesize(0.46, phi1_deg=(-40, 31.1918), n=40, digits=None)\n"
-            "for c in res.critical_points:\n"
-            "    print(f'{c.kind:8s} y = {c.y:.6f}')"),
+            "roots = np.roots([1.0, -3.0, 1.0])\n"
+            "for r in sorted(roots):\n"
+            "    print(f'root y = {r:.6f}')"),
         nbformat.v4.new_code_cell("fig, ax = plt.subplots()\nax.plot([0, 1]);"),
         nbformat.v4.new_code_cell("object()"),
         nbformat.v4.new_code_cell("print(f'{np.finfo(float).eps * 0.3:.2e}')"),
