@@ -29,7 +29,10 @@ test: $(STAMP)
 test-steps:
 	$(PY) -m ruff check kinsym tests scripts benchmarks
 	$(PY) -m pytest tests
-	MPLBACKEND=$(INLINE) $(NBVAL)
+	MPLBACKEND=$(INLINE) $(NBVAL) || { echo "notebooks: a cell failed or a" \
+	    "committed output differs from what the code prints now (after a" \
+	    "deliberate change, 'make notebooks' regenerates the outputs)" >&2; \
+	    exit 1; }
 
 # execute every notebook in place on the kinsym kernel (outputs committed so a
 # code host shows them); make test then fails when one goes stale

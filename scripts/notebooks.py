@@ -149,19 +149,21 @@ def problems(path: Path, max_kb: float = MAX_KB) -> list[str]:
     nb = read(path)
     out = []
     if nb.metadata.get("kernelspec", {}).get("name") != KERNEL:
-        out.append(f"{path.name}: kernelspec is not {KERNEL!r}")
+        out.append(f"{path.name}: kernelspec is not {KERNEL!r} (fix: python "
+                   "scripts/notebooks.py --kernelspec-only)")
     code = [c for c in nb.cells if c.cell_type == "code"]
     for i, c in enumerate(code):
         if c.outputs and c.execution_count is None:
             out.append(f"{path.name}: code cell {i} has outputs but no "
-                       "execution_count (nbval fails such a cell)")
+                       "execution_count (nbval fails such a cell; fix: make "
+                       "notebooks)")
     counts = [c.execution_count for c in code if c.execution_count is not None]
     if counts and len(counts) != len(code):
         out.append(f"{path.name}: {len(code) - len(counts)} of {len(code)} code "
-                   "cells unexecuted in an executed notebook")
+                   "cells unexecuted in an executed notebook (fix: make notebooks)")
     kb = path.stat().st_size / 1024
     if kb > max_kb:
-        out.append(f"{path.name}: {kb:.0f} KB > {max_kb:.0f} KB")
+        out.append(f"{path.name}: {kb:.0f} KB > {max_kb:.0f} KB (smaller figures)")
     return out
 
 
