@@ -44,7 +44,7 @@ NAMES = ["fig01_steering_condition", "fig03_fourbar", "structural_errors",
          "spherical_3d", "refine_errors"]
 
 
-def _make(name, res, sb, drive):  # noqa: C901 - one branch per figure
+def _make(name, res, sb, drive):
     """The figure ``name`` as the report and the notebooks draw it."""
     from kinsym.focal import equilateral_example, io_check, quality_curve
     from kinsym.plotting import focal as F
