@@ -240,7 +240,7 @@ def report_html(tmp_path_factory) -> Path:
     from kinsym.report import build
 
     out = tmp_path_factory.mktemp("report")
-    focal = [s for s in build.SECTIONS if s[1] == "kinsym.focal.report"]
+    focal = [s for s in build.SECTIONS if s[0] == "3"]  # Sec. 3 only: quick
     res = build.write_report(out, build.collect_sections(focal))
     return res.html
 
