@@ -1,4 +1,4 @@
-"""Beyond the paper (issue 6): structural-error optima, convergence with n,
+"""Beyond the paper: structural-error optima, convergence with n,
 minimax refinement.
 
 >>> from kinsym.refine import structural_optimum

@@ -28,6 +28,7 @@ from kinsym.errors import InputError, NumericalError, check_int
 from kinsym.fourbar import polish, synthesize
 from kinsym.fourbar.data import make_problem
 from kinsym.fourbar.kernels import kernels as fourbar_kernels
+from kinsym.fourbar.paper import DUDITA
 from kinsym.fourbar.structural import N_EVAL, structural_error
 from kinsym.refine.structural_opt import assembly_sign, fit, structural_optimum
 
@@ -153,7 +154,8 @@ class Convergence:
                 "decreasing_from": self.decreasing_from, "notes": self.notes}
 
 
-def convergence(rho: float = 0.46, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
+def convergence(rho: float = DUDITA["rho"],
+                phi1_deg: tuple[float, float] = DUDITA["phi1_deg"],
                 ns=DEFAULT_NS, *, n_eval: int = N_EVAL,
                 n_quad: int = N_QUAD) -> Convergence:
     """Distance between the design-error and structural-error optima vs n.

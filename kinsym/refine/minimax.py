@@ -21,6 +21,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from kinsym.fourbar.kernels import kernels as fourbar_kernels
+from kinsym.fourbar.paper import DUDITA
 from kinsym.fourbar.structural import N_EVAL, structural_error
 from kinsym.refine.structural_opt import (
     _check,
@@ -90,7 +91,7 @@ class MinimaxResult:
 
 
 def minimax(x0: float, y0: float, rho: float,
-            phi1_deg: tuple[float, float] = (-40.0, 31.1918), *,
+            phi1_deg: tuple[float, float] = DUDITA["phi1_deg"], *,
             n_eval: int = N_EVAL, a1: float = 1.0) -> MinimaxResult:
     """Minimize max |structural error| over the range from (x0, y0).
 

@@ -26,6 +26,7 @@ from scipy.optimize import least_squares
 from kinsym.errors import InputError, check_finite, check_int, check_positive, collect
 from kinsym.fourbar.data import make_problem
 from kinsym.fourbar.kernels import kernels as fourbar_kernels
+from kinsym.fourbar.paper import DUDITA
 from kinsym.fourbar.structural import N_EVAL, structural_error
 from kinsym.refine.kernels import kernels
 
@@ -186,7 +187,7 @@ def _check(rho, phi1_deg, n_eval, a1, x0, y0):
 
 
 def structural_optimum(x0: float, y0: float, rho: float,
-                       phi1_deg: tuple[float, float] = (-40.0, 31.1918), *,
+                       phi1_deg: tuple[float, float] = DUDITA["phi1_deg"], *,
                        n_eval: int = N_EVAL, a1: float = 1.0,
                        start_index: int | None = None,
                        start_kind: str = "given") -> StructuralOptimum:

@@ -9,6 +9,7 @@ from __future__ import annotations
 from functools import cache
 
 from kinsym.fourbar import FourBarSynthesis, synthesize
+from kinsym.fourbar.paper import DUDITA
 from kinsym.refine.convergence import DEFAULT_NS, Convergence, convergence
 from kinsym.refine.minimax import MinimaxResult, minimax
 from kinsym.refine.structural_opt import StructuralOptimum, refine_synthesis
@@ -16,12 +17,13 @@ from kinsym.refine.structural_opt import StructuralOptimum, refine_synthesis
 __all__ = ["DUDITA", "dudita_synthesis", "dudita_refined", "dudita_minimax",
            "dudita_convergence"]
 
-DUDITA = {"rho": 0.46, "phi1_deg": (-40.0, 31.1918), "n": 40}
 
 
 @cache
 def dudita_synthesis() -> FourBarSynthesis:
-    return synthesize(**DUDITA, digits=None, certify=True)
+    d = DUDITA
+    return synthesize(d["rho"], phi1_deg=d["phi1_deg"], n=d["n"], digits=None,
+                      certify=True)
 
 
 @cache
