@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from kinsym.charts.grid import check_values, phi1_limit_deg, range_for_max_inner
-from kinsym.errors import InputError, check_int
+from kinsym.errors import InputError, check_int, collect
 from kinsym.fourbar import batch
 from kinsym.fourbar.distributed import synthesize_chunks
 
@@ -136,17 +136,8 @@ def design_chart(rho_values, max_inner_values, n: int = 40, *,
     ChartData, cell (i, j) equal to ``synthesize(rho[i], (lo, hi), n,
     digits=None)``'s global minimum where valid.
     """
-    problems = []
-    try:
-        r, mm = check_values(rho_values, max_inner_values)
-    except InputError as exc:
-        problems.append(str(exc))
-    try:
-        n = check_int("n", n, *N_RANGE)
-    except InputError as exc:
-        problems.append(str(exc))
-    if problems:
-        raise InputError("; ".join(problems))
+    (r, mm), n = collect([(check_values, rho_values, max_inner_values),
+                          (check_int, "n", n, *N_RANGE)])
     R, M = np.meshgrid(r, mm, indexing="ij")
     lo, hi = range_for_max_inner(R, M)
     ok_range = (lo > -90) & (hi > 0) & (hi < phi1_limit_deg(R))

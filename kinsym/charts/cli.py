@@ -7,7 +7,7 @@ from pathlib import Path
 from kinsym.charts.chart import N_RANGE, QUANTITIES, design_chart, write_csv
 from kinsym.charts.grid import COUNT_MAX, check_values, parse_spec
 from kinsym.design.cli import HelpFormatter
-from kinsym.errors import InputError
+from kinsym.errors import InputError, collect
 
 __all__ = ["register", "run", "summary"]
 
@@ -55,20 +55,10 @@ def _n(text: str) -> int:
 
 
 def run(args) -> dict | str:
-    problems, parsed = [], {}
-    for key, name, text in (("rho", "--rho", args.rho),
-                            ("max_inner", "--max-inner", args.max_inner)):
-        try:
-            parsed[key] = parse_spec(name, text)
-        except InputError as exc:
-            problems.append(str(exc))
-    try:
-        n = _n(args.n)
-    except InputError as exc:
-        problems.append(str(exc))
-    if problems:
-        raise InputError("; ".join(problems))
-    check_values(parsed["rho"], parsed["max_inner"], names=("--rho", "--max-inner"))
+    rho, max_inner, n = collect([(parse_spec, "--rho", args.rho),
+                                 (parse_spec, "--max-inner", args.max_inner),
+                                 (_n, args.n)])
+    check_values(rho, max_inner, names=("--rho", "--max-inner"))
     from kinsym.progress import Progress
 
     if args.workers < 1:
@@ -79,10 +69,10 @@ def run(args) -> dict | str:
         from kinsym.fourbar.distributed import connect
 
         client = connect(args.scheduler)
-    cells = parsed["rho"].size * parsed["max_inner"].size
+    cells = rho.size * max_inner.size
     try:
         with Progress(cells, "chart", quiet=args.quiet, unit="cell") as bar:
-            data = design_chart(parsed["rho"], parsed["max_inner"], n,
+            data = design_chart(rho, max_inner, n,
                                 workers=args.workers, client=client, progress=bar)
     finally:
         if client is not None:

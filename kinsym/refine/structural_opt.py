@@ -168,22 +168,12 @@ def _links(x: float, y: float, a1: float) -> tuple[float, float, float]:
 
 
 def _check(rho, phi1_deg, n_eval, a1, x0, y0):
-    problems = []
-    try:
-        make_problem(rho, phi1_deg, 3)
-    except InputError as exc:
-        problems.append(str(exc))
-    for func, *args in ((check_int, "n_eval", n_eval, 3, 1_000_000),
-                        (check_positive, "a1", a1), (check_finite, "x0", x0),
-                        (check_finite, "y0", y0)):
-        try:
-            func(*args)
-        except InputError as exc:
-            problems.append(str(exc))
-    if not problems and abs(x0) < 1e-12 and abs(y0) < 1e-12:
-        problems.append("(x0, y0)=(0, 0) is no linkage; allowed: (x0, y0) != (0, 0)")
-    if problems:
-        raise InputError("; ".join(problems))
+    collect([(make_problem, rho, phi1_deg, 3),
+             (check_int, "n_eval", n_eval, 3, 1_000_000),
+             (check_positive, "a1", a1), (check_finite, "x0", x0),
+             (check_finite, "y0", y0)])
+    if abs(x0) < 1e-12 and abs(y0) < 1e-12:
+        raise InputError("(x0, y0)=(0, 0) is no linkage; allowed: (x0, y0) != (0, 0)")
 
 
 def structural_optimum(x0: float, y0: float, rho: float,
