@@ -1,9 +1,26 @@
 """On-disk cache of derived *expressions* (never of lambdified functions).
 
 The key hashes the source of the deriving modules, the versions of sympy,
-python-flint and kinsym, and the bundle's name, so editing a derivation or
-upgrading sympy re-derives. ``KINSYM_NO_CACHE=1`` bypasses the cache;
+python-flint and kinsym, the file format and the entry's name, so editing a
+derivation or upgrading sympy re-derives. ``KINSYM_NO_CACHE`` set to a true
+value (``1``, ``true``, ``yes``, ``on``, any case) bypasses the cache;
 ``KINSYM_CACHE_DIR`` moves it (default ``~/.cache/kinsym``).
+
+A cache file is data, never code. Loading it cannot run anything:
+
+* the format is a JSON table of expression nodes (:mod:`kinsym._exprdata`):
+  polynomials as exponent vectors with rational coefficients, every other node
+  a whitelisted sympy constructor applied to earlier nodes or to checked
+  literals; no ``eval``, ``sympify`` or ``parse_expr`` ever sees file content;
+* each file carries the SHA-256 of its content under its key, and the file's
+  size, nesting depth and numbers are bounded before and while it is parsed;
+* a caller's ``validate`` hook checks the loaded expressions independently
+  (e.g. exact identities at a random rational point) before they are used.
+
+A file that fails any of these is re-derived and replaced, with one warning
+naming its path. A cache that cannot be used at all (no home directory, a
+read-only directory, a FIFO or a directory in place of a file) is skipped with
+one warning; results never depend on the cache.
 """
 
 from __future__ import annotations
@@ -12,24 +29,44 @@ import hashlib
 import inspect
 import json
 import os
+import stat
+import tempfile
+import warnings
 from collections.abc import Callable, Iterable
 from pathlib import Path
 from types import ModuleType
 
 import sympy as sp
 
-__all__ = ["cache_dir", "cache_key", "cached_expressions", "enabled"]
+from kinsym import _exprdata
 
-_FORMAT = 1
+__all__ = ["CacheWarning", "cache_dir", "cache_key", "cached_expressions",
+           "enabled"]
+
+_FORMAT = 2
+MAX_FILE_BYTES = 64 * 2**20  # the largest derivation file is well below 1 MB
+_TRUE = frozenset({"1", "true", "yes", "on", "y", "t"})
+
+
+class CacheWarning(UserWarning):
+    """The derivation cache was skipped or repaired; results are unaffected."""
 
 
 def enabled() -> bool:
-    return os.environ.get("KINSYM_NO_CACHE", "") not in ("1", "true", "yes")
+    """False when ``KINSYM_NO_CACHE`` holds a true value (case-insensitive)."""
+    return os.environ.get("KINSYM_NO_CACHE", "").strip().lower() not in _TRUE
 
 
-def cache_dir() -> Path:
+def cache_dir() -> Path | None:
+    """``KINSYM_CACHE_DIR``, else ``~/.cache/kinsym``; None without a home."""
     env = os.environ.get("KINSYM_CACHE_DIR")
-    return Path(env) if env else Path.home() / ".cache" / "kinsym"
+    if env:
+        return Path(env)
+    try:
+        home = Path.home()  # RuntimeError without HOME and without a passwd entry
+    except (RuntimeError, KeyError, OSError):
+        return None
+    return home / ".cache" / "kinsym" if home.is_absolute() else None
 
 
 def _versions() -> dict[str, str]:
@@ -49,41 +86,149 @@ def cache_key(name: str, modules: Iterable[ModuleType]) -> str:
     return h.hexdigest()[:24]
 
 
-def _dump(exprs: dict[str, sp.Expr]) -> dict[str, str]:
-    return {k: sp.srepr(v) for k, v in exprs.items()}
+def _digest(payload: object) -> str:
+    text = json.dumps(payload, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
 
 
-def _load(blob: dict[str, str]) -> dict[str, sp.Expr]:
-    # srepr strings only name sympy classes; evaluate them in sympy's namespace
-    ns = {k: getattr(sp, k) for k in dir(sp) if not k.startswith("_")}
-    return {k: eval(v, {"__builtins__": {}}, ns) for k, v in blob.items()}  # noqa: S307
+def _warn(message: str) -> None:
+    warnings.warn(message, CacheWarning, stacklevel=3)
+
+
+class _Unusable(Exception):
+    """The cache location cannot be used at all (skip, do not replace)."""
+
+
+class _Damaged(Exception):
+    """The file is there but its content is not a valid cache entry."""
+
+
+def _read(path: Path) -> bytes | None:
+    """The file's bytes; None if absent. Never blocks: the file type is checked
+    before opening, and the open itself is non-blocking."""
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        return None
+    except OSError as exc:
+        raise _Unusable(exc.strerror or type(exc).__name__) from None
+    if not stat.S_ISREG(st.st_mode):
+        raise _Unusable("not a regular file")
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
+    try:
+        fd = os.open(path, flags)
+    except FileNotFoundError:
+        return None
+    except OSError as exc:
+        raise _Unusable(exc.strerror or type(exc).__name__) from None
+    try:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):  # swapped since the stat
+            raise _Unusable("not a regular file")
+        chunks, size = [], 0
+        while size <= MAX_FILE_BYTES:
+            chunk = os.read(fd, 1 << 20)
+            if not chunk:
+                break
+            chunks.append(chunk)
+            size += len(chunk)
+    except OSError as exc:
+        raise _Unusable(exc.strerror or type(exc).__name__) from None
+    finally:
+        os.close(fd)
+    if size > MAX_FILE_BYTES:
+        raise _Damaged(f"larger than {MAX_FILE_BYTES} bytes")
+    return b"".join(chunks)
+
+
+def _parse(raw: bytes, name: str, key: str) -> dict[str, sp.Basic]:
+    try:
+        doc = json.loads(raw.decode("utf-8"))
+    except (ValueError, RecursionError) as exc:  # bad UTF-8, bad JSON, too deep
+        raise _Damaged(f"not JSON ({type(exc).__name__})") from None
+    if not isinstance(doc, dict):
+        raise _Damaged("not a JSON object")
+    if doc.get("format") != _FORMAT or doc.get("key") != key \
+            or doc.get("name") != name:
+        raise _Damaged("format, name or key does not match")
+    payload = doc.get("payload")
+    if doc.get("sha256") != _digest(payload):
+        raise _Damaged("content hash does not match")
+    try:
+        return _exprdata.load(payload)
+    except _exprdata.FormatError as exc:
+        raise _Damaged(str(exc)) from None
+
+
+def _write(path: Path, name: str, key: str, exprs: dict[str, sp.Basic]) -> None:
+    try:
+        payload = _exprdata.dump(exprs)
+    except _exprdata.FormatError:
+        return  # an expression the data format cannot hold: simply not cached
+    doc = {"format": _FORMAT, "name": name, "key": key,
+           "sha256": _digest(payload), "payload": payload}
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{name}-",
+                                   suffix=".tmp")
+        try:
+            with os.fdopen(fd, "w") as fh:
+                json.dump(doc, fh, separators=(",", ":"))
+            os.chmod(tmp, 0o644)  # as an ordinary file; mkstemp makes it 0600
+            os.replace(tmp, path)  # atomic: readers see the old or the new file
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+    except OSError as exc:
+        _warn(f"kinsym: cannot write the derivation cache {path} "
+              f"({exc.strerror or type(exc).__name__}); cache skipped")
 
 
 def cached_expressions(
     name: str,
-    derive: Callable[[], dict[str, sp.Expr]],
+    derive: Callable[[], dict[str, sp.Basic]],
     modules: Iterable[ModuleType],
-) -> dict[str, sp.Expr]:
+    *,
+    validate: Callable[[dict[str, sp.Basic]], object] | None = None,
+) -> dict[str, sp.Basic]:
     """Return ``derive()``, loading it from disk when the key matches.
 
-    The file holds sympy ``srepr`` strings, which round-trip exactly
-    (assumptions included); a test compares cached against fresh.
+    ``validate(exprs)`` (optional) raises if the expressions are wrong; it runs
+    once on whatever is returned: on a loaded file (a failure there re-derives
+    and replaces the file) and on a fresh derivation (a failure there is a bug
+    and propagates). A test compares cached against fresh.
     """
     if not enabled():
-        return derive()
+        return _checked(derive(), validate)
     key = cache_key(name, modules)
-    path = cache_dir() / f"{name}-{key}.json"
-    if path.exists():
-        try:
-            return _load(json.loads(path.read_text())["exprs"])
-        except (ValueError, KeyError, SyntaxError, NameError, TypeError):
-            pass  # a damaged file is re-derived and overwritten
-    exprs = derive()
+    directory = cache_dir()
+    if directory is None:
+        _warn("kinsym: no home directory for the derivation cache (set "
+              "KINSYM_CACHE_DIR); cache skipped")
+        return _checked(derive(), validate)
+    path = directory / f"{name}-{key}.json"
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(".tmp")
-        tmp.write_text(json.dumps({"key": key, "exprs": _dump(exprs)}))
-        tmp.replace(path)
-    except OSError:
-        pass  # a read-only home still works, just without the cache
+        raw = _read(path)
+        if raw is not None:
+            exprs = _parse(raw, name, key)
+            if validate is not None:
+                try:
+                    validate(exprs)
+                except Exception as exc:  # any failure: do not trust the file
+                    raise _Damaged(f"spot check failed: {exc}") from None
+            return exprs
+    except _Unusable as exc:
+        _warn(f"kinsym: cannot use the derivation cache {path} ({exc}); "
+              "cache skipped")
+        return _checked(derive(), validate)
+    except _Damaged as exc:
+        _warn(f"kinsym: damaged derivation cache {path} ({exc}); re-derived "
+              "and replaced")
+    exprs = _checked(derive(), validate)
+    _write(path, name, key, exprs)
+    return exprs
+
+
+def _checked(exprs, validate):
+    if validate is not None:
+        validate(exprs)
     return exprs

@@ -47,7 +47,8 @@ def test_no_cache_env_always_derives(tmp_path, monkeypatch):
     assert len(calls) == 2 and not list(tmp_path.iterdir())
 
 
-@pytest.mark.parametrize("damage", ["truncate", "garbage", "no_exprs", "bad_srepr"])
+@pytest.mark.parametrize("damage", ["truncate", "garbage", "no_payload", "bad_node",
+                                    "not_utf8", "list_exprs", "old_srepr"])
 def test_corrupted_cache_file_is_rederived(tmp_path, monkeypatch, damage):
     monkeypatch.setenv("KINSYM_CACHE_DIR", str(tmp_path))
     monkeypatch.delenv("KINSYM_NO_CACHE", raising=False)
@@ -55,15 +56,23 @@ def test_corrupted_cache_file_is_rederived(tmp_path, monkeypatch, damage):
     good = cache.cached_expressions("tiny", _tiny_derive(calls), (cache,))
     (path,) = tmp_path.glob("tiny-*.json")
     text = path.read_text()
-    path.write_text({"truncate": text[: len(text) // 2],
-                     "garbage": "\x00\xff not json",
-                     "no_exprs": json.dumps({"key": "x"}),
-                     "bad_srepr": json.dumps({"exprs": {"e": "Symbol(",
-                                                        "k": "NoSuchThing(1)"}}),
-                     }[damage])
-    again = cache.cached_expressions("tiny", _tiny_derive(calls), (cache,))
+    doc = json.loads(text)
+    path.write_bytes({"truncate": text[: len(text) // 2].encode(),
+                      "garbage": b"\x00 not json",
+                      "no_payload": json.dumps({"key": doc["key"]}).encode(),
+                      "bad_node": json.dumps({**doc, "payload": {
+                          "nodes": [["NoSuchThing", 1]], "exprs": {"e": 0}}}).encode(),
+                      "not_utf8": b"\xff\xfe{",
+                      "list_exprs": json.dumps({"exprs": [1, 2]}).encode(),
+                      "old_srepr": json.dumps({"key": doc["key"], "exprs": {
+                          "e": "Symbol('x')", "k": "Integer(1)"}}).encode(),
+                      }[damage])
+    with pytest.warns(cache.CacheWarning, match=f"damaged.*{path.name}"):
+        again = cache.cached_expressions("tiny", _tiny_derive(calls), (cache,))
     assert len(calls) == 2 and again == good
-    assert json.loads(path.read_text())["exprs"]  # overwritten with a good file
+    assert json.loads(path.read_text())["payload"]  # replaced with a good file
+    assert cache.cached_expressions("tiny", _tiny_derive(calls), (cache,)) == good
+    assert len(calls) == 2  # and the repaired file loads
 
 
 def test_cache_key_depends_on_name_source_and_versions(monkeypatch):
@@ -84,6 +93,7 @@ def test_cached_bundle_equals_fresh_derivation(tmp_path, monkeypatch):
         raise AssertionError("should load from disk")
 
     loaded = cache.cached_expressions("fourbar", boom, derivation._MODULES)
+    derivation.FourBarDerivation.from_equations(loaded).validate(seed=3)
     monkeypatch.setenv("KINSYM_NO_CACHE", "1")
     fresh = derivation.derive_all()
     assert set(loaded) == set(fresh)

@@ -1,15 +1,35 @@
-"""The four-bar's derived expressions as one named bundle (cached on disk).
+"""The Sec. 2 derivation as one object with named results (cached on disk).
 
-Keys: ``cA..cD`` (f = sum c_J J, eq. 9), ``p1..p4``, ``q1..q4`` (eqs. 12-13),
-``r8..r0`` (eq. 16), ``z``, ``gx``, ``gy`` (eqs. 10-11), ``hxx, hxy, hyy``
-(Hessian of z), ``k2, beta, a2, a3`` (eqs. 17-18, derived), ``P, Q, R`` (exact
-output angle), ``phi2`` (steering condition, eq. 3a), ``A..D`` (eq. 9b).
+:class:`FourBarDerivation` holds
+
+* ``equations``: every derived expression, by name: ``cA..cD`` (f = sum c_J J,
+  eq. 9), ``p1..p4``, ``q1..q4`` (eqs. 12-13), ``r8..r0`` (eq. 16), ``z``,
+  ``gx``, ``gy`` (eqs. 10-11), ``hxx, hxy, hyy`` (Hessian of z), ``k2, beta,
+  a2, a4, a3`` (eqs. 17-18, derived), ``P, Q, R`` (exact output angle),
+  ``phi2`` (steering condition, eq. 3a), ``A..D`` (eq. 9b);
+* ``residuals``: the expressions equated to zero, by name (eq. 9a, eq. 11,
+  eq. 16, the output-angle form);
+* ``symbols``: the symbols they depend on, by role.
+
+:meth:`FourBarDerivation.validate` proves the identities that tie these
+together, exactly, at a fresh random rational point: f against the loop
+closure of the linkage, z against the moments, the gradient and Hessian
+against z, the cubic coefficients against the gradient, and the octic against
+the FLINT resultant of the normality conditions (including the factor y of
+eq. 15). It runs once per process, on a fresh derivation and on a cache file
+alike (a file that fails it is re-derived).
+
+:func:`bundle` is the plain ``{name: expression}`` view that the kernels read.
 """
 
 from __future__ import annotations
 
+import random
+from dataclasses import dataclass
 from functools import cache
+from types import MappingProxyType
 
+import flint
 import sympy as sp
 
 from kinsym import cache as _cache
@@ -21,11 +41,18 @@ from kinsym.fourbar import (
     derive_octic,
     derive_steering,
 )
+from kinsym.symbols import DATA_NAMES, a1, moment_symbols, phi1, phi2, rho, x, y
 
-__all__ = ["derive_all", "bundle"]
+__all__ = ["FourBarDerivation", "derive_all", "bundle", "fourbar_derivation",
+           "check_octic_cse"]
 
 _MODULES = (symbols, derive_steering, derive_freudenstein, derive_normality,
             derive_octic, derive_linkage)
+_OCTIC = tuple(f"r{k}" for k in range(8, -1, -1))
+# det(14) orders its rows x^2 p, x^2 q, x p, x q, p, q; Sylvester's matrix
+# orders them x^2 p, x p, p, x^2 q, x q, q: an odd permutation (3 swaps), so
+# det(14) = -Res_x(dz/dx, dz/dy).
+_DET_OVER_RESULTANT = -1
 
 
 def derive_all() -> dict[str, sp.Expr]:
@@ -38,9 +65,8 @@ def derive_all() -> dict[str, sp.Expr]:
     (p, q) = derive_normality.cubic_coefficients()
     for i, (pi, qi) in enumerate(zip(p, q, strict=True), start=1):
         out[f"p{i}"], out[f"q{i}"] = pi, qi
-    for k, rk in zip(range(8, -1, -1), derive_octic.octic_coefficients(),
-                     strict=True):
-        out[f"r{k}"] = rk
+    for name, rk in zip(_OCTIC, derive_octic.octic_coefficients(), strict=True):
+        out[name] = rk
     out["z"] = derive_normality.design_error()
     out["gx"], out["gy"] = derive_normality.normality_conditions()
     H = derive_normality.hessian()
@@ -51,7 +77,174 @@ def derive_all() -> dict[str, sp.Expr]:
     return out
 
 
+@dataclass(frozen=True)
+class FourBarDerivation:
+    """Sec. 2 derived: named equations, residuals and symbols (see module)."""
+
+    equations: MappingProxyType
+    residuals: MappingProxyType
+    symbols: MappingProxyType
+
+    @classmethod
+    def from_equations(cls, equations: dict[str, sp.Expr]) -> FourBarDerivation:
+        """Wrap derived (or loaded) equations; builds the residuals, no algebra."""
+        e = equations
+        residuals = {
+            "freudenstein": sp.Add(*(e[f"c{j}"] * e[j] for j in DATA_NAMES)),
+            "normality_x": e["gx"],
+            "normality_y": e["gy"],
+            "octic": sp.Add(*(e[n] * y ** (8 - i) for i, n in enumerate(_OCTIC))),
+            "output_angle": e["P"] * sp.cos(phi2) + e["Q"] * sp.sin(phi2) + e["R"],
+        }
+        syms = {"unknowns": (x, y), "moments": moment_symbols(),
+                "angles": (phi1, phi2), "parameters": (rho, a1)}
+        return cls(MappingProxyType(dict(e)), MappingProxyType(residuals),
+                   MappingProxyType(syms))
+
+    def __getitem__(self, name: str) -> sp.Expr:
+        return self.equations[name]
+
+    def validate(self, seed: int | None = None) -> None:
+        """Prove the derivation's identities at a random rational point.
+
+        Exact (rational/FLINT) except where the expression is transcendental
+        in the point (stable data functions, beta, phi2: 40 digits). Raises
+        ArithmeticError naming the first identity that fails. ``seed`` fixes
+        the point (default: a fresh one, so no file can be made to pass).
+        """
+        _validate(self, random.Random(seed))
+
+
+def _rat(rng: random.Random, lo: int = -999, hi: int = 999) -> sp.Rational:
+    return sp.Rational(rng.randint(lo, hi), rng.randint(1, 999))
+
+
+def _fail(what: str) -> None:
+    raise ArithmeticError(f"four-bar derivation: {what} does not hold")
+
+
+def _unit(t: sp.Rational) -> tuple[sp.Rational, sp.Rational]:
+    """(cos, sin) of the angle 2 atan(t): rational for rational t."""
+    return (1 - t**2) / (1 + t**2), 2 * t / (1 + t**2)
+
+
+def _freudenstein_geometric(X, Y, c1, s1, c2, s2):
+    """f = (|C - B|^2 - a3^2) / (2 a1^2), eq. (4) times a2^2/a1^2 with a2 = a4,
+    from the linkage itself (Fig. 3, a1 = 1): a2 e(beta) = (x, y) by eq. (8),
+    B = a2 e(sigma1), C = D + a2 e(sigma2) with the angles of eq. (7), and the
+    straight-ahead a3 = a1 - 2 a2 sin(beta) = 1 - 2x of eq. (6)."""
+    B = (X * c1 + Y * s1, Y * c1 - X * s1)
+    C = (1 - (X * c2 - Y * s2), Y * c2 + X * s2)
+    d2 = (C[0] - B[0]) ** 2 + (C[1] - B[1]) ** 2
+    return (d2 - (1 - 2 * X) ** 2) / 2
+
+
+def _flint_xy(expr: sp.Expr, ctx) -> flint.fmpq_mpoly:
+    poly = sp.Poly(expr, x, y, domain="QQ")
+    return ctx.from_dict({m: flint.fmpq(int(c.p), int(c.q))
+                          for m, c in poly.terms()})
+
+
+def _validate(d: FourBarDerivation, rng: random.Random) -> None:
+    e = d.equations
+    X, Y = _rat(rng), _rat(rng, 1)
+    (c1, s1), (c2, s2) = _unit(_rat(rng)), _unit(_rat(rng))
+    at_xy = {x: X, y: Y, a1: sp.Integer(1)}
+    f_geo = _freudenstein_geometric(X, Y, c1, s1, c2, s2)
+
+    # eq. (9a)-(9b): f = sum c_J J, with J as defined in (9b)
+    J = {"A": 1 - (c1 * c2 + s1 * s2), "B": 2 - c1 - c2, "C": s2 - s1,
+         "D": 2 * (s1 * c2 - c1 * s2)}
+    if sum(e[f"c{j}"].xreplace(at_xy) * J[j] for j in DATA_NAMES) != f_geo:
+        _fail("f = sum c_J J against the loop closure (eqs. 4-9)")
+    trig = {sp.cos(phi1): c1, sp.sin(phi1): s1}
+    P, Q, R = (e[k].xreplace(trig).xreplace(at_xy) for k in "PQR")
+    if P * c2 + Q * s2 + R != f_geo:
+        _fail("P cos(phi2) + Q sin(phi2) + R = f")
+    # eqs. (5), (6), (8): the link lengths of (x, y)
+    a2v, a3v, k2v = (e[k].xreplace(at_xy) for k in ("a2", "a3", "k2"))
+    if a2v**2 != X**2 + Y**2 or e["a4"] != e["a2"] or k2v * a2v != 1 \
+            or a3v != 1 - 2 * X:
+        _fail("k2, a2 = a4, a3 of (x, y) (eqs. 5, 6, 8)")
+    bv = e["beta"].xreplace(at_xy)
+    if abs(sp.N(a2v * sp.sin(bv) - X, 40)) > 1e-30 \
+            or abs(sp.N(a2v * sp.cos(bv) - Y, 40)) > 1e-30:
+        _fail("x = (a2/a1) sin(beta), y = (a2/a1) cos(beta) (eq. 8)")
+
+    # stable forms of A..D and phi2 of eq. (3a): transcendental, 40 digits
+    v1, v2 = (sp.Rational(rng.randint(-1500, 1500), 1000) for _ in range(2))
+    defs = derive_freudenstein.data_functions()
+    for j in DATA_NAMES:
+        if abs(sp.N((e[j] - defs[j]).xreplace({phi1: v1, phi2: v2}), 40)) > 1e-30:
+            _fail(f"the stable form of {j} (eq. 9b)")
+    rv = _rat(rng, 1, 999) / 100 + sp.Rational(1, 100)
+    p1v = abs(v1) + sp.Rational(1, 100)
+    p2v = e["phi2"].xreplace({phi1: p1v, rho: rv})
+    cond = derive_steering.steering_condition_cot()  # eq. (2), expr = 0
+    vals = {symbols.theta_e: p1v, symbols.theta_i: p2v, symbols.b: rv * symbols.a}
+    if abs(sp.N(cond.xreplace(vals), 40)) > 1e-30:
+        _fail("phi2 of phi1 on the steering condition (eq. 2-3a)")
+
+    # eqs. (10)-(16) at a random rational moment vector, exactly (FLINT)
+    Mv = {m: _rat(rng) for m in moment_symbols()}
+    ctx = flint.fmpq_mpoly_ctx.get(("x", "y"), "lex")
+    cf = [_flint_xy(e[f"c{j}"], ctx) for j in DATA_NAMES]
+    M = derive_normality.moment_matrix().xreplace(Mv)
+    z = sum((cf[i] * cf[k] * flint.fmpq(int(M[i, k].p), int(M[i, k].q))
+             for i in range(4) for k in range(4)), ctx.from_dict({})) / 2
+    zl = _flint_xy(e["z"].xreplace(Mv), ctx)
+    if zl != z:
+        _fail("z = 1/2 sum f_i^2 through the moments (eq. 10a)")
+    gx, gy = z.derivative("x"), z.derivative("y")
+    if _flint_xy(e["gx"].xreplace(Mv), ctx) != gx \
+            or _flint_xy(e["gy"].xreplace(Mv), ctx) != gy:
+        _fail("the normality conditions (eq. 11)")
+    hess = (gx.derivative("x"), gx.derivative("y"), gy.derivative("y"))
+    if any(_flint_xy(e[k].xreplace(Mv), ctx) != h
+           for k, h in zip(("hxx", "hxy", "hyy"), hess, strict=True)):
+        _fail("the Hessian of z")
+    cub_x = sp.Add(*(e[f"p{i}"] * x ** (4 - i) for i in range(1, 5)))
+    cub_y = sp.Add(*(e[f"q{i}"] * x ** (4 - i) for i in range(1, 5)))
+    if _flint_xy(cub_x.xreplace(Mv), ctx) != gx \
+            or _flint_xy(cub_y.xreplace(Mv), ctx) != gy:
+        _fail("the cubic coefficients p1..p4, q1..q4 (eqs. 12-13)")
+    res = gx.resultant(gy, "x")  # a polynomial in y alone
+    r = [e[n].xreplace(Mv) for n in _OCTIC]
+    octic = ctx.from_dict({(0, 9 - i): flint.fmpq(int(rk.p), int(rk.q))
+                           for i, rk in enumerate(r) if rk != 0})
+    if _DET_OVER_RESULTANT * res != octic:
+        _fail("det(14) = y (r8 y^8 + ... + r0) = -Res_x(dz/dx, dz/dy) "
+              "(eqs. 14-16)")
+
+
+def check_octic_cse(blob: dict[str, sp.Basic], seed: int | None = None) -> None:
+    """Spot check of the cached common subexpressions of r8..r0: replayed at a
+    random rational moment vector they must give the octic's coefficients."""
+    rng = random.Random(seed)
+    Mv = {m: _rat(rng) for m in moment_symbols()}
+    env = dict(Mv)
+    n_sub = sum(1 for k in blob if k.startswith("sub"))
+    for i in range(n_sub):
+        sym, expr = blob[f"sub{i}"]
+        env[sym] = expr.xreplace(env)
+    eqs = bundle()
+    for i, name in enumerate(_OCTIC):
+        if blob[f"red{i}"].xreplace(env) != eqs[name].xreplace(Mv):
+            _fail(f"the common subexpressions of {name}")
+
+
+def _validate_equations(equations: dict[str, sp.Expr]) -> None:
+    FourBarDerivation.from_equations(equations).validate()
+
+
 @cache
-def bundle() -> dict[str, sp.Expr]:
-    """The derived expressions, from the disk cache when it is warm."""
-    return _cache.cached_expressions("fourbar", derive_all, _MODULES)
+def fourbar_derivation() -> FourBarDerivation:
+    """The validated derivation, from the disk cache when it is warm."""
+    eqs = _cache.cached_expressions("fourbar", derive_all, _MODULES,
+                                    validate=_validate_equations)
+    return FourBarDerivation.from_equations(eqs)
+
+
+def bundle() -> MappingProxyType:
+    """``{name: expression}`` of the derivation (read-only view)."""
+    return fourbar_derivation().equations

@@ -42,7 +42,8 @@ def octic_cse() -> tuple[list[tuple[sp.Symbol, sp.Expr]], list[sp.Expr]]:
     from kinsym.fourbar import kernels as this
 
     blob = _cache.cached_expressions("octic-cse", _derive_octic_cse,
-                                     (*derivation._MODULES, this))
+                                     (*derivation._MODULES, this),
+                                     validate=derivation.check_octic_cse)
     n_sub = sum(1 for k in blob if k.startswith("sub"))
     reps = [tuple(blob[f"sub{i}"]) for i in range(n_sub)]
     reduced = [blob[f"red{i}"] for i in range(9)]

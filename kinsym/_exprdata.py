@@ -1,0 +1,253 @@
+"""sympy expressions as plain JSON data, and back, without running any code.
+
+An expression set is a table of nodes; each node refers to earlier nodes by
+index, so the table is a DAG (shared subexpressions are stored once) and is
+read in one flat pass, never recursively. Node kinds:
+
+* ``["Integer", "-12"]``, ``["Rational", "1", "3"]``: decimal strings of
+  bounded length; ``["Float", sign, hex_mantissa, exponent, precision]``;
+* ``["Const", "pi"]``: one of a few named constants (pi, E, I, oo, ...);
+* ``["Symbol", name, {assumption: bool}]``: ``name`` a plain identifier;
+* ``["Poly", [gen, ...], [[exponents], "p", "q"], ...]``: a polynomial with
+  rational coefficients in the generator nodes, as exponent vectors;
+* ``[constructor, child, ...]``: one of the whitelisted sympy classes below,
+  applied to child nodes only (never to a raw literal: some sympy functions
+  would ``sympify`` a string argument).
+
+:func:`load` accepts exactly this and raises :class:`FormatError` on anything
+else; it never calls ``eval``, ``sympify`` or ``parse_expr``.
+"""
+
+from __future__ import annotations
+
+import keyword
+import re
+from collections.abc import Mapping
+
+import sympy as sp
+from sympy.core.assumptions import _assume_defined
+
+__all__ = ["FormatError", "dump", "load", "CONSTRUCTORS"]
+
+MAX_NODES = 2_000_000
+MAX_DIGITS = 4000  # below Python's int/str conversion limit
+MAX_ARGS = 1_000_000
+
+_CLASSES = (
+    sp.Add, sp.Mul, sp.Pow, sp.Tuple,
+    sp.sin, sp.cos, sp.tan, sp.cot, sp.sec, sp.csc,
+    sp.asin, sp.acos, sp.atan, sp.acot, sp.atan2,
+    sp.sinh, sp.cosh, sp.tanh, sp.exp, sp.log,
+    sp.Abs, sp.sign, sp.re, sp.im, sp.conjugate, sp.floor, sp.ceiling,
+    sp.Min, sp.Max, sp.Heaviside,
+)
+#: constructor name -> sympy class, the only callables a file can name
+CONSTRUCTORS: Mapping[str, type] = {c.__name__: c for c in _CLASSES}
+_NAME_OF = {c: n for n, c in CONSTRUCTORS.items()}
+_CONSTS = {"pi": sp.pi, "E": sp.E, "I": sp.I, "oo": sp.oo, "-oo": -sp.oo,
+           "zoo": sp.zoo, "nan": sp.nan, "EulerGamma": sp.EulerGamma}
+_CONST_NAME = {v: k for k, v in _CONSTS.items()}
+_IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,99}\Z")
+_INT = re.compile(rf"-?[0-9]{{1,{MAX_DIGITS}}}\Z")
+_HEX = re.compile(rf"[0-9a-f]{{1,{MAX_DIGITS}}}\Z")
+_ASSUMPTIONS = frozenset(_assume_defined)
+
+
+class FormatError(ValueError):
+    """The data are not an expression table this module wrote."""
+
+
+# -- dump ---------------------------------------------------------------------
+
+
+class _Table:
+    def __init__(self) -> None:
+        self.nodes: list[list] = []
+        self.index: dict[sp.Basic, int] = {}
+
+    def add(self, e: sp.Basic) -> int:
+        if e in self.index:
+            return self.index[e]
+        node = self._node(e)
+        self.nodes.append(node)
+        self.index[e] = len(self.nodes) - 1
+        return self.index[e]
+
+    def _node(self, e: sp.Basic) -> list:
+        if e.is_Integer:
+            return ["Integer", str(int(e))]
+        if e.is_Rational:
+            return ["Rational", str(e.p), str(e.q)]
+        if e.is_Float:
+            sign, man, exp, _ = e._mpf_
+            return ["Float", int(sign), format(int(man), "x"), int(exp), int(e._prec)]
+        if e in _CONST_NAME:
+            return ["Const", _CONST_NAME[e]]
+        if type(e) is sp.Symbol:
+            if not _safe_name(e.name):
+                raise FormatError(f"symbol name {e.name!r} is not an identifier")
+            return ["Symbol", e.name, dict(sorted(e._assumptions_orig.items()))]
+        if type(e) is sp.Add:
+            poly = self._poly(e)
+            if poly is not None:
+                return poly
+        cls = type(e)
+        if cls not in _NAME_OF:
+            raise FormatError(f"{cls.__name__} cannot be stored")
+        return [_NAME_OF[cls], *(self.add(a) for a in e.args)]
+
+    def _poly(self, e: sp.Add) -> list | None:
+        """e as exponent vectors over its symbols, if it is such a polynomial
+        and rebuilding it gives back the very same expression."""
+        terms: list[tuple[sp.Rational, dict[sp.Symbol, int]]] = []
+        for term in e.args:
+            c, rest = term.as_coeff_Mul()
+            if not c.is_Rational:
+                return None
+            powers: dict[sp.Symbol, int] = {}
+            for f in sp.Mul.make_args(rest):
+                if f == 1:
+                    continue
+                base, k = (f.base, f.exp) if f.is_Pow else (f, sp.Integer(1))
+                if type(base) is not sp.Symbol or not k.is_Integer or k <= 0:
+                    return None
+                powers[base] = int(k)
+            terms.append((c, powers))
+        gens = sorted({g for _, p in terms for g in p}, key=sp.default_sort_key)
+        if not gens or _rebuild_poly(gens, [([p.get(g, 0) for g in gens], c)
+                                            for c, p in terms]) != e:
+            return None
+        return ["Poly", [self.add(g) for g in gens],
+                *([[p.get(g, 0) for g in gens], str(c.p), str(c.q)]
+                  for c, p in terms)]
+
+
+def _safe_name(name: str) -> bool:
+    return bool(_IDENT.match(name)) and not keyword.iskeyword(name) \
+        and not name.startswith("__")
+
+
+def _rebuild_poly(gens, terms) -> sp.Expr:
+    out = []
+    for exps, c in terms:
+        factors = [g**k if k != 1 else g for g, k in zip(gens, exps, strict=True)
+                   if k]
+        out.append(sp.Mul(c, *factors))
+    return sp.Add(*out)
+
+
+def dump(exprs: Mapping[str, sp.Basic]) -> dict:
+    """The JSON-ready table of ``exprs``; FormatError for an unsupported node."""
+    table = _Table()
+    roots = {}
+    for name, e in exprs.items():
+        if not isinstance(name, str):
+            raise FormatError("names must be strings")
+        roots[name] = table.add(sp.sympify(e, strict=True))
+    return {"nodes": table.nodes, "exprs": roots}
+
+
+# -- load ---------------------------------------------------------------------
+
+
+def _str_int(v: object, what: str) -> int:
+    if not isinstance(v, str) or not _INT.match(v):
+        raise FormatError(f"{what} is not a decimal integer string")
+    return int(v)
+
+
+def _small_int(v: object, what: str, lo: int, hi: int) -> int:
+    if type(v) is not int or not lo <= v <= hi:
+        raise FormatError(f"{what} is not an integer in [{lo}, {hi}]")
+    return v
+
+
+def _ref(v: object, built: list) -> sp.Basic:
+    if type(v) is not int or not 0 <= v < len(built):
+        raise FormatError("a node refers to a node that is not before it")
+    return built[v]
+
+
+def _leaf(kind: str, node: list) -> sp.Basic:
+    if kind == "Integer" and len(node) == 2:
+        return sp.Integer(_str_int(node[1], "Integer"))
+    if kind == "Rational" and len(node) == 3:
+        q = _str_int(node[2], "Rational denominator")
+        if q == 0:
+            raise FormatError("Rational with a zero denominator")
+        return sp.Rational(_str_int(node[1], "Rational numerator"), q)
+    if kind == "Float" and len(node) == 5:
+        sign = _small_int(node[1], "Float sign", 0, 1)
+        if not isinstance(node[2], str) or not _HEX.match(node[2]):
+            raise FormatError("Float mantissa is not a hex string")
+        man = int(node[2], 16)
+        exp = _small_int(node[3], "Float exponent", -(10**6), 10**6)
+        prec = _small_int(node[4], "Float precision", 1, 10**5)
+        return sp.Float((sign, node[2], exp, man.bit_length()), precision=prec)
+    if kind == "Const" and len(node) == 2:
+        if not isinstance(node[1], str) or node[1] not in _CONSTS:
+            raise FormatError("unknown constant")
+        return _CONSTS[node[1]]
+    if kind == "Symbol" and len(node) == 3:
+        name, assumptions = node[1], node[2]
+        if not isinstance(name, str) or not _safe_name(name):
+            raise FormatError("symbol name is not a plain identifier")
+        if not isinstance(assumptions, dict) or not all(
+                k in _ASSUMPTIONS and type(v) is bool for k, v in assumptions.items()):
+            raise FormatError(f"symbol {name} has unknown assumptions")
+        return sp.Symbol(name, **assumptions)
+    raise FormatError(f"malformed {kind} node")
+
+
+def _poly(node: list, built: list) -> sp.Expr:
+    if len(node) < 3 or not isinstance(node[1], list):
+        raise FormatError("malformed Poly node")
+    gens = [_ref(g, built) for g in node[1]]
+    if not gens or not all(type(g) is sp.Symbol for g in gens):
+        raise FormatError("Poly generators must be symbols")
+    terms = []
+    for t in node[2:]:
+        if not isinstance(t, list) or len(t) != 3 or not isinstance(t[0], list) \
+                or len(t[0]) != len(gens):
+            raise FormatError("malformed Poly term")
+        exps = [_small_int(k, "exponent", 0, 10**4) for k in t[0]]
+        q = _str_int(t[2], "coefficient denominator")
+        if q == 0:
+            raise FormatError("coefficient with a zero denominator")
+        terms.append((exps, sp.Rational(_str_int(t[1], "coefficient"), q)))
+    return _rebuild_poly(gens, terms)
+
+
+def load(payload: object) -> dict[str, sp.Basic]:
+    """The expressions of a table written by :func:`dump`.
+
+    Every node is checked against the whitelist before anything is built;
+    FormatError (a ValueError) for anything else.
+    """
+    if not isinstance(payload, dict) or set(payload) != {"nodes", "exprs"}:
+        raise FormatError("payload must hold exactly 'nodes' and 'exprs'")
+    nodes, roots = payload["nodes"], payload["exprs"]
+    if not isinstance(nodes, list) or not isinstance(roots, dict):
+        raise FormatError("'nodes' must be a list and 'exprs' an object")
+    if len(nodes) > MAX_NODES:
+        raise FormatError(f"more than {MAX_NODES} nodes")
+    built: list[sp.Basic] = []
+    for node in nodes:
+        if not isinstance(node, list) or not node or not isinstance(node[0], str) \
+                or len(node) > MAX_ARGS:
+            raise FormatError("a node must be a non-empty list headed by a name")
+        kind = node[0]
+        try:
+            if kind == "Poly":
+                built.append(_poly(node, built))
+            elif kind in CONSTRUCTORS:
+                args = [_ref(a, built) for a in node[1:]]
+                built.append(CONSTRUCTORS[kind](*args))
+            else:
+                built.append(_leaf(kind, node))
+        except FormatError:
+            raise
+        except (TypeError, ValueError, ArithmeticError, RecursionError) as exc:
+            # sympy refused the arguments (e.g. a wrong arity)
+            raise FormatError(f"{kind} node: {type(exc).__name__}") from None
+    return {name: _ref(i, built) for name, i in roots.items()}
