@@ -35,10 +35,10 @@ import warnings
 from collections.abc import Callable, Iterable
 from pathlib import Path
 from types import ModuleType
+from typing import TYPE_CHECKING
 
-import sympy as sp
-
-from kinsym import _exprdata
+if TYPE_CHECKING:  # sympy is imported only when an entry is loaded or derived
+    import sympy as sp
 
 __all__ = ["CacheWarning", "cache_dir", "cache_key", "cached_expressions",
            "enabled"]
@@ -71,6 +71,7 @@ def cache_dir() -> Path | None:
 
 def _versions() -> dict[str, str]:
     import flint
+    import sympy as sp
 
     import kinsym
 
@@ -141,6 +142,8 @@ def _read(path: Path) -> bytes | None:
 
 
 def _parse(raw: bytes, name: str, key: str) -> dict[str, sp.Basic]:
+    from kinsym import _exprdata
+
     try:
         doc = json.loads(raw.decode("utf-8"))
     except (ValueError, RecursionError) as exc:  # bad UTF-8, bad JSON, too deep
@@ -160,6 +163,8 @@ def _parse(raw: bytes, name: str, key: str) -> dict[str, sp.Basic]:
 
 
 def _write(path: Path, name: str, key: str, exprs: dict[str, sp.Basic]) -> None:
+    from kinsym import _exprdata
+
     try:
         payload = _exprdata.dump(exprs)
     except _exprdata.FormatError:

@@ -1,20 +1,28 @@
 """``kinsym`` command line: one subcommand per capability.
 
-Bad input prints one line on stderr and exits 2, never a traceback.
+Bad input prints one line on stderr and exits 2, never a traceback. A result
+that cannot be written (a full disk, a closed or broken stdout) prints one line
+on stderr and exits 1. With stderr closed, warnings are dropped (never mixed
+into a result) and a failed run's one line goes to stdout, which then holds no
+result. Warnings appear as single lines, numpy's floating-point warnings not at
+all (every result is checked for finiteness before it is printed).
 Each subcommand lives beside its capability and registers itself here.
 """
 
 from __future__ import annotations
 
 import argparse
+import errno
 import importlib
 import json
 import math
 import os
 import re
 import sys
+import warnings
 from collections.abc import Sequence
 
+from kinsym.cache import CacheWarning
 from kinsym.errors import InputError, NumericalError
 
 # name -> module exposing register(subparsers) and run(args) -> dict | str
@@ -37,9 +45,18 @@ class _Parser(argparse.ArgumentParser):
         self._negative_number_matcher = re.compile(
             r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|nan)$", re.IGNORECASE)
 
+    def _print_message(self, message, file=None):  # --help, usage
+        if not message:
+            return
+        if file is None or file is sys.stdout:
+            _write_out(message.rstrip("\n"))  # raises _OutputError on failure
+        else:
+            _say(message.rstrip("\n"), failed=False)
+
     def error(self, message: str):  # noqa: D401
         one_line = " ".join(message.split())  # arguments may hold newlines
-        self.exit(2, f"kinsym: error: {one_line}\n")
+        _say(f"kinsym: error: {one_line}", failed=True)
+        raise SystemExit(2)
 
 
 def _modules(only: str | None = None) -> dict:
@@ -82,12 +99,100 @@ def _check_no_nan(obj, where: str = "result") -> None:
             _check_no_nan(v, f"{where}[{i}]")
 
 
+class _OutputError(Exception):
+    """Standard output could not take the result."""
+
+
+def _say(line: str, *, failed: bool) -> None:
+    """One diagnostic line on stderr; on stdout only when stderr is gone and the
+    run failed (stdout then holds no result): the stream that is left."""
+    streams = [_STDERR[0]] + ([sys.stdout] if failed and not _STDOUT_BAD[0] else [])
+    for stream in streams:
+        if stream is None:
+            continue
+        try:
+            stream.write(line + "\n")
+            stream.flush()
+            return
+        except (OSError, ValueError):  # full, closed or broken: try the next
+            continue
+
+
+_STDERR: list = [None]  # the usable stderr of the running command, if any
+_STDOUT_BAD = [False]
+
+
+def _silence_stdout() -> None:
+    """After a failed write, point fd 1 at /dev/null so that the interpreter's
+    final flush of the buffered rest cannot fail a second time."""
+    _STDOUT_BAD[0] = True
+    try:
+        fd = sys.stdout.fileno()
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, fd)
+        os.close(null)
+    except (AttributeError, OSError, ValueError):
+        pass
+
+
+def _write_out(text: str | None) -> None:
+    out = sys.stdout
+    if out is None:
+        raise _OutputError("standard output is closed")
+    try:
+        if text is not None:
+            out.write(text + "\n")
+        out.flush()
+    except OSError as exc:
+        _silence_stdout()
+        reason = "broken pipe" if isinstance(exc, BrokenPipeError) else (
+            exc.strerror or type(exc).__name__)
+        raise _OutputError(reason) from None
+    except ValueError:  # "I/O operation on closed file"
+        _silence_stdout()
+        raise _OutputError("standard output is closed") from None
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """Warnings as one line on stderr (never a source excerpt or traceback)."""
+    text = " ".join(str(message).split())
+    name = getattr(category, "__name__", "Warning")
+    _say(text if text.startswith("kinsym") else f"kinsym: {name}: {text}",
+         failed=False)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run one subcommand; returns the exit code (0 ok, 2 bad input or a
+    refused result, 1 output failure or internal error). Never raises."""
+    saved_err = sys.stderr
+    _STDERR[0], _STDOUT_BAD[0] = sys.stderr, False
+    if sys.stderr is None:  # closed: diagnostics must not go to stdout instead
+        sys.stderr = open(os.devnull, "w")  # noqa: SIM115
+    try:
+        with warnings.catch_warnings():
+            # numpy's floating-point warnings: every result is checked for
+            # finiteness before it is printed, so they carry no information
+            warnings.simplefilter("ignore", RuntimeWarning)
+            warnings.simplefilter("always", CacheWarning)
+            warnings.showwarning = _show_warning
+            return _main(argv)
+    except KeyboardInterrupt:
+        _say("kinsym: interrupted", failed=True)
+        return 130
+    finally:
+        if saved_err is None:
+            sys.stderr.close()
+        sys.stderr = saved_err
+
+
+def _main(argv: Sequence[str] | None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     only = argv[0] if argv and argv[0] in SUBCOMMANDS else None
-    parser = build_parser(only)
-    args = parser.parse_args(argv)
+    command = f"kinsym {only}" if only else "kinsym"
     try:
+        parser = build_parser(only)
+        args = parser.parse_args(argv)
+        command = f"kinsym {args.command}"
         out = args.run(args)
         if isinstance(out, dict):
             _check_no_nan(out)
@@ -95,23 +200,43 @@ def main(argv: Sequence[str] | None = None) -> int:
         elif re.search(r"(?<![A-Za-z_])(nan|inf)(?![A-Za-z_])", str(out), re.I):
             raise NumericalError("the result holds a non-finite number; refusing "
                                  "to print it")
+        _write_out(out)
+        return 0
+    except SystemExit as exc:  # argparse (--help: 0, usage: 2), a run's verdict
+        code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None
+                                                           else 1)
+        try:
+            _write_out(None)  # e.g. --help into a full disk
+        except _OutputError as oe:
+            _say(f"{command}: error: cannot write the output ({oe})", failed=True)
+            return 1
+        return code
     except InputError as exc:
-        print(f"kinsym {args.command}: error: {exc}", file=sys.stderr)
+        _say(f"{command}: error: {_one_line(exc)}", failed=True)
         return 2
     except NumericalError as exc:
-        print(f"kinsym {args.command}: numerical error: {exc}", file=sys.stderr)
+        _say(f"{command}: numerical error: {_one_line(exc)}", failed=True)
         return 2
-    except Exception as exc:  # a bug, not bad input: still one line, exit 1
-        msg = str(exc).splitlines()[0] if str(exc) else ""
-        print(f"kinsym {args.command}: internal error: {type(exc).__name__}: {msg} "
-              "(please report)", file=sys.stderr)
+    except _OutputError as exc:
+        _say(f"{command}: error: cannot write the output ({exc})", failed=True)
         return 1
-    try:
-        print(out)
-        sys.stdout.flush()
-    except BrokenPipeError:  # e.g. piped into head: not an error
-        sys.stdout = open(os.devnull, "w")  # noqa: SIM115
-    return 0
+    except OSError as exc:  # the environment, not the input (e.g. a full disk)
+        if sys.stdout is not None and exc.errno in (errno.EPIPE, errno.ENOSPC):
+            _silence_stdout()
+        where = f": {exc.filename}" if exc.filename else ""
+        _say(f"{command}: error: {exc.strerror or type(exc).__name__}{where}",
+             failed=True)
+        return 1
+    except Exception as exc:  # a bug, not bad input: still one line, exit 1
+        _say(f"{command}: internal error: {type(exc).__name__}: {_one_line(exc)} "
+             "(please report)", failed=True)
+        return 1
+
+
+def _one_line(exc: BaseException) -> str:
+    text = str(exc)
+    return " ".join(text.split()) if len(text) < 2000 else \
+        " ".join(text[:2000].split()) + " ..."
 
 
 if __name__ == "__main__":  # pragma: no cover

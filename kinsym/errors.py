@@ -33,8 +33,15 @@ def _fmt(value: object) -> str:
     return repr(value) if not isinstance(value, float) else f"{value!r}"
 
 
+def _is_bool(value: object) -> bool:
+    """Python's and numpy's booleans (numpy's is neither bool nor Integral)."""
+    t = type(value)
+    return isinstance(value, bool) or (
+        t.__module__ == "numpy" and t.__name__ in ("bool", "bool_"))
+
+
 def _as_real(name: str, value: object) -> float:
-    if isinstance(value, bool):  # True is an int in Python, not a length
+    if _is_bool(value):  # True is an int in Python, not a length
         raise InputError(
             f"{name}={value!r} is a boolean; allowed: a finite real number")
     if not isinstance(value, Real):
@@ -92,7 +99,7 @@ def check_interval(
 def check_int(name: str, value: object, lo: int, hi: int | None = None) -> int:
     """An integer in [lo, hi] (hi=None: no upper bound)."""
     allowed = f"an integer >= {lo}" if hi is None else f"an integer in [{lo}, {hi}]"
-    if isinstance(value, bool) or not isinstance(value, Integral):
+    if _is_bool(value) or not isinstance(value, Integral):
         if isinstance(value, float) and value.is_integer():
             value = int(value)
         else:

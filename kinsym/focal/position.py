@@ -150,6 +150,13 @@ def reference(sixbar) -> Reference:
     return Reference(P, Q, F, g0, eps_f, eps_l, eps_r, err)
 
 
+def _degs(values) -> str:
+    """Angles for a message: '-30, -29.98 ... -22.1 deg (40 values)'."""
+    v = [f"{float(a):.4g}" for a in np.atleast_1d(values)]
+    shown = ", ".join(v) if len(v) <= 3 else f"{v[0]}, {v[1]} ... {v[-1]}"
+    return f"{shown} deg ({len(v)} value{'s' if len(v) != 1 else ''})"
+
+
 def gamma_from_phi1(sixbar, phi1_rad):
     """Rotation gamma (rad) of the driving link SF that makes phi1 the left wheel angle.
 
@@ -170,7 +177,7 @@ def gamma_from_phi1(sixbar, phi1_rad):
     if not np.all(ok):
         bad = np.degrees(np.atleast_1d(np.asarray(phi1_rad, dtype=float)
                                        + 0 * s1)[~np.atleast_1d(ok)])
-        raise NumericalError(f"the six-bar cannot assemble at phi1 = {bad[:5]} deg")
+        raise NumericalError(f"the six-bar cannot assemble at phi1 = {_degs(bad)}")
     g = _wrap(th - ref.gamma0)
     return g if np.ndim(g) else float(g)
 
@@ -226,7 +233,7 @@ def joints(sixbar, gamma, *, branch: tuple[int, int] | None = None,
     ok = okl & okr
     if strict and not np.all(ok):
         raise NumericalError(
-            f"the six-bar cannot assemble at gamma = {np.degrees(g[~ok])[:5]} deg")
+            f"the six-bar cannot assemble at gamma = {_degs(np.degrees(g[~ok]))}")
     one = np.ones_like(g)
     return SixBarState(g, 0 * one + 0j, sixbar.d * one + 0j, sixbar.s * one + 0j,
                        sixbar.m * _e(tp), sixbar.d + sixbar.n * _e(tq), F, ok)
