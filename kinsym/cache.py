@@ -62,6 +62,8 @@ def cache_dir() -> Path | None:
     env = os.environ.get("KINSYM_CACHE_DIR")
     if env:
         return Path(env)
+    if os.environ.get("HOME", "unset").strip() == "":  # '' would expand to '/'
+        return None
     try:
         home = Path.home()  # RuntimeError without HOME and without a passwd entry
     except (RuntimeError, KeyError, OSError):
@@ -92,7 +94,14 @@ def _digest(payload: object) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-def _warn(message: str) -> None:
+_WARNED: set[tuple] = set()  # one warning per problem and place per process
+
+
+def _warn(message: str, once: tuple | None = None) -> None:
+    if once is not None:
+        if once in _WARNED:
+            return
+        _WARNED.add(once)
     warnings.warn(message, CacheWarning, stacklevel=3)
 
 
@@ -185,7 +194,8 @@ def _write(path: Path, name: str, key: str, exprs: dict[str, sp.Basic]) -> None:
             raise
     except OSError as exc:
         _warn(f"kinsym: cannot write the derivation cache {path} "
-              f"({exc.strerror or type(exc).__name__}); cache skipped")
+              f"({exc.strerror or type(exc).__name__}); cache skipped",
+              once=("write", str(path.parent)))
 
 
 def cached_expressions(
@@ -208,7 +218,7 @@ def cached_expressions(
     directory = cache_dir()
     if directory is None:
         _warn("kinsym: no home directory for the derivation cache (set "
-              "KINSYM_CACHE_DIR); cache skipped")
+              "KINSYM_CACHE_DIR); cache skipped", once=("home",))
         return _checked(derive(), validate)
     path = directory / f"{name}-{key}.json"
     try:
@@ -223,7 +233,7 @@ def cached_expressions(
             return exprs
     except _Unusable as exc:
         _warn(f"kinsym: cannot use the derivation cache {path} ({exc}); "
-              "cache skipped")
+              "cache skipped", once=("use", str(path)))
         return _checked(derive(), validate)
     except _Damaged as exc:
         _warn(f"kinsym: damaged derivation cache {path} ({exc}); re-derived "
