@@ -162,3 +162,13 @@ def test_huge_a1_never_returns_inf():
         return
     for c in res.critical_points:
         assert all(math.isfinite(v) for v in (c.a1, c.a2, c.a3, c.a4))
+
+
+@pytest.mark.parametrize("value", [np.bool_(True), np.bool_(False), True])
+def test_numpy_booleans_are_not_numbers(value):
+    with pytest.raises(InputError, match=r"^rho=.*boolean"):
+        synthesize(value)
+    with pytest.raises(InputError, match="boolean"):
+        check_finite("v", value)
+    with pytest.raises(InputError, match="not an integer"):
+        check_int("n", value, 0)

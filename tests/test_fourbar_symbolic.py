@@ -304,3 +304,48 @@ def test_output_angle_form_reassembles_f():
     assert sp.simplify(sp.expand_trig(recon - derive_freudenstein.f_xy())) == 0
     for key in "PQR":
         assert phi2 not in pqr[key].free_symbols
+
+
+# -- the derivation object ------------------------------------------------------
+
+
+def test_derivation_object_validates_on_the_fresh_path(monkeypatch):
+    from kinsym.fourbar import derivation
+
+    monkeypatch.setenv("KINSYM_NO_CACHE", "1")
+    d = derivation.FourBarDerivation.from_equations(derivation.derive_all())
+    d.validate()
+    d.validate(seed=1)
+    assert set(d.residuals) == {"freudenstein", "normality_x", "normality_y",
+                                "octic", "output_angle"}
+    assert d.symbols["unknowns"] == (x, y)
+    assert d.symbols["moments"] == moment_symbols()
+    assert d["r8"] == d.equations["r8"]
+    # the residuals are the derived equations' own combinations
+    assert sp.Poly(d.residuals["octic"], y).degree() == 8
+    assert d.residuals["normality_x"] == d.equations["gx"]
+    with pytest.raises(TypeError):
+        d.equations["r8"] = 0  # read-only
+
+
+def test_derivation_object_validates_on_the_cached_path(tmp_path, monkeypatch):
+    from kinsym import cache
+    from kinsym.fourbar import derivation
+
+    monkeypatch.setenv("KINSYM_CACHE_DIR", str(tmp_path))
+    monkeypatch.delenv("KINSYM_NO_CACHE", raising=False)
+    cache.cached_expressions("fourbar", derivation.derive_all, derivation._MODULES)
+
+    def no_derivation():
+        raise AssertionError("the warm cache must be used")
+
+    checked = []
+    loaded = cache.cached_expressions(
+        "fourbar", no_derivation, derivation._MODULES,
+        validate=lambda e: checked.append(derivation._validate_equations(e)))
+    assert checked == [None]  # validated once, on load
+    derivation.FourBarDerivation.from_equations(loaded).validate(seed=2)
+    # the process-wide object (whatever its origin) is validated and complete
+    obj = derivation.fourbar_derivation()
+    obj.validate()
+    assert dict(derivation.bundle()) == dict(obj.equations)

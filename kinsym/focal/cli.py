@@ -55,6 +55,7 @@ def _text(out: dict) -> str:
 
 
 _SCHEMA = "allowed: the output of 'kinsym fourbar --json'"
+LENGTH_RANGE = (1e-6, 1e6)  # link lengths read from a document (m)
 
 
 def _path(parts: tuple) -> str:
@@ -154,6 +155,11 @@ def _from_fourbar(args) -> tuple[object, tuple[float, float], dict]:
                              f"{len(pts)} entries)")
     cp = {key: _real(doc, "critical_points", k, key)
           for key in ("a1", "a2", "a3", "a4", "beta_deg")}
+    for key in ("a1", "a2", "a3", "a4"):  # the four-bar's own bound on a1
+        if not LENGTH_RANGE[0] <= abs(cp[key]) <= LENGTH_RANGE[1]:
+            raise InputError(f"critical_points[{k}].{key}={cp[key]!r} is out of "
+                             f"range; allowed: {LENGTH_RANGE[0]:g} <= |{key}| <= "
+                             f"{LENGTH_RANGE[1]:g} (m)")
     try:
         fb = fourbar_from_json({"critical_points": [cp]}, 0)
     except InputError as exc:
