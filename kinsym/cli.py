@@ -60,18 +60,8 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _modules(only: str | None = None) -> dict:
-    mods = {}
-    for name, path in SUBCOMMANDS.items():
-        if only is not None and name != only:
-            continue
-        try:
-            mods[name] = importlib.import_module(path)
-        except ModuleNotFoundError as exc:
-            # skip only a subcommand whose package is absent, never hide a
-            # real import failure inside an existing module
-            if not (exc.name and (path == exc.name or path.startswith(exc.name + "."))):
-                raise
-    return mods
+    return {name: importlib.import_module(path) for name, path in SUBCOMMANDS.items()
+            if only is None or name == only}
 
 
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:

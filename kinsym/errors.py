@@ -98,7 +98,12 @@ def check_interval(
 
 def check_int(name: str, value: object, lo: int, hi: int | None = None) -> int:
     """An integer in [lo, hi] (hi=None: no upper bound)."""
-    allowed = f"an integer >= {lo}" if hi is None else f"an integer in [{lo}, {hi}]"
+    if hi is None:
+        allowed = f"an integer >= {lo}"
+    elif hi < lo:  # e.g. an index into an empty list
+        allowed = f"none (the range [{lo}, {hi}] is empty)"
+    else:
+        allowed = f"an integer in [{lo}, {hi}]"
     if _is_bool(value) or not isinstance(value, Integral):
         if isinstance(value, float) and value.is_integer():
             value = int(value)

@@ -1,12 +1,11 @@
 """CLI fuzz: random and garbage arguments never give a traceback; the exit
 code is 0 or 2 (2: exactly one stderr line); no NaN/inf is printed.
 
-Seeded and bounded. focal/spherical are fuzzed when their modules exist.
+Seeded and bounded.
 """
 
 from __future__ import annotations
 
-import importlib.util
 import random
 import re
 
@@ -42,13 +41,7 @@ NUMBER = re.compile(r"(?<![\w.])[-+]?(nan|inf(inity)?)(?![\w.])", re.IGNORECASE)
 
 
 def _available() -> list[str]:
-    out = []
-    for name in SPECS:
-        path = f"kinsym.{name}.cli"
-        if importlib.util.find_spec(f"kinsym.{name}") and \
-                importlib.util.find_spec(path):
-            out.append(name)
-    return out
+    return list(SPECS)
 
 
 def _value(rng: random.Random, cmd: str, opt: str) -> str:

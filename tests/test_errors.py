@@ -172,3 +172,9 @@ def test_numpy_booleans_are_not_numbers(value):
         check_finite("v", value)
     with pytest.raises(InputError, match="not an integer"):
         check_int("n", value, 0)
+
+
+def test_check_int_with_an_empty_range_says_so():
+    with pytest.raises(InputError, match=r"index=0 is out of range; allowed: none "
+                       r"\(the range \[0, -1\] is empty\)"):
+        check_int("index", 0, 0, -1)

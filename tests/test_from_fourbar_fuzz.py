@@ -8,6 +8,7 @@ import copy
 import io
 import json
 import math
+import re
 import sys
 
 import pytest
@@ -114,7 +115,7 @@ def test_index_and_messages(monkeypatch, capsys, fourbar_doc):
     assert code == 2 and f"[0, {k - 1}]" in err
     for i in range(k):  # every point: a result, or one readable line
         code, _, err = _pipe(monkeypatch, capsys, text, "--index", str(i))
-        assert code == 0 or ("[" not in err.split("deg")[0].split("=")[-1])
+        assert not re.search(r"\[\s*-?\d+\.\s", err), err  # no numpy array repr
     empty = {**fourbar_doc, "critical_points": []}
     code, _, err = _pipe(monkeypatch, capsys, json.dumps(empty), "--index", "0")
     assert code == 2 and "[0, -1]" not in err and "list indices" not in err
