@@ -395,3 +395,43 @@ def test_deeply_nested_file_is_damage(cdir):
     with pytest.warns(cache.CacheWarning, match="damaged"):
         cache.cached_expressions("tiny", _tiny_derive(calls), (cache,))
     assert len(calls) == 2
+
+
+@pytest.mark.parametrize("payload", ["sympify", "string_argument", "symbol_name"])
+def test_code_planted_in_the_fourbar_file(cdir, tmp_path, fresh_fourbar, payload):
+    cache.cached_expressions("fourbar", derivation.derive_all, derivation._MODULES)
+    (path,) = cdir.glob("fourbar-*.json")
+    good = json.loads(path.read_text())["payload"]
+    nodes = [*good["nodes"], *PAYLOADS[payload]["nodes"]]
+    planted = len(good["nodes"])  # every entry now points at the planted node
+    _plant(path, {"nodes": nodes, "exprs": dict.fromkeys(good["exprs"], planted)})
+    with pytest.warns(cache.CacheWarning, match="damaged"):
+        got = cache.cached_expressions(
+            "fourbar", derivation.derive_all, derivation._MODULES,
+            validate=derivation._validate_equations)
+    assert not (tmp_path / MARK).exists()
+    assert all(got[k] == fresh_fourbar[k] for k in fresh_fourbar)
+
+
+def test_tampered_file_never_changes_a_result_end_to_end(tmp_path):
+    """The reported attack: one coefficient changed (2 -> 3) in a valid file
+    used to move the global minimum silently. Now: the same output as without
+    a cache, and one warning line naming the file."""
+    env = {k: v for k, v in os.environ.items() if k != "KINSYM_NO_CACHE"}
+    env["KINSYM_CACHE_DIR"] = str(tmp_path)
+    argv = [sys.executable, "-m", "kinsym", "fourbar", "--rho", "0.46", "--json",
+            "--digits", "none"]
+
+    def run(**extra):
+        return subprocess.run(argv, capture_output=True, text=True, timeout=300,
+                              env={**env, **extra})
+
+    reference = run(KINSYM_NO_CACHE="1")
+    assert reference.returncode == 0 and run().returncode == 0
+    (path,) = tmp_path.glob("fourbar-*.json")
+    payload = json.loads(path.read_text())["payload"]
+    _plant(path, _tamper_number(payload, lambda t: int(t[1]) == 2 and sum(t[0]) > 3))
+    res = run()
+    assert res.returncode == 0 and res.stdout == reference.stdout
+    (line,) = res.stderr.splitlines()
+    assert str(path) in line and "spot check failed" in line
