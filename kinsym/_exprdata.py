@@ -32,6 +32,8 @@ __all__ = ["FormatError", "dump", "load", "CONSTRUCTORS"]
 MAX_NODES = 2_000_000
 MAX_DIGITS = 4000  # below Python's int/str conversion limit
 MAX_ARGS = 1_000_000
+MAX_EXPONENT = 1000
+_MAX_BITS = int(MAX_DIGITS * 3.33) + 1
 
 _CLASSES = (
     sp.Add, sp.Mul, sp.Pow, sp.Tuple,
@@ -210,12 +212,31 @@ def _poly(node: list, built: list) -> sp.Expr:
         if not isinstance(t, list) or len(t) != 3 or not isinstance(t[0], list) \
                 or len(t[0]) != len(gens):
             raise FormatError("malformed Poly term")
-        exps = [_small_int(k, "exponent", 0, 10**4) for k in t[0]]
+        exps = [_small_int(k, "exponent", 0, MAX_EXPONENT) for k in t[0]]
         q = _str_int(t[2], "coefficient denominator")
         if q == 0:
             raise FormatError("coefficient with a zero denominator")
         terms.append((exps, sp.Rational(_str_int(t[1], "coefficient"), q)))
     return _rebuild_poly(gens, terms)
+
+
+def _check_arithmetic(kind: str, args: list) -> None:
+    """Bound what sympy evaluates while it builds a node: a canonical
+    expression has at most one number in a sum or product, and a numeric power
+    has a small exponent. (Else a few nodes could ask for 2**(10**4000).)"""
+    if kind in ("Add", "Mul") and sum(1 for a in args if a.is_Number) > 1:
+        raise FormatError(f"{kind} node with more than one number")
+    if kind == "Pow" and len(args) == 2 and args[1].is_Number:
+        e = args[1]
+        if not e.is_Rational or abs(e.p) > MAX_EXPONENT or e.q > MAX_EXPONENT:
+            raise FormatError("Pow node with an exponent that is too large")
+
+
+def _check_size(e: sp.Basic) -> None:
+    """No number grows past the literal bound by arithmetic between nodes."""
+    for a in (e, *e.args):  # the node and its coefficient (a Mul's first arg)
+        if a.is_Rational and max(abs(a.p), a.q).bit_length() > _MAX_BITS:
+            raise FormatError(f"a number of more than {MAX_DIGITS} digits")
 
 
 def load(payload: object) -> dict[str, sp.Basic]:
@@ -242,9 +263,11 @@ def load(payload: object) -> dict[str, sp.Basic]:
                 built.append(_poly(node, built))
             elif kind in CONSTRUCTORS:
                 args = [_ref(a, built) for a in node[1:]]
+                _check_arithmetic(kind, args)
                 built.append(CONSTRUCTORS[kind](*args))
             else:
                 built.append(_leaf(kind, node))
+            _check_size(built[-1])
         except FormatError:
             raise
         except (TypeError, ValueError, ArithmeticError, RecursionError) as exc:

@@ -435,3 +435,20 @@ def test_tampered_file_never_changes_a_result_end_to_end(tmp_path):
     assert res.returncode == 0 and res.stdout == reference.stdout
     (line,) = res.stderr.splitlines()
     assert str(path) in line and "spot check failed" in line
+
+
+@pytest.mark.parametrize("nodes", [
+    [["Integer", "2"], ["Integer", "9" * 3999], ["Pow", 0, 1]],
+    [["Integer", "9" * 3999], ["Symbol", "x", {}], ["Mul", 0, 1], ["Mul", 0, 2],
+     ["Mul", 0, 3], ["Mul", 0, 4]],
+    [["Integer", "9" * 3999], ["Integer", "8" * 3999], ["Mul", 0, 1]],
+    [["Symbol", "x", {}], ["Poly", [0], [[10**6], "1", "1"]]],
+])
+def test_arithmetic_blowup_is_refused_quickly(nodes):
+    """A file cannot make the loader compute enormous numbers (a hang)."""
+    import time
+
+    t0 = time.perf_counter()
+    with pytest.raises(_exprdata.FormatError):
+        _exprdata.load({"nodes": nodes, "exprs": {"e": len(nodes) - 1}})
+    assert time.perf_counter() - t0 < 5

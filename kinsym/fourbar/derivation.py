@@ -139,6 +139,26 @@ def _freudenstein_geometric(X, Y, c1, s1, c2, s2):
     return (d2 - (1 - 2 * X) ** 2) / 2
 
 
+def _value(expr: sp.Expr, at: dict) -> flint.fmpq:
+    """Exact value of a polynomial expression with rational coefficients at
+    FLINT rationals ``at`` (a tree walk; much faster than sympy's xreplace on
+    the octic's thousands of terms)."""
+    if expr.is_Add:
+        return sum((_value(t, at) for t in expr.args), flint.fmpq(0))
+    if expr.is_Mul:
+        out = flint.fmpq(1)
+        for f in expr.args:
+            out *= _value(f, at)
+        return out
+    if expr.is_Pow and expr.exp.is_Integer and expr.exp >= 0:
+        return _value(expr.base, at) ** int(expr.exp)
+    if expr.is_Rational:
+        return flint.fmpq(int(expr.p), int(expr.q))
+    if expr in at:
+        return at[expr]
+    raise ArithmeticError(f"not a polynomial in the given symbols: {expr}")
+
+
 def _flint_xy(expr: sp.Expr, ctx) -> flint.fmpq_mpoly:
     poly = sp.Poly(expr, x, y, domain="QQ")
     return ctx.from_dict({m: flint.fmpq(int(c.p), int(c.q))
@@ -209,9 +229,9 @@ def _validate(d: FourBarDerivation, rng: random.Random) -> None:
             or _flint_xy(cub_y.xreplace(Mv), ctx) != gy:
         _fail("the cubic coefficients p1..p4, q1..q4 (eqs. 12-13)")
     res = gx.resultant(gy, "x")  # a polynomial in y alone
-    r = [e[n].xreplace(Mv) for n in _OCTIC]
-    octic = ctx.from_dict({(0, 9 - i): flint.fmpq(int(rk.p), int(rk.q))
-                           for i, rk in enumerate(r) if rk != 0})
+    Mq = {m: flint.fmpq(int(v.p), int(v.q)) for m, v in Mv.items()}
+    r = [_value(e[n], Mq) for n in _OCTIC]
+    octic = ctx.from_dict({(0, 9 - i): rk for i, rk in enumerate(r) if rk != 0})
     if _DET_OVER_RESULTANT * res != octic:
         _fail("det(14) = y (r8 y^8 + ... + r0) = -Res_x(dz/dx, dz/dy) "
               "(eqs. 14-16)")
@@ -228,8 +248,11 @@ def check_octic_cse(blob: dict[str, sp.Basic], seed: int | None = None) -> None:
         sym, expr = blob[f"sub{i}"]
         env[sym] = expr.xreplace(env)
     eqs = bundle()
+    Mq = {m: flint.fmpq(int(v.p), int(v.q)) for m, v in Mv.items()}
     for i, name in enumerate(_OCTIC):
-        if blob[f"red{i}"].xreplace(env) != eqs[name].xreplace(Mv):
+        got = blob[f"red{i}"].xreplace(env)
+        if not got.is_Rational or flint.fmpq(int(got.p), int(got.q)) \
+                != _value(eqs[name], Mq):
             _fail(f"the common subexpressions of {name}")
 
 
