@@ -26,6 +26,7 @@ from collections.abc import Mapping
 
 import sympy as sp
 from sympy.core.assumptions import _assume_defined
+from sympy.functions.elementary.piecewise import ExprCondPair
 
 __all__ = ["FormatError", "dump", "load", "CONSTRUCTORS"]
 
@@ -41,13 +42,16 @@ _CLASSES = (
     sp.asin, sp.acos, sp.atan, sp.acot, sp.atan2,
     sp.sinh, sp.cosh, sp.tanh, sp.exp, sp.log,
     sp.Abs, sp.sign, sp.re, sp.im, sp.conjugate, sp.floor, sp.ceiling,
-    sp.Min, sp.Max, sp.Heaviside,
+    sp.Min, sp.Max, sp.Heaviside, sp.ImmutableDenseMatrix,
+    sp.Piecewise, ExprCondPair, sp.Eq, sp.Ne, sp.Lt, sp.Le, sp.Gt, sp.Ge,
+    sp.And, sp.Or, sp.Not,
 )
 #: constructor name -> sympy class, the only callables a file can name
 CONSTRUCTORS: Mapping[str, type] = {c.__name__: c for c in _CLASSES}
 _NAME_OF = {c: n for n, c in CONSTRUCTORS.items()}
 _CONSTS = {"pi": sp.pi, "E": sp.E, "I": sp.I, "oo": sp.oo, "-oo": -sp.oo,
-           "zoo": sp.zoo, "nan": sp.nan, "EulerGamma": sp.EulerGamma}
+           "zoo": sp.zoo, "nan": sp.nan, "EulerGamma": sp.EulerGamma,
+           "true": sp.true, "false": sp.false}
 _CONST_NAME = {v: k for k, v in _CONSTS.items()}
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,99}\Z")
 _INT = re.compile(rf"-?[0-9]{{1,{MAX_DIGITS}}}\Z")

@@ -210,6 +210,9 @@ ROUND_TRIP = [
     sp.acos(X) + sp.asin(Y) + sp.atan(X) + sp.acot(Y) + sp.cot(X) + sp.tan(Y),
     sp.Heaviside(X) + sp.sinh(X) * sp.cosh(Y) / sp.tanh(X),
     sp.Integer(2) ** 200 * X + sp.Rational(1, 3**100),
+    sp.ImmutableMatrix([[X, 1], [sp.sqrt(2), X * Y]]),
+    sp.Piecewise((X, X < 0), (X**2, sp.And(X >= 0, sp.Ne(Y, 1))), (0, True)),
+    sp.Tuple(sp.Eq(X, 1), sp.Or(X > 2, sp.Not(Y <= 3)), sp.true, sp.false),
 ]
 
 
