@@ -98,6 +98,8 @@ def read_json(source: str, param: str = "--from-fourbar",
         else:
             with open(source, "rb") as fh:
                 raw = _read_bytes(fh, where)
+    except InputError:
+        raise
     except OSError as exc:
         raise InputError(f"{where}: {exc.strerror or type(exc).__name__}; allowed: "
                          "a readable JSON file or '-'") from None

@@ -206,3 +206,14 @@ def test_numbers_at_the_float_limits(monkeypatch, capsys, fourbar_doc):
     code, out, _ = _pipe(monkeypatch, capsys, json.dumps(doc))
     if code == 0:
         assert all(math.isfinite(v) for v in json.loads(out)["phi1_range_deg"])
+
+
+def test_unreadable_sources(monkeypatch, capsys, tmp_path):
+    for source in (str(tmp_path), str(tmp_path / "absent.json"), "a\x00b"):
+        code = main(["focal", "--from-fourbar", source])
+        err = capsys.readouterr().err
+        assert code == 2 and len(err.splitlines()) == 1 and "--from-fourbar" in err
+    monkeypatch.setattr(sys, "stdin", None)
+    assert main(["focal", "--from-fourbar", "-"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("allowed") == 1 and "stdin, which is closed" in err
