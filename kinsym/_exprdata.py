@@ -224,6 +224,19 @@ def _poly(node: list, built: list) -> sp.Expr:
     return _rebuild_poly(gens, terms)
 
 
+_LOGIC = frozenset({"And", "Or", "Not"})
+_ANY = frozenset({"Tuple", "ImmutableDenseMatrix", "Piecewise", "ExprCondPair"})
+
+
+def _check_types(kind: str, args: list) -> None:
+    """Arguments of the kind the constructor takes (sympy would otherwise warn
+    or fail in its own ways): expressions for arithmetic, functions and
+    relations, booleans for logic."""
+    want = sp.logic.boolalg.Boolean if kind in _LOGIC else sp.Expr
+    if kind not in _ANY and not all(isinstance(a, want) for a in args):
+        raise FormatError(f"{kind} node with an argument of the wrong kind")
+
+
 def _check_arithmetic(kind: str, args: list) -> None:
     """Bound what sympy evaluates while it builds a node: a canonical
     expression has at most one number in a sum or product, and a numeric power
@@ -267,6 +280,7 @@ def load(payload: object) -> dict[str, sp.Basic]:
                 built.append(_poly(node, built))
             elif kind in CONSTRUCTORS:
                 args = [_ref(a, built) for a in node[1:]]
+                _check_types(kind, args)
                 _check_arithmetic(kind, args)
                 built.append(CONSTRUCTORS[kind](*args))
             else:
@@ -274,7 +288,6 @@ def load(payload: object) -> dict[str, sp.Basic]:
             _check_size(built[-1])
         except FormatError:
             raise
-        except (TypeError, ValueError, ArithmeticError, RecursionError) as exc:
-            # sympy refused the arguments (e.g. a wrong arity)
+        except Exception as exc:  # sympy refused the arguments (e.g. an arity)
             raise FormatError(f"{kind} node: {type(exc).__name__}") from None
     return {name: _ref(i, built) for name, i in roots.items()}

@@ -455,3 +455,100 @@ def test_arithmetic_blowup_is_refused_quickly(nodes):
     with pytest.raises(_exprdata.FormatError):
         _exprdata.load({"nodes": nodes, "exprs": {"e": len(nodes) - 1}})
     assert time.perf_counter() - t0 < 5
+
+
+# -- property tests of the format ---------------------------------------------------
+
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+_LEAVES = st.sampled_from([X, Y, sp.Symbol("m", positive=True), sp.Integer(0),
+                           sp.Integer(3), sp.Rational(-2, 5), sp.pi, sp.E])
+_EXPRS = st.recursive(
+    _LEAVES,
+    lambda inner: st.one_of(
+        st.tuples(inner, inner).map(lambda t: t[0] + t[1]),
+        st.tuples(inner, inner).map(lambda t: t[0] * t[1]),
+        st.tuples(inner, st.integers(-3, 3)).map(lambda t: t[0] ** t[1]),
+        inner.map(sp.sin), inner.map(sp.cos), inner.map(sp.sqrt),
+        st.tuples(inner, inner).map(lambda t: sp.atan2(t[0], t[1])),
+        inner.map(lambda e: sp.expand(e * (X + 1) ** 2))),
+    max_leaves=12)
+_PROPS = settings(deadline=None, derandomize=True, max_examples=150,
+                  suppress_health_check=[HealthCheck.too_slow])
+
+
+@_PROPS
+@given(exprs=st.lists(_EXPRS, min_size=1, max_size=4))
+def test_round_trip_property(exprs):
+    table = {f"e{i}": e for i, e in enumerate(exprs)}
+    try:
+        data = _exprdata.dump(table)
+    except _exprdata.FormatError:  # e.g. zoo from a division by zero
+        return
+    back = _exprdata.load(json.loads(json.dumps(data)))
+    assert back == table
+
+
+_JUNK = st.recursive(
+    st.none() | st.booleans() | st.integers(-3, 10) | st.text(max_size=6)
+    | st.sampled_from(["Add", "Mul", "Pow", "sin", "Symbol", "Integer", "Rational",
+                       "Float", "Poly", "Tuple", "Const", "pi", "x", "sympify"]),
+    lambda inner: st.lists(inner, max_size=5) | st.dictionaries(
+        st.sampled_from(["real", "positive", "x", "__class__"]), inner, max_size=3),
+    max_leaves=15)
+
+
+@_PROPS
+@given(nodes=st.lists(st.lists(_JUNK, min_size=1, max_size=5), max_size=8),
+       roots=st.dictionaries(st.text(max_size=3), st.integers(-1, 8), max_size=3))
+def test_random_tables_load_or_fail_cleanly(nodes, roots):
+    """Any table either loads into sympy objects or raises FormatError."""
+    try:
+        out = _exprdata.load({"nodes": nodes, "exprs": roots})
+    except _exprdata.FormatError:
+        return
+    assert all(isinstance(v, sp.Basic) for v in out.values())
+
+
+def test_random_constructor_tables_fail_cleanly():
+    """Whitelisted constructors wired at random: a table loads or raises
+    FormatError, never another exception and never a sympy warning (the
+    suite turns warnings into errors)."""
+    import random
+
+    rng = random.Random(1)
+    kinds = [*_exprdata.CONSTRUCTORS, "Symbol", "Integer", "Rational", "Float",
+             "Poly", "Const"]
+    loaded = 0
+    for _ in range(3000):
+        nodes: list = []
+        for i in range(rng.randint(1, 8)):
+            kind = rng.choice(kinds)
+            ref = lambda: rng.randint(0, max(0, i - 1))  # noqa: E731, B023
+            if kind == "Symbol":
+                nodes.append(["Symbol", rng.choice("xyk"), rng.choice(
+                    [{}, {"real": True}, {"integer": True}, {"zero": True},
+                     {"positive": True, "negative": True}])])
+            elif kind == "Integer":
+                nodes.append(["Integer", str(rng.randint(-5, 5))])
+            elif kind == "Rational":
+                nodes.append(["Rational", str(rng.randint(-5, 5)),
+                              str(rng.randint(0, 5))])
+            elif kind == "Float":
+                nodes.append(["Float", rng.randint(0, 1), format(rng.randint(0, 99),
+                                                                  "x"),
+                              rng.randint(-5, 5), rng.choice([1, 53, 100])])
+            elif kind == "Const":
+                nodes.append(["Const", rng.choice(["pi", "I", "oo", "zoo", "nan",
+                                                   "true", "false"])])
+            elif kind == "Poly":
+                nodes.append(["Poly", [ref()], [[rng.randint(0, 3)], "1", "1"]])
+            else:
+                nodes.append([kind, *(ref() for _ in range(rng.randint(0, 3)))])
+        try:
+            _exprdata.load({"nodes": nodes, "exprs": {"e": len(nodes) - 1}})
+            loaded += 1
+        except _exprdata.FormatError:
+            pass
+    assert loaded > 30  # the generator does reach valid tables
