@@ -306,8 +306,7 @@ def test_design_cli_progress_and_quiet(monkeypatch, quiet):
 
 
 def test_help_shows_defaults_and_units(capsys):
-    with pytest.raises(SystemExit):
-        main(["design", "--help"])
+    assert main(["design", "--help"]) == 0
     out = capsys.readouterr().out
     assert "(default: 40)" in out and "(default: chain)" in out
     assert "(default: None)" not in out and "(default: False)" not in out

@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 
 from kinsym.design.output import FILES, text_summary, write_design
-from kinsym.progress import Progress
 from kinsym.design.vehicle import ROOTS, design_vehicle
+from kinsym.progress import Progress
 
 __all__ = ["register", "run", "HelpFormatter"]
 
