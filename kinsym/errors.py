@@ -119,3 +119,62 @@ def collect(checks: Iterable[tuple]) -> list:
     if problems:
         raise InputError("; ".join(problems))
     return values
+
+
+def check_real_input(name: str, value: object) -> object:
+    """Refuse what float() would silently misread: booleans (numpy's too),
+    complex numbers (the imaginary part would be dropped), None and masked
+    values. Returns ``value`` unchanged otherwise."""
+    import numpy as np
+
+    if value is None:
+        raise InputError(f"{name}=None is missing; allowed: a finite real number")
+    if value is np.ma.masked or isinstance(value, np.ma.MaskedArray):
+        raise InputError(f"{name} is a masked value; allowed: a finite real number")
+    if isinstance(value, bool | np.bool_):
+        raise InputError(f"{name}={value!r} is a boolean; allowed: a finite real number")
+    if isinstance(value, complex | np.complexfloating):
+        raise InputError(f"{name}={value!r} is complex; allowed: a finite real number")
+    return value
+
+
+def real_array(name: str, value: object):
+    """``value`` as a 1-D float array (a scalar gives one element) under the
+    rule of :func:`check_real_input`, element by element: a masked array is
+    refused where any element is masked; None, booleans, complex values and
+    strings are refused naming the first offending element."""
+    import numpy as np
+
+    if isinstance(value, np.ma.MaskedArray):
+        mask = np.ma.getmaskarray(value)
+        if mask.any():
+            i = int(np.flatnonzero(mask.reshape(-1))[0])
+            raise InputError(f"{name}[{i}] is masked ({int(mask.sum())} masked "
+                             "elements); allowed: finite real numbers, no mask")
+        value = np.ma.getdata(value)
+    try:
+        arr = np.asarray(value)
+    except ValueError:  # ragged nesting
+        raise InputError(f"{name} is not a flat sequence of numbers; allowed: a "
+                         "scalar or a 1-D array") from None
+    if arr.dtype.kind == "b":
+        raise InputError(f"{name} holds booleans; allowed: finite real numbers")
+    if arr.dtype.kind == "c":
+        raise InputError(f"{name} holds complex numbers; allowed: finite real "
+                         "numbers (the imaginary part is never dropped)")
+    if arr.ndim > 1:
+        raise InputError(f"{name} has shape {arr.shape}; allowed: a scalar or a "
+                         "1-D array")
+    if arr.dtype.kind in "iuf":
+        return np.atleast_1d(arr.astype(float))
+    flat = np.atleast_1d(arr).reshape(-1)
+    out = np.empty(flat.size)
+    for i, v in enumerate(flat):
+        label = f"{name}[{i}]" if arr.ndim else name
+        check_real_input(label, v)
+        out[i] = _as_real(label, v) if not isinstance(v, str) else _no_str(label, v)
+    return out
+
+
+def _no_str(name: str, value: str) -> float:
+    raise InputError(f"{name}={value!r} is a string; allowed: a finite real number")

@@ -6,6 +6,8 @@
 True
 """
 
+from kinsym.fourbar.batch import BatchResult, synthesize_batch
 from kinsym.fourbar.synthesis import CriticalPoint, FourBarSynthesis, synthesize
 
-__all__ = ["CriticalPoint", "FourBarSynthesis", "synthesize"]
+__all__ = ["BatchResult", "CriticalPoint", "FourBarSynthesis", "synthesize",
+           "synthesize_batch"]

@@ -1,55 +1,40 @@
-"""Vectorized synthesis of many steering four-bars at once (Sec. 2.3, batched).
+"""Synthesis of many steering four-bars at once (Sec. 2.3, batched).
 
-``synthesize_batch`` runs the same octic route as
-:func:`kinsym.fourbar.synthesis.synthesize` (``digits=None``) for N cases in
-numpy arrays: moments (eq. 10 through 9b) -> r8..r0 (eq. 16, lambdified
-kernel) -> all roots from batched 8x8 companion eigenvalues -> the real-root
-decision of :mod:`kinsym.fourbar.roots` (a case whose count is in doubt goes
-to exact isolation, :func:`kinsym.fourbar.certify.certify_octic`, so no root
-is dropped) -> x from 3x3 companions of the cubic (12), checked on (13) ->
-Newton on (11a)-(11b) with the Hessian kernel -> kind -> link lengths
-(eqs. 17-18) -> per case the lowest-z minimum that assembles over the range,
-with its structural error from exact loop closure (as in
-:mod:`kinsym.fourbar.structural`, same grid).
+``synthesize_batch`` runs the same staged core as
+:func:`kinsym.fourbar.synthesis.synthesize` (:mod:`kinsym.fourbar.engine`)
+on chunks of cases and keeps, per case, the lowest-z minimum that is usable
+(coupler, x, y away from zero) and assembles over the whole range, with its
+structural error from exact loop closure (same grid as ``synthesize``).
+Each case's real-root count is proven: by inclusion discs in float64, or,
+where float64 cannot decide, by exact isolation after the whole case reran
+from the data at 30 digits (``route``, ``escalated`` say which and why). A
+case's result depends on its own data only, never on its batch-mates.
 
-Cases are processed in chunks so that memory stays bounded (about 0.3 GiB
-for any N at the default chunk); chunks may run on several threads (numpy
-releases the GIL in its loops; exact isolation is serialized by a lock
-because FLINT's precision is a process-wide setting).
+Chunks bound memory and may run on several threads (numpy releases the GIL
+in its loops; FLINT's precision is set under a lock, mpmath works in a
+local context per case).
 """
 
 from __future__ import annotations
 
 import os
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
-from kinsym.errors import InputError, check_int
-from kinsym.fourbar.data import N_MAX, RHO_MAX
-from kinsym.fourbar.kernels import kernels
+from kinsym.errors import InputError, check_int, real_array
+from kinsym.fourbar import engine
+from kinsym.fourbar.data import RHO_MAX, check_n
 from kinsym.fourbar.structural import N_EVAL, structural_many
-from kinsym.fourbar.synthesis import COUPLER_MIN
-from kinsym.fourbar.vectorized import (
-    KINDS,
-    bcast,
-    certified_roots,
-    classify,
-    dedupe,
-    extended_octic,
-    newton,
-    real_roots,
-    x_candidates,
-)
+from kinsym.fourbar.synthesis import usable
 
 __all__ = ["BatchResult", "synthesize_batch", "REASONS", "CHUNK", "KINDS",
-           "KIND_DOUBT"]
+           "ROUTES"]
 
+KINDS = engine.KINDS
 CHUNK = 4096  # cases per chunk: ~40 MB per (chunk x N_EVAL) float array
-# Hessian eigenvalue ratio below which a point's kind (minimum or saddle) can
-# flip with the last bit of the moments (seen for ranges under ~20 deg).
-KIND_DOUBT = 1e-6
+ROUTES = ("inclusion discs (float64)", "exact isolation (30+ digits)")
 
 (OK, NO_MINIMUM, NO_ACCEPTABLE_MINIMUM, CERTIFY_FAILED, ROOT_COUNT_MISMATCH,
  NON_FINITE) = range(6)
@@ -58,8 +43,8 @@ REASONS = {
     NO_MINIMUM: "no local minimum among the real critical points",
     NO_ACCEPTABLE_MINIMUM: "no minimum with |a3|/a1 >= 0.01, x, y != 0 that "
     "assembles over the whole range",
-    CERTIFY_FAILED: "exact isolation of the octic failed (degenerate data)",
-    ROOT_COUNT_MISMATCH: "certified real-root count differs from the distinct y "
+    CERTIFY_FAILED: "the octic vanishes identically (degenerate data: no count)",
+    ROOT_COUNT_MISMATCH: "proven real-root count differs from the distinct y "
     "polished (synthesize raises NumericalError here)",
     NON_FINITE: "a value of the optimum came out non-finite (flagged, not shown)",
 }
@@ -77,7 +62,7 @@ class BatchResult:
     rho: np.ndarray
     lo_deg: np.ndarray
     hi_deg: np.ndarray
-    n: int
+    n: np.ndarray  # data points of the case
     beta_deg: np.ma.MaskedArray  # eq. (17)
     a2: np.ma.MaskedArray  # = a4, eq. (18)
     a3: np.ma.MaskedArray  # coupler, signed (negative: crossed)
@@ -86,12 +71,16 @@ class BatchResult:
     z: np.ma.MaskedArray  # eq. (10a)
     error_rms_deg: np.ma.MaskedArray  # structural error on N_EVAL points
     error_max_deg: np.ma.MaskedArray
-    n_real: np.ndarray  # distinct real roots of the octic (16)
+    n_real: np.ndarray  # proven distinct real roots of the octic (16)
     n_critical: np.ndarray  # real critical points of z after dedupe
     n_minima: np.ndarray  # local minima among them (acceptable or not)
-    certified: np.ndarray  # bool: root count decided by exact isolation
-    ill_conditioned: np.ndarray  # bool: a Hessian with |l_min|/|l_max| < 1e-6;
-    # its kind may depend on float64 rounding (use synthesize(digits=50))
+    certified: np.ndarray  # bool: the real-root count is proven (all but
+    # CERTIFY_FAILED)
+    route: np.ndarray  # int8 index into ROUTES: how the count was proven
+    escalated: np.ndarray  # int bit flags of engine.ESCALATION: why float64
+    # could not decide the case (0: it did)
+    ill_conditioned: np.ndarray  # bool: a point's Newton polish did not reach
+    # the working precision even after raising it (its digits are fewer)
     valid: np.ndarray  # bool
     reason: np.ndarray  # int8 code, OK where valid
 
@@ -101,24 +90,14 @@ class BatchResult:
     def reason_text(self, i: int) -> str:
         return REASONS[int(self.reason[i])]
 
+    def escalation_text(self, i: int) -> str:
+        """Why case i left float64 ("" when it did not)."""
+        return "; ".join(t for b, t in engine.ESCALATION.items()
+                         if int(self.escalated[i]) & b)
+
 
 # --------------------------------------------------------------------------
 # input contract (rules of data.make_problem, per case)
-
-def _as_array(name: str, value) -> np.ndarray:
-    arr = np.asarray(value)
-    if arr.dtype == bool or arr.dtype.kind not in "iuf":
-        try:
-            if arr.dtype == bool:
-                raise TypeError
-            arr = arr.astype(float)
-        except (TypeError, ValueError):
-            raise InputError(f"{name}={value!r} is not numeric; allowed: finite "
-                             "real numbers (scalar or 1-D array)") from None
-    if arr.ndim > 1:
-        raise InputError(f"{name} has shape {arr.shape}; allowed: a scalar or a "
-                         "1-D array")
-    return arr.astype(float, copy=False)
 
 
 def _first_bad(name: str, arr: np.ndarray, bad: np.ndarray, allowed: str) -> str | None:
@@ -130,15 +109,14 @@ def _first_bad(name: str, arr: np.ndarray, bad: np.ndarray, allowed: str) -> str
 
 
 def _validate(rho, lo_deg, hi_deg, n):
-    problems = []
-    arrs = {}
+    problems, arrs = [], {}
     for name, v in (("rho", rho), ("lo_deg", lo_deg), ("hi_deg", hi_deg)):
         try:
-            arrs[name] = _as_array(name, v)
+            arrs[name] = real_array(name, v)
         except InputError as exc:
             problems.append(str(exc))
     try:
-        n = check_int("n", n, 3, N_MAX)
+        n = check_n(n)
     except InputError as exc:
         problems.append(str(exc))
     if problems:
@@ -149,11 +127,10 @@ def _validate(rho, lo_deg, hi_deg, n):
         raise InputError("rho, lo_deg, hi_deg have lengths "
                          f"{[a.size for a in arrs.values()]}; allowed: equal "
                          "lengths or scalars") from None
-    r, lo, hi = (np.atleast_1d(a).astype(float) for a in (r, lo, hi))
+    r, lo, hi = (np.array(a, dtype=float) for a in (r, lo, hi))
     with np.errstate(invalid="ignore"):
         bad_r = ~np.isfinite(r) | (r <= 0) | (r > RHO_MAX)
-        safe = np.where(bad_r, 1.0, r)
-        top = np.where(bad_r, 90.0, np.degrees(np.arctan2(1.0, safe)))
+        top = np.degrees(np.arctan2(1.0, np.where(bad_r, 1.0, r)))
         checks = [
             _first_bad("rho", r, bad_r, f"0 < rho <= {RHO_MAX:g}"),
             _first_bad("lo_deg", lo, ~np.isfinite(lo) | (lo <= -90) | (lo >= 0),
@@ -169,89 +146,49 @@ def _validate(rho, lo_deg, hi_deg, n):
 
 
 # --------------------------------------------------------------------------
-# the pipeline on one chunk
-
-def _moments(rho, lo, hi, n) -> np.ndarray:
-    """(10, c) moments, same convention as data.Problem.phi / data.moments."""
-    k = kernels("numpy")
-    p1 = np.radians(np.linspace(lo, hi, n, axis=1))
-    p2 = np.asarray(k.phi2(p1, rho[:, None]), dtype=float)
-    W = [np.broadcast_to(np.asarray(v, dtype=float), p1.shape) for v in k.data(p1, p2)]
-    return np.array([np.einsum("ij,ij->i", W[i], W[j])
-                     for i in range(4) for j in range(i, 4)])
+# one chunk: the engine, then the optimum of each case
 
 
-def _solve_chunk(rho, lo, hi, n, n_eval) -> dict[str, np.ndarray]:
-    k = kernels("numpy")
+def _optimum(sol: engine.Solution, rho, lo, hi, n_eval) -> dict:
     c = rho.size
-    M = _moments(rho, lo, hi, n)
-    r = bcast(k.octic(list(M)), (c,))
-    # the octic's formulas cancel (up to ~1e7 for small rho): evaluate them in
-    # extended precision too; its roots are used, and a case whose extended
-    # value is itself uncertain goes to exact isolation
-    r_ext, ext_doubt = extended_octic(M, r)
-    ys, n_real, doubt = real_roots(r_ext)
-    doubt |= ext_doubt
-    failed = np.zeros(c, dtype=bool)
-    if doubt.any():
-        ys = certified_roots(M, doubt, ys, n_real, failed)
-    # flat (case, y) pairs, y ascending within a case (as synthesize loops)
-    case, slot = np.nonzero(np.isfinite(ys))
-    pc, px, py = x_candidates(case, ys[case, slot], M)
-    order = np.argsort(pc, kind="stable")
-    pc, px, py = pc[order], px[order], py[order]
-    Mk = [m[pc] for m in M]
-    px, py, _res = newton(px, py, Mk)
-    keep = ~((np.abs(px) < 1e-12) & (np.abs(py) < 1e-12))
-    pc, px, py = pc[keep], px[keep], py[keep]
-    keep = dedupe(pc, px, py, c)
-    pc, px, py = pc[keep], px[keep], py[keep]
-    Mk = [m[pc] for m in M]
-    z = np.broadcast_to(np.asarray(k.z(px, py, Mk), dtype=float), px.shape)
-    kind, cond = classify(*bcast(k.hess(px, py, Mk), px.shape))
-    touchy = np.bincount(pc, weights=~(cond >= KIND_DOUBT), minlength=c) > 0
-    _k2, beta, a2, a3 = bcast(k.links(px, py), px.shape)
-    n_crit = np.bincount(pc, minlength=c)
-    n_min = np.bincount(pc, weights=kind == 0, minlength=c).astype(int)
-    # a root count proven exactly must match the distinct y polished
-    mismatch = np.zeros(c, dtype=bool)
-    for i in np.flatnonzero(doubt & ~failed):
-        mismatch[i] = n_real[i] != np.unique(np.round(py[pc == i], 9)).size
-    # acceptable minima (synthesis._critical_point), tried in order of z
-    cand = (kind == 0) & (np.abs(a3) >= COUPLER_MIN) & (np.abs(px) >= 1e-6) \
-        & (np.abs(py) >= 1e-6)
-    ci = np.flatnonzero(cand)
-    ci = ci[np.lexsort((z[ci], pc[ci]))]
+    p = sol.points
+    _k2, beta, a2, a3 = engine.links(p.x, p.y)
+    n_crit = np.bincount(p.case, minlength=c)
+    n_min = np.bincount(p.case, weights=p.kind == 0, minlength=c).astype(int)
+    ill = np.bincount(p.case, weights=p.ill, minlength=c) > 0
+    mismatch = engine.distinct_y(p.case, p.y, c) != sol.n_real
+    # usable minima, tried in order of z (points are sorted by (case, z))
+    pending = np.flatnonzero((p.kind == 0) & usable(a3, p.x, p.y, True))
     chosen = np.full(c, -1)
     rms, mx = np.zeros(c), np.zeros(c)
-    pending = ci
     while pending.size:
         first = np.ones(pending.size, dtype=bool)
-        first[1:] = pc[pending[1:]] != pc[pending[:-1]]
+        first[1:] = p.case[pending[1:]] != p.case[pending[:-1]]
         trial = pending[first]
-        cs = pc[trial]
-        ok, e_rms, e_max = structural_many(px[trial], py[trial], rho[cs], lo[cs],
+        cs = p.case[trial]
+        ok, e_rms, e_max = structural_many(p.x[trial], p.y[trial], rho[cs], lo[cs],
                                            hi[cs], n_eval)
         chosen[cs[ok]] = trial[ok]
         rms[cs[ok]], mx[cs[ok]] = e_rms[ok], e_max[ok]
         rest = pending[~first]
-        pending = rest[chosen[pc[rest]] < 0]
+        pending = rest[chosen[p.case[rest]] < 0]
     reason = np.full(c, OK, dtype=np.int8)
     reason[chosen < 0] = NO_ACCEPTABLE_MINIMUM
     reason[n_min == 0] = NO_MINIMUM
     reason[mismatch] = ROOT_COUNT_MISMATCH
-    reason[failed] = CERTIFY_FAILED
-    sel = np.where(chosen >= 0, chosen, 0)
+    reason[sol.failed] = CERTIFY_FAILED
     have = chosen >= 0
+    sel = np.where(have, chosen, 0)
 
     def pick(v):
         return np.where(have, v[sel], 0.0) if v.size else np.zeros(c)
 
     return {"beta_deg": np.degrees(pick(beta)), "a2": pick(a2), "a3": pick(a3),
-            "x": pick(px), "y": pick(py), "z": pick(z), "error_rms_deg": rms,
-            "error_max_deg": mx, "n_real": n_real, "n_critical": n_crit,
-            "n_minima": n_min, "certified": doubt, "ill_conditioned": touchy,
-            "reason": reason}
+            "x": pick(p.x), "y": pick(p.y), "z": pick(p.z), "error_rms_deg": rms,
+            "error_max_deg": mx, "n_real": sol.n_real.astype(int),
+            "n_critical": n_crit, "n_minima": n_min, "certified": ~sol.failed,
+            "route": sol.route.astype(np.int8), "escalated": sol.escalated.astype(int),
+            "ill_conditioned": ill, "reason": reason}
 
 
 _VALUES = ("beta_deg", "a2", "a3", "x", "y", "z", "error_rms_deg", "error_max_deg")
@@ -259,14 +196,15 @@ _VALUES = ("beta_deg", "a2", "a3", "x", "y", "z", "error_rms_deg", "error_max_de
 
 def synthesize_batch(rho, lo_deg, hi_deg, n: int = 40, *, chunk: int = CHUNK,
                      n_eval: int = N_EVAL, workers: int | None = 1) -> BatchResult:
-    """The global assemblable optimum of z (eq. 10a) for every case.
+    """The global usable optimum of z (eq. 10a) for every case.
 
     Parameters
     ----------
     rho : b/a per case (eq. 3b), 0 < rho <= 10; 1-D array or scalar.
     lo_deg, hi_deg : phi1 range per case in degrees, -90 < lo < 0 < hi <
         acot(rho); 1-D arrays or scalars (broadcast to a common length).
-    n : data points per case (>= 3), uniform in phi1, ends included.
+        Booleans, complex values, None and masked elements are refused.
+    n : data points per case (3 .. data.n_limit(None)), uniform in phi1.
     chunk : cases per chunk (memory bound); n_eval : structural-error grid
         (default that of synthesize); workers : threads over chunks
         (None = os.cpu_count()).
@@ -278,7 +216,7 @@ def synthesize_batch(rho, lo_deg, hi_deg, n: int = 40, *, chunk: int = CHUNK,
     """
     rho, lo, hi, n = _validate(rho, lo_deg, hi_deg, n)
     chunk = check_int("chunk", chunk, 1)
-    n_eval = check_int("n_eval", n_eval, 2, N_MAX)
+    n_eval = check_int("n_eval", n_eval, 2, 10**6)
     workers = (os.cpu_count() or 1) if workers is None else check_int("workers",
                                                                       workers, 1)
     N = rho.size
@@ -287,27 +225,28 @@ def synthesize_batch(rho, lo_deg, hi_deg, n: int = 40, *, chunk: int = CHUNK,
 
     def run(b):
         s, e = b
-        return _solve_chunk(rho[s:e], lo[s:e], hi[s:e], n, n_eval)
+        sol = engine.solve(rho[s:e], lo[s:e], hi[s:e], n)
+        return _optimum(sol, rho[s:e], lo[s:e], hi[s:e], n_eval)
 
     if workers > 1 and len(bounds) > 1:
         with ThreadPoolExecutor(max_workers=workers) as pool:
             parts = list(pool.map(run, bounds))
     else:
         parts = [run(b) for b in bounds]
-    keys = ("n_real", "n_critical", "n_minima", "certified", "ill_conditioned",
-            "reason", *_VALUES)
-    cat = {k: (np.concatenate([p[k] for p in parts]) if parts
-               else np.zeros(0, dtype=np.int8 if k == "reason" else float))
-           for k in keys}
+    names = [f.name for f in fields(BatchResult)
+             if f.name not in ("rho", "lo_deg", "hi_deg", "n", "valid")]
+    cat = {k: (np.concatenate([p[k] for p in parts]) if parts else np.zeros(0))
+           for k in names}
     finite = np.all([np.isfinite(cat[k]) for k in _VALUES], axis=0)
-    cat["reason"][(cat["reason"] == OK) & ~finite] = NON_FINITE
-    valid = cat["reason"] == OK
+    reason = cat["reason"].astype(np.int8)
+    reason[(reason == OK) & ~finite] = NON_FINITE
+    valid = reason == OK
     vals = {k: np.ma.MaskedArray(np.where(valid, cat[k], 0.0), mask=~valid)
             for k in _VALUES}
-    return BatchResult(rho=rho, lo_deg=lo, hi_deg=hi, n=n, valid=valid,
-                       reason=cat["reason"], n_real=cat["n_real"].astype(int),
-                       n_critical=cat["n_critical"].astype(int),
-                       n_minima=cat["n_minima"].astype(int),
-                       certified=cat["certified"].astype(bool),
-                       ill_conditioned=cat["ill_conditioned"].astype(bool), **vals)
-
+    ints = {k: cat[k].astype(int) for k in ("n_real", "n_critical", "n_minima",
+                                             "escalated")}
+    return BatchResult(rho=rho, lo_deg=lo, hi_deg=hi, n=np.full(N, n), valid=valid,
+                       reason=reason, certified=cat["certified"].astype(bool),
+                       route=cat["route"].astype(np.int8),
+                       ill_conditioned=cat["ill_conditioned"].astype(bool),
+                       **ints, **vals)

@@ -1,63 +1,248 @@
-"""Certified real-root isolation of the octic (16) in exact arithmetic.
+"""Proof of the real-root count of the octic (16): two routes.
 
-The float moments are exact binary rationals; the octic coefficients are
-evaluated from them exactly (fmpq) with the derived polynomials, and FLINT's
-``arb_fmpz_poly_complex_roots`` isolates *all* roots in disjoint balls, the
-real ones with an imaginary part of exactly zero, multiplicities included.
-That proves how many real critical points the data set has.
+Inclusion discs (float64, every case). The octic r8..r0 is evaluated from the
+moments by the derived straight-line program together with a rigorous bound on
+its error: the rounding of the program itself (gamma_K times the program run on
+absolute values, K its rounding depth) plus the effect of the data's own
+rounding on the moments. Around the float roots z_i the Weierstrass discs
+|z - z_i| <= 8 |p(z_i) / (r8 prod_{j != i} (z_i - z_j))| hold every root of
+every octic in that coefficient box; when they are pairwise disjoint each
+holds exactly one root, a real-centred disc a real one. That proves the count.
+
+Exact isolation (FLINT). The moments (float or mpf) are exact binary
+rationals; scaled by a common power of two they are integers, and the octic,
+homogeneous of degree 6 in them, is an exact integer polynomial (``fmpz_mpoly``
+evaluation of the derived coefficients). ``arb_fmpz_poly_complex_roots``
+isolates every root in disjoint balls, the real ones with zero imaginary part.
 """
 
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass
-from fractions import Fraction
 from functools import cache
 
 import flint
+import numpy as np
 import sympy as sp
 
 from kinsym.errors import NumericalError
-from kinsym.fourbar.kernels import _octic_exprs, octic_cse
+from kinsym.fourbar.kernels import _octic_exprs
 from kinsym.symbols import moment_symbols
 
-__all__ = ["Certificate", "exact_octic", "certify_octic", "to_fmpq"]
+__all__ = ["Certificate", "exact_octic", "certify_octic", "to_fmpq",
+           "octic_with_bound", "disc_roots", "isolate", "DISCS", "EXACT"]
+
+DISCS = "inclusion discs (float64 octic with a rigorous error bound)"
+EXACT = "exact isolation (flint arb_fmpz_poly_complex_roots on the exact octic " \
+    "of the high-precision moments)"
+_U = 2.0**-53
+_FLINT_LOCK = threading.Lock()  # flint.ctx.prec is process-wide: set under a lock
+SNAP = 1e-7  # |Im z| / (1 + |z|) below this: the disc is centred on the axis
 
 
-def to_fmpq(v) -> flint.fmpq:
-    """The exact rational value of a float or mpf (no rounding)."""
-    fr = Fraction(v) if isinstance(v, float | int) else Fraction(*_mpf_ratio(v))
-    return flint.fmpq(fr.numerator, fr.denominator)
+# --------------------------------------------------------------------------
+# float route
+
+
+@cache
+def _monomial_table():
+    """The derived octic as data: monomials of the moments (degree 6), each
+    the product of two degree-3 monomials, and the integer coefficients."""
+    M = moment_symbols()
+    polys = [sp.Poly(ex, *M) for ex in _octic_exprs()]
+    monos = sorted({m for P in polys for m in P.monoms()})
+    C = np.zeros((len(monos), 9))
+    where = {m: i for i, m in enumerate(monos)}
+    for k, P in enumerate(polys):
+        for m, v in P.terms():
+            C[where[m], k] = int(v)  # |v| < 2**53: exact
+    halves: dict[tuple, int] = {}
+    pair = []
+    for m in monos:
+        units = [j for j, e in enumerate(m) for _ in range(e)]
+        if len(units) != 6:
+            raise NumericalError("the octic is not homogeneous of degree 6")
+        pair.append([halves.setdefault(tuple(units[:3]), len(halves)),
+                     halves.setdefault(tuple(units[3:]), len(halves))])
+    trip = np.array(sorted(halves, key=halves.get))
+    # per coefficient, its terms padded to a power of two (padding: a zero
+    # monomial slot): summed pairwise in a fixed order, the same in any batch
+    T = 1 << (max(int(np.count_nonzero(C[:, k])) for k in range(9)) - 1).bit_length()
+    idx = np.full((9, T), len(monos))
+    coef = np.zeros((9, T))
+    for k in range(9):
+        nz = np.flatnonzero(C[:, k])
+        idx[k, :nz.size], coef[k, :nz.size] = nz, C[nz, k]
+    # rounding depth: 2 + 2 + 1 products, one by the coefficient, log2 T sums
+    K = 6 + int(math.log2(T))
+    return trip, np.array(pair), idx, coef, K * _U / (1 - K * _U)
+
+
+def _pairwise(a: np.ndarray) -> np.ndarray:
+    while a.shape[-1] > 1:
+        a = a[..., 0::2] + a[..., 1::2]
+    return a[..., 0]
+
+
+def _octic_terms(Mt: np.ndarray, trip, pair, idx, coef) -> np.ndarray:
+    """(c, 9) octic of the moments Mt (c, 10), in a fixed order of roundings."""
+    d3 = Mt[:, trip[:, 0]] * Mt[:, trip[:, 1]] * Mt[:, trip[:, 2]]
+    mono = d3[:, pair[:, 0]] * d3[:, pair[:, 1]]
+    mono = np.concatenate([mono, np.zeros((mono.shape[0], 1))], axis=1)
+    return _pairwise(mono[:, idx] * coef)
+
+
+def octic_with_bound(M: np.ndarray, dM: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The octic (9, c) from moments M (10, c) and a bound E (9, c) on
+    |r - r_exact(M')| over every moment vector M' with |M' - M| <= dM.
+
+    Each case is first scaled by a power of two (exact; the octic is
+    homogeneous of degree 6, so its roots do not change); each coefficient's
+    monomials are then evaluated with a fixed number of roundings and summed
+    pairwise, so |fl(r) - r| <= gamma_K times the same sum of |terms|."""
+    trip, pair, idx, coef, gamma = _monomial_table()
+    with np.errstate(all="ignore"):
+        big = np.max(np.abs(M), axis=0)
+        e = np.where(big > 0, np.frexp(np.where(big > 0, big, 1.0))[1], 0)
+        Ms, dMs = np.ldexp(M, -e), np.ldexp(dM, -e)
+        aM = np.abs(Ms).T
+        r = _octic_terms(Ms.T, trip, pair, idx, coef)
+        a1 = _octic_terms(aM, trip, pair, idx, np.abs(coef))
+        a2 = _octic_terms(aM + dMs.T, trip, pair, idx, np.abs(coef))
+        err = (a2 - a1) + 3 * gamma * a2 + 2.0**-1000 * np.abs(coef).sum(axis=1)
+        return np.ldexp(r, 6 * e[:, None]).T, np.ldexp(err, 6 * e[:, None]).T
+
+def _horner(coef: np.ndarray, z: np.ndarray) -> np.ndarray:
+    out = np.zeros_like(z)
+    for ck in coef:
+        out = out * z + ck[:, None]
+    return out
+
+
+def disc_roots(r: np.ndarray, err: np.ndarray):
+    """Float roots of every octic and whether discs prove the real count.
+
+    r, err : (9, c), highest degree first. Returns (y (c, 8) real roots
+    ascending, +inf padded; radius (c, 8) of their discs; n_real (c,);
+    n_complex (c,); proven (c,) bool).
+    """
+    c = r.shape[1]
+    y = np.full((c, 8), np.inf)
+    rad = np.full((c, 8), np.inf)
+    n_real = np.zeros(c, dtype=int)
+    with np.errstate(all="ignore"):
+        scale = np.max(np.abs(r), axis=0)
+        ok = np.isfinite(scale) & (scale > 0) & (np.abs(r[0]) > 2 * err[0]) \
+            & np.all(np.isfinite(err), axis=0)
+    proven = np.zeros(c, dtype=bool)
+    idx = np.flatnonzero(ok)
+    if idx.size == 0:
+        return y, rad, n_real, np.zeros(c, dtype=int), proven
+    rn, en = r[:, idx] / scale[idx], err[:, idx] / scale[idx]
+    comp = np.zeros((idx.size, 8, 8))
+    comp[:, 0, :] = -(rn[1:] / rn[0]).T
+    comp[:, np.arange(1, 8), np.arange(7)] = 1.0
+    with np.errstate(all="ignore"):
+        z = np.linalg.eigvals(comp)
+        snap = np.abs(z.imag) <= SNAP * (1 + np.abs(z))
+        z = np.where(snap, z.real + 0j, z)
+        az = np.abs(z)
+        pz = np.abs(_horner(rn, z))
+        habs = _horner(np.abs(rn), az)  # Horner's rounding: <= gamma_40 of this
+        ebox = _horner(en, az)  # the coefficient box
+        d = np.abs(z[:, :, None] - z[:, None, :])
+        d[:, np.arange(8), np.arange(8)] = 1.0
+        den = (np.abs(rn[0]) - en[0])[:, None] * np.prod(d, axis=2)
+        w = (pz + 40 * _U / (1 - 40 * _U) * habs + ebox) / (den * (1 - 32 * _U))
+        radius = 8 * w * (1 + 1e-12)
+        sep = d * (1 - 4 * _U)
+        sep[:, np.arange(8), np.arange(8)] = np.inf
+        disjoint = np.all(sep > radius[:, :, None] + radius[:, None, :], axis=(1, 2))
+        good = disjoint & np.all(np.isfinite(radius), axis=1)
+    real = snap & good[:, None]
+    ys = np.where(real, z.real, np.inf)
+    order = np.argsort(ys, axis=1)
+    y[idx] = np.take_along_axis(ys, order, axis=1)
+    rad[idx] = np.take_along_axis(np.where(real, radius, np.inf), order, axis=1)
+    n_real[idx] = real.sum(axis=1)
+    n_complex = np.zeros(c, dtype=int)
+    n_complex[idx] = np.where(good, 8 - real.sum(axis=1), 0)
+    proven[idx] = good
+    return y, rad, n_real, n_complex, proven
+
+
+# --------------------------------------------------------------------------
+# exact route
 
 
 def _mpf_ratio(v) -> tuple[int, int]:
     # mpf._mpf_ = (sign, mantissa, exponent, bitcount): exact, sign included
-    # (mpf.man_exp drops the sign)
     sign, man, exp, _bc = v._mpf_
     man = -int(man) if sign else int(man)
     return (man * 2**exp, 1) if exp >= 0 else (man, 2**-exp)
 
 
+def _man_exp(v) -> tuple[int, int]:
+    """v = m * 2**e exactly (float, int or any mpmath context's mpf)."""
+    if isinstance(v, float | int):
+        if isinstance(v, float) and not math.isfinite(v):
+            raise NumericalError(f"moment {v!r} is not finite")
+        m, e = math.frexp(float(v))
+        return int(m * 2**53), e - 53
+    sign, man, exp, _bc = v._mpf_
+    return (-int(man) if sign else int(man)), int(exp)
+
+
+def to_fmpq(v) -> flint.fmpq:
+    """The exact rational value of a float or mpf (no rounding)."""
+    m, e = _man_exp(v)
+    return flint.fmpq(m * 2**e) if e >= 0 else flint.fmpq(m, 2**-e)
+
+
 @cache
-def _exact_hessian():
-    from kinsym.fourbar.derivation import bundle
-    from kinsym.symbols import x, y
+def _mpolys():
+    names = tuple(str(s) for s in moment_symbols())
+    ctx = flint.fmpz_mpoly_ctx.get(names, "lex")
+    out = []
+    for ex in _octic_exprs():
+        P = sp.Poly(ex, *moment_symbols())
+        out.append(ctx.from_dict({tuple(int(t) for t in k): int(v)
+                                  for k, v in P.terms()}))
+    return out
 
-    b = bundle()
-    return sp.lambdify((x, y, moment_symbols()), [b["hxx"], b["hxy"], b["hyy"]],
-                       modules=[{}])
 
-
-@cache
-def _exact_kernel():
-    reps, reduced = octic_cse()
-    return sp.lambdify([moment_symbols()], _octic_exprs(), modules=[{}],
-                       cse=lambda _e: (reps, reduced))
+def _integer_octic(M) -> tuple[list[flint.fmpz], int]:
+    """(integer r8..r0, e) with r_k(M) = r_k_int * 2**(6 e), exactly."""
+    me = [_man_exp(m) for m in M]
+    e0 = min(e for m, e in me if m) if any(m for m, _ in me) else 0
+    ints = [flint.fmpz(m * 2 ** (e - e0)) if m else flint.fmpz(0) for m, e in me]
+    return [p(*ints) for p in _mpolys()], e0
 
 
 def exact_octic(M) -> list[flint.fmpq]:
     """[r8, ..., r0] exactly, from the (float or mpf) moments ``M``."""
-    return [flint.fmpq(v) for v in _exact_kernel()([to_fmpq(m) for m in M])]
+    ints, e0 = _integer_octic(M)
+    s = 6 * e0
+    return [flint.fmpq(v * 2**s) if s >= 0 else flint.fmpq(v, 2**-s) for v in ints]
+
+
+def isolate(M, prec_bits: int = 128):
+    """Every root of the exact octic: (degree, [(acb, multiplicity)], r0 == 0)."""
+    ints, _ = _integer_octic(M)
+    poly = flint.fmpz_poly(list(reversed(ints)))  # FLINT wants low -> high
+    if poly.degree() < 1:
+        raise NumericalError("the octic vanishes identically for this data set "
+                             "(degenerate data: cannot certify)")
+    with _FLINT_LOCK:
+        old = flint.ctx.prec
+        try:
+            flint.ctx.prec = prec_bits
+            roots = poly.complex_roots()
+        finally:
+            flint.ctx.prec = old
+    return poly.degree(), roots, ints[-1] == 0
 
 
 @dataclass(frozen=True)
@@ -101,20 +286,33 @@ class Certificate:
                 "bezout": self.bezout}
 
 
-def certify_octic(M, prec_bits: int = 128) -> Certificate:
-    """Isolate every root of the exact octic; raise NumericalError if FLINT
-    cannot separate them (it raises only for a zero polynomial)."""
-    coeffs = exact_octic(M)
-    poly = flint.fmpq_poly(list(reversed(coeffs)))  # FLINT wants low -> high
-    if poly.degree() < 1:
-        raise NumericalError("the octic vanishes identically for this data set "
-                             "(degenerate data: cannot certify)")
-    old = flint.ctx.prec
-    try:
-        flint.ctx.prec = prec_bits
-        roots = poly.complex_roots()
-    finally:
-        flint.ctx.prec = old
+@cache
+def _exact_hessian():
+    from kinsym.fourbar.derivation import bundle
+    from kinsym.symbols import x, y
+
+    b = bundle()
+    return sp.lambdify((x, y, moment_symbols()), [b["hxx"], b["hxy"], b["hyy"]],
+                       modules=[{}])
+
+
+def origin_simple(M) -> bool:
+    """The Hessian of z at the origin is nonsingular, exactly."""
+    hxx, hxy, hyy = (flint.fmpq(v) for v in _exact_hessian()(
+        flint.fmpq(0), flint.fmpq(0), [to_fmpq(m) for m in M]))
+    return hxx * hyy - hxy * hxy != 0
+
+
+def r0_is_zero(M) -> bool:
+    """r0, the octic's constant term, vanishes exactly for these moments."""
+    me = [_man_exp(m) for m in M]
+    e0 = min((e for m, e in me if m), default=0)
+    ints = [flint.fmpz(m * 2 ** (e - e0)) if m else flint.fmpz(0) for m, e in me]
+    return _mpolys()[-1](*ints) == 0
+
+
+def certify_from_roots(degree: int, roots, r0_zero: bool, M,
+                       method: str = EXACT) -> Certificate:
     real, n_complex, c_mult = [], 0, 0
     for root, mult in roots:
         if root.imag == 0:
@@ -127,14 +325,13 @@ def certify_octic(M, prec_bits: int = 128) -> Certificate:
             n_complex += 1
             c_mult += int(mult)
     real.sort()
-    # disjointness of the real intervals is part of the proof
-    for (_, h1, _), (l2, _, _) in zip(real, real[1:], strict=False):
-        if not h1 < l2:
-            raise NumericalError("isolating intervals overlap; raise prec_bits")
-    hxx, hxy, hyy = (flint.fmpq(v) for v in _exact_hessian()(
-        flint.fmpq(0), flint.fmpq(0), [to_fmpq(m) for m in M]))
-    return Certificate(method="flint arb_fmpz_poly_complex_roots on exact "
-                       "rational moments", degree=poly.degree(),
-                       n_real=len(real), n_complex=n_complex, intervals=real,
-                       r0_is_zero=coeffs[-1] == 0, complex_multiplicity=c_mult,
-                       origin_simple=hxx * hyy - hxy * hxy != 0)
+    return Certificate(method=method, degree=degree, n_real=len(real),
+                       n_complex=n_complex, intervals=real, r0_is_zero=r0_zero,
+                       complex_multiplicity=c_mult, origin_simple=origin_simple(M))
+
+
+def certify_octic(M, prec_bits: int = 128) -> Certificate:
+    """Isolate every root of the exact octic of the moments ``M``; raise
+    NumericalError if FLINT cannot (it raises only for a zero polynomial)."""
+    degree, roots, r0_zero = isolate(M, prec_bits)
+    return certify_from_roots(degree, roots, r0_zero, M)

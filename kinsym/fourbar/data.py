@@ -1,7 +1,7 @@
 """The prescribed data set and its moments (Sec. 2.1, eqs. 3a, 9b, 10).
 
-Convention (issue 2, stated): n points uniformly spaced along phi1 over
-[lo, hi] in degrees, ends included; phi2 from the steering condition (3a).
+Convention: n points uniformly spaced along phi1 over [lo, hi] in degrees,
+ends included; phi2 from the steering condition (3a).
 """
 
 from __future__ import annotations
@@ -17,14 +17,35 @@ from kinsym.errors import (
     check_int,
     check_interval,
     check_positive,
+    check_real_input,
 )
-from kinsym.fourbar.kernels import kernels
+from kinsym.fourbar import engine
 
 __all__ = ["Problem", "make_problem", "phi1_upper_limit_deg", "moments",
-           "moments_mp", "RHO_MAX", "N_MAX"]
+           "moments_mp", "n_limit", "check_n", "RHO_MAX", "N_MAX"]
 
 RHO_MAX = 10.0  # b/a: a kingpin track ten times the wheelbase is no vehicle
-N_MAX = 10_000_000
+N_MAX = 1_000_000  # float64 path: ~0.5 GB of data arrays at the limit
+# high-precision path: n * digits within this budget finishes in about a
+# minute on a 2-core machine (the moments are O(n) mpmath trigonometry)
+N_DIGITS_BUDGET = 2_000_000
+
+
+def n_limit(digits: int | None) -> int:
+    """Largest n accepted at this precision (None: float64)."""
+    return N_MAX if digits is None else max(1000, N_DIGITS_BUDGET // int(digits))
+
+
+def check_n(n, digits: int | None = None) -> int:
+    """n as an int in [3, n_limit(digits)]; the message states the limit."""
+    check_real_input("n", n)
+    lim = n_limit(digits)
+    try:
+        return check_int("n", n, 3, lim)
+    except InputError as exc:
+        where = "float64" if digits is None else f"digits={digits}"
+        raise InputError(f"{exc} (the limit at {where}, sized so that a 2-core "
+                         "machine finishes within a minute)") from None
 
 
 def phi1_upper_limit_deg(rho: float) -> float:
@@ -42,25 +63,23 @@ class Problem:
     n: int
 
     def phi(self) -> tuple[np.ndarray, np.ndarray]:
-        """(phi1, phi2) in radians, float64."""
-        k = kernels("numpy")
-        p1 = np.radians(np.linspace(self.lo_deg, self.hi_deg, self.n))
-        return p1, np.asarray(k.phi2(p1, self.rho), dtype=float)
+        """(phi1, phi2) in radians, float64 (:func:`engine.phi_float`)."""
+        p1, p2 = engine.phi_float(np.array([self.rho]), np.array([self.lo_deg]),
+                                  np.array([self.hi_deg]), self.n)
+        return p1[0], np.array(p2[0])
 
     def phi_mp(self) -> tuple[list, list]:
         """(phi1, phi2) at the current mpmath precision, from the decimals."""
-        k = kernels("mpmath")
-        lo, hi, r = mp.mpf(repr(self.lo_deg)), mp.mpf(repr(self.hi_deg)), mp.mpf(
-            repr(self.rho))
-        step = (hi - lo) / (self.n - 1)
-        p1 = [mp.radians(lo + i * step) for i in range(self.n)]
-        return p1, [k.phi2(v, r) for v in p1]
+        return engine._phi_mp(mp.mp, self.rho, self.lo_deg, self.hi_deg, self.n)
 
 
-def make_problem(rho: float, phi1_deg: tuple[float, float], n: int) -> Problem:
-    """Validate the inputs, collecting every problem into one InputError."""
+def make_problem(rho: float, phi1_deg: tuple[float, float], n: int,
+                 digits: int | None = None) -> Problem:
+    """Validate the inputs, collecting every problem into one InputError
+    (n within :func:`n_limit` of ``digits``)."""
     problems = []
     try:
+        check_real_input("rho", rho)
         rho = check_positive("rho", rho, upper=RHO_MAX, upper_closed=True)
     except InputError as exc:
         problems.append(str(exc))
@@ -73,11 +92,13 @@ def make_problem(rho: float, phi1_deg: tuple[float, float], n: int) -> Problem:
         lo = hi = None
     else:
         try:
+            check_real_input("phi1_deg[0] (lo)", lo)
             lo = check_interval("phi1_deg[0] (lo)", lo, -90.0, 0.0)
         except InputError as exc:
             problems.append(str(exc))
             lo = None
         try:
+            check_real_input("phi1_deg[1] (hi)", hi)
             top = phi1_upper_limit_deg(rho) if rho else 90.0
             hi = check_interval("phi1_deg[1] (hi)", hi, 0.0, top)
         except InputError as exc:
@@ -87,7 +108,7 @@ def make_problem(rho: float, phi1_deg: tuple[float, float], n: int) -> Problem:
             problems.append(msg)
             hi = None
     try:
-        n = check_int("n", n, 3, N_MAX)
+        n = check_n(n, digits)
     except InputError as exc:
         problems.append(str(exc))
     if problems:
@@ -97,15 +118,10 @@ def make_problem(rho: float, phi1_deg: tuple[float, float], n: int) -> Problem:
 
 def moments(p1: np.ndarray, p2: np.ndarray) -> np.ndarray:
     """The ten moments sum_i J_i K_i (eq. 10 through 9b), float64."""
-    A, B, C, D = (np.asarray(v, dtype=float) for v in kernels("numpy").data(p1, p2))
-    W = (A, B, C, D)
-    return np.array([np.dot(W[i], W[j]) for i in range(4) for j in range(i, 4)])
+    p1, p2 = np.broadcast_arrays(np.asarray(p1, float), np.asarray(p2, float))
+    return engine.moments_float(engine.data_float(p1[None], p2[None]))[0][:, 0]
 
 
 def moments_mp(p1: list, p2: list) -> list:
     """The ten moments at the current mpmath precision."""
-    k = kernels("mpmath")
-    cols = [k.data(a, b) for a, b in zip(p1, p2, strict=True)]
-    W = list(zip(*cols, strict=True))
-    return [mp.fsum(u * v for u, v in zip(W[i], W[j], strict=True))
-            for i in range(4) for j in range(i, 4)]
+    return engine._moments_mp(mp.mp, p1, p2)

@@ -9,17 +9,20 @@ polishing.
 
 from __future__ import annotations
 
+import threading
+from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import cache
 from typing import Any
 
+import mpmath
 import sympy as sp
 
 from kinsym import cache as _cache
 from kinsym.fourbar import derivation
 from kinsym.symbols import a1, moment_symbols, phi1, phi2, rho, x, y
 
-__all__ = ["Kernels", "kernels", "octic_cse"]
+__all__ = ["Kernels", "kernels", "octic_cse", "mp_context"]
 
 _MOD = "numpy"
 
@@ -65,12 +68,44 @@ class Kernels:
     f: Any  # (phi1, phi2, x, y) -> f, eq. (9a) derived
 
 
+class _Local(threading.local):
+    ctx = mpmath.mp
+
+
+_TLS = _Local()
+_MP_NAMES = ("mpf", "sin", "cos", "tan", "atan", "atan2", "asin", "acos", "sqrt",
+             "exp", "log", "sinh", "cosh", "hypot")
+
+
+def _dispatch(name: str):
+    return lambda *a: getattr(_TLS.ctx, name)(*a)
+
+
+@contextmanager
+def mp_context(dps: int):
+    """A fresh mpmath context at ``dps`` digits for this thread's "mpctx"
+    kernels; nothing process-wide changes (mpmath.mp is left alone)."""
+    ctx = mpmath.MPContext()
+    ctx.dps = dps
+    prev, _TLS.ctx = _TLS.ctx, ctx
+    try:
+        yield ctx
+    finally:
+        _TLS.ctx = prev
+
+
 @cache
 def kernels(backend: str = "numpy") -> Kernels:
-    """Build (once per backend) every kernel from the derived expressions."""
+    """Build (once per backend) every kernel from the derived expressions.
+
+    ``"mpctx"``: mpmath kernels that compute in the context of the enclosing
+    :func:`mp_context` of the calling thread.
+    """
     b = derivation.bundle()
     M = moment_symbols()
-    lam = lambda args, ex, **kw: sp.lambdify(args, ex, modules=backend, **kw)  # noqa: E731
+    mods = ([{n: _dispatch(n) for n in _MP_NAMES}, "mpmath"] if backend == "mpctx"
+            else backend)
+    lam = lambda args, ex, **kw: sp.lambdify(args, ex, modules=mods, **kw)  # noqa: E731
     reps, reduced = octic_cse()
     fxy = sum(b[f"c{j}"] * b[j] for j in "ABCD")
     return Kernels(

@@ -101,8 +101,6 @@ def structural_many(x, y, rho, lo, hi, n_eval: int = N_EVAL):
     Same grid, sign rule and margin test as structural.output_angle; the error
     is wrapped once (wrap(wrap(a) - b) = wrap(a - b)).
     """
-    from kinsym.fourbar.vectorized import bcast
-
     k = kernels("numpy")
     out_ok = np.zeros(x.size, dtype=bool)
     out_rms, out_max = np.zeros(x.size), np.zeros(x.size)
@@ -111,7 +109,8 @@ def structural_many(x, y, rho, lo, hi, n_eval: int = N_EVAL):
         sl = slice(s, s + step)
         xs, ys = x[sl, None], y[sl, None]
         with np.errstate(invalid="ignore", divide="ignore"):
-            P0, Q0, R0 = bcast(k.pqr(0.0, xs, ys), xs.shape)
+            P0, Q0, R0 = (np.broadcast_to(np.asarray(v, dtype=float), xs.shape)
+                          for v in k.pqr(0.0, xs, ys))
             c0 = np.arctan2(Q0, P0)
             h0 = np.arccos(np.clip(-R0 / np.hypot(P0, Q0), -1, 1))
             sign = np.where(np.abs(_wrap(c0 + h0)) <= np.abs(_wrap(c0 - h0)), 1.0, -1.0)

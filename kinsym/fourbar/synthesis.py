@@ -1,9 +1,9 @@
 """Every critical point of the steering four-bar's design error (Sec. 2.3).
 
-``synthesize`` runs the octic route: moments -> r8..r0 -> all real roots y
-(none dropped) -> x by back-substitution -> Newton polish (float64, then
-mpmath at ``digits``) -> kind from the Hessian -> link lengths -> structural
-error from exact loop closure.
+``synthesize`` validates its inputs and runs the staged core of
+:mod:`kinsym.fourbar.engine` on a batch of one: moments -> octic -> proven
+real roots y -> x by back-substitution -> Newton polish -> kind from the
+Hessian; then link lengths and the structural error from exact loop closure.
 """
 
 from __future__ import annotations
@@ -11,26 +11,30 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass, field
 
-import mpmath as mp
 import numpy as np
 
-from kinsym.errors import InputError, NumericalError, check_int, check_positive
-from kinsym.fourbar import polish, vectorized
-from kinsym.fourbar.certify import Certificate, certify_octic
-from kinsym.fourbar.data import Problem, make_problem, moments, moments_mp
-from kinsym.fourbar.kernels import kernels
-from kinsym.fourbar.roots import real_roots_float, real_roots_mp
+from kinsym.errors import (
+    InputError,
+    NumericalError,
+    check_int,
+    check_positive,
+    check_real_input,
+    collect,
+)
+from kinsym.fourbar import certify as _certify
+from kinsym.fourbar import engine
+from kinsym.fourbar.certify import Certificate
+from kinsym.fourbar.data import Problem, make_problem
 from kinsym.fourbar.structural import structural_many
 
 __all__ = ["CriticalPoint", "FourBarSynthesis", "synthesize", "classify",
-           "relative_residual", "DIGITS_RANGE", "A1_MAX"]
+           "relative_residual", "DIGITS_RANGE", "A1_MAX", "COUPLER_MIN",
+           "usable"]
 
 DIGITS_RANGE = (15, 1000)
 A1_MAX = 1e6  # metres: lengths stay finite and printable
-FLOAT_REL_TOL = 1e-8  # float64 points above this relative residual: escalate
-ESCALATION_DIGITS = 30
 COUPLER_MIN = 0.01  # |a3| / a1 below this: "virtually a triangle" (Sec. 2.4.1)
-SAME_POINT = vectorized.SAME_POINT
+NEAR_ZERO = 1e-6  # |x| or |y| below this: a parallelogram or aligned linkage
 
 
 @dataclass
@@ -94,6 +98,8 @@ class FourBarSynthesis:
                       "data_convention": "n points uniform in phi1 over [lo, hi], "
                       "ends included; phi2 from the steering condition (3a)"},
             "precision": {"digits": self.digits,
+                          "route": "float64" if self.digits is None
+                          else "mpmath (local context)",
                           "arithmetic": "mpmath" if self.digits else "float64",
                           "residual": "max(|dz/dx|, |dz/dy|) at the polished point",
                           "root_count_method": self.root_method},
@@ -110,87 +116,54 @@ class FourBarSynthesis:
 def _check_digits(digits) -> int | None:
     if digits is None:
         return None
+    check_real_input("digits", digits)
     return check_int("digits", digits, *DIGITS_RANGE)
 
 
 def classify(hxx: float, hxy: float, hyy: float) -> tuple[str, tuple[float, float]]:
     """Kind of a critical point and the Hessian's eigenvalues (one point)."""
-    lo, hi = vectorized.eigen2(hxx, hxy, hyy)
-    kind, _ = vectorized.classify(hxx, hxy, hyy)
-    return vectorized.KINDS[int(kind)], (float(lo), float(hi))
+    mid, rad = 0.5 * (hxx + hyy), math.hypot(0.5 * (hxx - hyy), hxy)
+    kind, _ = engine.classify(mid - rad, mid + rad)
+    return engine.KINDS[int(kind)], (float(mid - rad), float(mid + rad))
 
 
 def relative_residual(x: float, y: float, residual: float, M) -> float:
     """|grad z| relative to the size of its terms, max|M| (1 + |x| + |y|)^3."""
-    scale = max(abs(float(m)) for m in M) * (1 + abs(x) + abs(y)) ** 3
-    return float(residual) / scale if scale > 0 else float(residual)
+    return float(engine.relative_residual(x, y, residual,
+                                          np.asarray(M, dtype=float)))
 
 
-def _dedupe(points: list[tuple]) -> list[tuple]:
-    out: list[tuple] = []
-    for pt in points:
-        if not any(abs(pt[0] - q[0]) <= SAME_POINT * (1 + abs(q[0]))
-                   and abs(pt[1] - q[1]) <= SAME_POINT * (1 + abs(q[1])) for q in out):
-            out.append(pt)
-    return out
+def usable(a3, x, y, assemblable):
+    """The design rule for a usable linkage (elementwise): a coupler |a3|/a1
+    >= COUPLER_MIN, x and y away from zero, assemblable over the range."""
+    return ((np.abs(a3) >= COUPLER_MIN) & (np.abs(x) >= NEAR_ZERO)
+            & (np.abs(y) >= NEAR_ZERO) & np.asarray(assemblable, dtype=bool))
 
 
-def _is_origin(x, y) -> bool:
-    return abs(x) < 1e-12 and abs(y) < 1e-12
+def _check_a1(a1) -> float:
+    return check_positive("a1", check_real_input("a1", a1), upper=A1_MAX,
+                          upper_closed=True)
 
 
-def _float_points(M, ys) -> list[tuple[float, float, float]]:
-    """x for every real root y, Newton-polished in float64 (all points at once)."""
-    if len(ys) == 0:
-        return []
-    Mc = np.asarray(M, dtype=float)[:, None]
-    y = np.asarray(ys, dtype=float)
-    pc, px, py = vectorized.x_candidates(np.zeros(y.size, dtype=int), y, Mc)
-    px, py, res = vectorized.newton(px, py, [np.full(px.size, m) for m in Mc[:, 0]])
-    pts = [(float(a), float(b), float(c)) for a, b, c in zip(px, py, res, strict=True)
-           if not _is_origin(a, b)]
-    return _dedupe(pts)
+def _validate(rho, phi1_deg, n, digits, a1):
+    try:
+        d = _check_digits(digits)
+    except InputError:
+        d = None  # reported by collect below
+    problem, digits, a1 = collect([(make_problem, rho, phi1_deg, n, d),
+                                   (_check_digits, digits), (_check_a1, a1)])
+    return problem, digits, a1
 
 
-def _mp_points(problem: Problem, digits: int, seeds: list[tuple], notes: list[str]):
-    """All critical points at ``digits``; precision is raised where in doubt.
-
-    The real roots of the high-precision octic are counted by exact isolation
-    of its (exactly converted) moments and refined by Newton from the isolating
-    intervals; the float64 points only seed x.
-    """
-    work = digits
-    for _attempt in range(3):
-        with mp.workdps(work + 10):
-            p1, p2 = problem.phi_mp()
-            M = moments_mp(p1, p2)
-            r = kernels("mpmath").octic(M)
-            cert = certify_octic(M)
-            mids = [0.5 * (lo + hi) for lo, hi, _ in cert.intervals]
-            roots = real_roots_mp(r, M, work, seeds=mids)
-            if len(roots.y) != cert.n_real:  # Newton merged two seeds: full solve
-                roots = real_roots_mp(r, M, work)
-            roots.certificate = cert
-            roots.method = f"certified (exact isolation), refined by {roots.method}"
-            pts, all_ok = [], True
-            for yv in roots.y:
-                seeds_y = [s for s in seeds
-                           if abs(s[1] - float(yv)) < 1e-6 * (1 + abs(s[1]))]
-                xs = [s[0] for s in seeds_y] or polish.x_candidates_mp(mp.mpf(yv), M)
-                for xv in xs:
-                    x, y, res, ok = polish.newton_mp(xv, yv, M, work)
-                    all_ok &= ok
-                    if not _is_origin(x, y):
-                        pts.append((x, y, res, ok))
-            pts = _dedupe(pts)
-            if all_ok:
-                return pts, M, r, roots, work
-        notes.append(f"Newton did not converge at {work} digits; precision raised "
-                     f"to {2 * work}")
-        work *= 2
-    notes.append(f"some points remain ill-conditioned at {work // 2} digits "
-                 "(flag 'ill_conditioned')")
-    return pts, M, r, roots, work // 2
+def _disc_certificate(sol: engine.Solution) -> Certificate:
+    y, rad = sol.disc_y[0], sol.disc_radius[0]
+    real = [(math.nextafter(v - r, -math.inf), math.nextafter(v + r, math.inf), 1)
+            for v, r in zip(y, rad, strict=True) if np.isfinite(v)]
+    return Certificate(method=_certify.DISCS, degree=8, n_real=len(real),
+                       n_complex=int(sol.n_complex[0]), intervals=real,
+                       r0_is_zero=_certify.r0_is_zero(sol.moments[0]),
+                       complex_multiplicity=int(sol.n_complex[0]),
+                       origin_simple=_certify.origin_simple(sol.moments[0]))
 
 
 def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
@@ -202,162 +175,60 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
     ----------
     rho : b/a, kingpin track over wheelbase (eq. 3b), 0 < rho <= 10.
     phi1_deg : (lo, hi) range of phi1 in degrees, -90 < lo < 0 < hi < acot(rho).
-    n : number of data points (>= 3), uniform in phi1, ends included.
-    digits : mpmath precision for polishing (15..1000); None = float64 fast path,
-        which raises precision to 30 digits by itself (and says so in
-        ``notes``) when a float64 point's relative residual exceeds 1e-8.
+    n : number of data points, uniform in phi1, ends included; 3 <= n <=
+        :func:`kinsym.fourbar.data.n_limit` of ``digits``.
+    digits : precision (15..1000) of the whole pipeline, from the data; None =
+        float64, which reruns the case at 30 digits by itself (and says so in
+        ``notes``) when float64 cannot decide it.
     a1 : kingpin distance AD in metres (> 0); link lengths scale with it.
-    certify : attach the certificate to the result. The real-root count is
-        proved by exact isolation (flint) on every call either way.
+    certify : kept for compatibility: the real-root count is proven on every
+        call and the certificate always attached.
 
     Returns
     -------
     FourBarSynthesis whose critical points are sorted by z, lowest first.
     """
-    problems = []
-    try:
-        problem = make_problem(rho, phi1_deg, n)
-    except InputError as exc:
-        problems.append(str(exc))
-    try:
-        digits = _check_digits(digits)
-    except InputError as exc:
-        problems.append(str(exc))
-    try:
-        a1 = check_positive("a1", a1, upper=A1_MAX, upper_closed=True)
-    except InputError as exc:
-        problems.append(str(exc))
-    if problems:
-        raise InputError("; ".join(problems))
-
-    k = kernels("numpy")
-    p1, p2 = problem.phi()
-    M = moments(p1, p2)
-    Ml = M.tolist()  # Python floats: the scalar kernels run ~3x faster
-    r = np.array(k.octic(Ml), dtype=float)
-    try:
-        roots = real_roots_float(r, M)
-    except NumericalError as exc:
-        raise NumericalError(
-            f"{exc}; data: rho={problem.rho:g}, phi1 in [{problem.lo_deg:g}, "
-            f"{problem.hi_deg:g}] deg, n={problem.n} (a rho this small makes the "
-            "wheels turn alike, phi2 = phi1, and leaves nothing to fit)"
-            if problem.rho < 1e-3 else f"{exc}; data: rho={problem.rho:g}, "
-            f"phi1 in [{problem.lo_deg:g}, {problem.hi_deg:g}] deg, n={problem.n}"
-        ) from None
-    notes: list[str] = []
-    requested = digits
-    method = roots.method
-    cert = roots.certificate
-    ys = roots.y
-    if digits is None:
-        # the real-root count is always proved exactly (~2 ms): float64 alone can
-        # turn a cluster of real roots into a complex pair (seen for small rho)
-        cert = cert or certify_octic(Ml)
-        ys = [0.5 * (lo + hi) for lo, hi, _ in cert.intervals]
-        if len(roots.y) != cert.n_real:
-            notes.append(f"float64 saw {len(roots.y)} real roots of the octic, "
-                         f"exact isolation proves {cert.n_real}; the certified roots "
-                         "are used")
-        method = "certified (exact isolation)"
-    pts = _float_points(Ml, ys)
-    bad = [p for p in pts if relative_residual(p[0], p[1], p[2], Ml) > FLOAT_REL_TOL]
-    n_found = len({round(p[1], 9) for p in pts})
-    if digits is None and (bad or n_found != cert.n_real):
-        # float64 could not polish every root into a critical point: raise precision
-        digits = ESCALATION_DIGITS
-        why = (f"{len(bad)} point(s) with relative residual > {FLOAT_REL_TOL:g}"
-               if bad else f"{n_found} distinct points for {cert.n_real} real roots")
-        notes.append(f"float64 left {why} (ill-conditioned data); precision raised "
-                     f"to {digits} digits, which decides the result")
-    hp: dict[int, tuple[str, str]] = {}
-    ill: set[int] = set()
-    Mk = list(M)
-    Mcert = Mk
-    if digits is not None:
-        mpts, Mmp, rmp, mroots, used = _mp_points(problem, digits, pts, notes)
-        if len(mpts) != len(pts):
-            notes.append(f"float64 found {len(pts)} critical points, mpmath at "
-                         f"{used} digits found {len(mpts)}; the higher precision wins")
-        for fx, fy, _ in pts:
-            if not any(abs(fx - float(q[0])) < 1e-6 * (1 + abs(fx))
-                       and abs(fy - float(q[1])) < 1e-6 * (1 + abs(fy)) for q in mpts):
-                notes.append(f"float64 point ({fx:.8g}, {fy:.8g}) has no mpmath "
-                             "counterpart; dropped in favour of the higher precision")
-        r = [float(c) for c in rmp]
-        Mk = [float(m) for m in Mmp]
-        Mcert = Mmp  # certify the high-precision problem, not its float rounding
-        method = mroots.method
-        cert = mroots.certificate
-        pts = []
-        for i, (x, y, res, ok) in enumerate(mpts):
-            pts.append((float(x), float(y), float(res)))
-            hp[i] = (mp.nstr(x, digits), mp.nstr(y, digits))
-            if not ok:
-                ill.add(i)
-    if certify and cert is None:
-        cert = certify_octic(Mcert)
-    if cert is not None and cert.n_real != len({round(p[1], 9) for p in pts}):
-        raise NumericalError(
-            f"certificate proves {cert.n_real} real roots of the octic but "
-            f"{len({round(p[1], 9) for p in pts})} distinct y were polished")
-    se = _structural(pts, problem)
-    zs = _design_errors(pts, p1, p2)
-    cps = [_critical_point(i, x, y, res, a1, Mk, hp, ill, se[i], zs[i])
-           for i, (x, y, res) in enumerate(pts)]
-    cps.sort(key=lambda c: c.z)
-    return FourBarSynthesis(problem=problem, digits=digits, requested_digits=requested,
-                            octic=list(map(float, r)),
-                            critical_points=cps, root_method=method,
-                            moments=[float(m) for m in Mk], certificate=cert,
-                            notes=notes)
-
-
-def _structural(pts: list[tuple], problem: Problem) -> list[tuple]:
-    """(assemblable, rms deg, max deg) of every point's linkage, in one pass."""
-    if not pts:
-        return []
-    x = np.array([p[0] for p in pts])
-    y = np.array([p[1] for p in pts])
-    full = np.ones_like(x)
-    ok, rms, mx = structural_many(x, y, problem.rho * full, problem.lo_deg * full,
-                                  problem.hi_deg * full)
-    return [(bool(o), float(r) if o else None, float(m) if o else None)
-            for o, r, m in zip(ok, rms, mx, strict=True)]
-
-
-def _design_errors(pts: list[tuple], p1: np.ndarray, p2: np.ndarray) -> list[float]:
-    """z = 1/2 sum f_i^2 from the data themselves: the moment form of z is exact
-    algebra but cancels in float64 near z = 0 (it can even come out < 0)."""
-    f = kernels("numpy").f
-    return [0.5 * float(np.sum(np.asarray(f(p1, p2, x, y), dtype=float) ** 2))
-            for x, y, _ in pts]
-
-
-def _critical_point(i, x, y, res, a1, M, hp, ill, se, z) -> CriticalPoint:
-    k = kernels("numpy")
-    k2, beta, a2n, a3n = (float(v) for v in k.links(x, y))
-    kind, ev = classify(*(float(v) for v in k.hess(x, y, M)))
-    se_ok, se_rms, se_max = se
-    flags = []
-    if abs(a3n) < COUPLER_MIN:
-        flags.append("near_zero_coupler")
-    if a3n < 0:
-        flags.append("crossed")
-    if not se_ok:
-        flags.append("not_assemblable_over_range")
-    if abs(x) < 1e-6:
-        flags.append("x_near_zero_parallelogram")
-    if abs(y) < 1e-6:
-        flags.append("y_near_zero_aligned")
-    if i in ill:
-        flags.append("ill_conditioned")
-    assemblable = se_ok and abs(a3n) >= COUPLER_MIN and abs(x) >= 1e-6 \
-        and abs(y) >= 1e-6
-    xs, ys = hp.get(i, (None, None))
-    return CriticalPoint(
-        x=x, y=y, k2=k2, beta_deg=math.degrees(beta), a1=a1, a2=a1 * a2n,
-        a3=a1 * a3n, a4=a1 * a2n, kind=kind, z=z, residual=res,
-        structural_error_rms_deg=se_rms, structural_error_max_deg=se_max,
-        assemblable=assemblable, hessian_eigenvalues=ev, flags=flags,
-        x_hp=xs, y_hp=ys)
+    problem, digits, a1 = _validate(rho, phi1_deg, n, digits, a1)
+    sol = engine.solve([problem.rho], [problem.lo_deg], [problem.hi_deg],
+                       problem.n, digits)
+    if sol.failed[0]:
+        raise NumericalError(f"{sol.notes[0][-1]}; data: rho={problem.rho:g}, phi1 "
+                             f"in [{problem.lo_deg:g}, {problem.hi_deg:g}] deg, "
+                             f"n={problem.n}")
+    pts = sol.points
+    distinct = int(engine.distinct_y(pts.case, pts.y, 1)[0])
+    if distinct != sol.n_real[0]:
+        raise NumericalError(f"the octic has {sol.n_real[0]} proven real roots but "
+                             f"{distinct} distinct y were polished")
+    cert = sol.certificates.get(0) or _disc_certificate(sol)
+    _k2, beta, a2n, a3n = engine.links(pts.x, pts.y)
+    full = np.ones_like(pts.x)
+    se_ok, rms, mx = structural_many(pts.x, pts.y, problem.rho * full,
+                                     problem.lo_deg * full, problem.hi_deg * full)
+    use = usable(a3n, pts.x, pts.y, se_ok)
+    cps = []
+    for i in range(pts.x.size):
+        flags = [name for name, on in (
+            ("near_zero_coupler", abs(a3n[i]) < COUPLER_MIN),
+            ("crossed", a3n[i] < 0),
+            ("not_assemblable_over_range", not se_ok[i]),
+            ("x_near_zero_parallelogram", abs(pts.x[i]) < NEAR_ZERO),
+            ("y_near_zero_aligned", abs(pts.y[i]) < NEAR_ZERO),
+            ("ill_conditioned", pts.ill[i])) if on]
+        cps.append(CriticalPoint(
+            x=float(pts.x[i]), y=float(pts.y[i]), k2=float(_k2[i]),
+            beta_deg=math.degrees(beta[i]), a1=a1, a2=a1 * float(a2n[i]),
+            a3=a1 * float(a3n[i]), a4=a1 * float(a2n[i]),
+            kind=engine.KINDS[int(pts.kind[i])], z=float(pts.z[i]),
+            residual=float(pts.residual[i]),
+            structural_error_rms_deg=float(rms[i]) if se_ok[i] else None,
+            structural_error_max_deg=float(mx[i]) if se_ok[i] else None,
+            assemblable=bool(use[i]),
+            hessian_eigenvalues=(float(pts.ev_lo[i]), float(pts.ev_hi[i])),
+            flags=flags, x_hp=pts.x_hp[i], y_hp=pts.y_hp[i]))
+    used = int(sol.digits[0]) or None
+    return FourBarSynthesis(
+        problem=problem, digits=used, requested_digits=digits,
+        octic=[float(v) for v in sol.octic[0]], critical_points=cps,
+        root_method=cert.method, moments=[float(m) for m in sol.moments[0]],
+        certificate=cert, notes=list(sol.notes.get(0, [])))

@@ -1,0 +1,527 @@
+"""The staged core of the octic route (Sec. 2.3) for a batch of cases.
+
+``solve`` takes plain arrays (rho, lo, hi per case; n points each) and runs, in
+the paper's order: data (3a) -> moments (10 through 9b) -> octic (16) with a
+rigorous error bound -> proven real roots y -> x from the cubics (12)-(13) ->
+Newton polish on (11a)-(11b) -> kind from the Hessian -> design error z from
+the data (10a). Link lengths (17)-(18) and the structural error are stages
+the callers run on the points they report. A case the float64 stages cannot
+decide (discs that overlap, a residual, a count or a kind in doubt) reruns the
+whole pipeline from the data at higher precision, and says why.
+
+``synthesize`` calls it with one case, ``synthesize_batch`` with many. The
+high-precision path (``digits``) computes in a local mpmath context; nothing
+process-wide changes.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from kinsym.errors import NumericalError
+from kinsym.fourbar import certify
+from kinsym.fourbar.kernels import kernels, mp_context
+
+__all__ = ["Points", "Solution", "solve", "phi_float", "moments_float",
+           "pairwise_sum", "data_float", "data_error", "links", "classify", "KINDS", "ESCALATION",
+           "ESCALATION_DIGITS", "relative_residual"]
+
+KINDS = ("minimum", "saddle", "maximum", "degenerate")
+ESCALATION_DIGITS = 30
+FLOAT_REL_TOL = 1e-8  # float64 points above this relative residual: escalate
+KIND_DOUBT = 1e-6  # Hessian |l_min| / |l_max| below this: the kind is in doubt
+DEGENERATE = 1e-10  # ... below this: "degenerate"
+SAME_POINT = 1e-7  # two polished points closer than this (relative) are one
+ORIGIN = 1e-12  # |x|, |y| below this: the origin a2 = 0, never a linkage
+X_KEEP = (10.0, 1e-8)  # x kept when its (13)-residual <= max(10 best, 1e-8)
+DATA_ULPS = 32  # absolute error of each data value A..D (eq. 9b), in units of eps
+NEWTON_ITERS = 30
+_EPS = float(np.finfo(float).eps)
+_EXT_EPS = float(np.finfo(np.longdouble).eps)
+
+# why a case left float64 (bit flags)
+DISCS, RESIDUAL, COUNT, KIND = 1, 2, 4, 8
+ESCALATION = {
+    DISCS: "the octic's inclusion discs overlap within the data's rounding (a "
+    "near-double root, a near-singular data set or a tiny rho)",
+    RESIDUAL: f"a float64 point kept a relative residual above {FLOAT_REL_TOL:g}",
+    COUNT: "float64 polished fewer distinct points than the proven real roots",
+    KIND: f"a Hessian eigenvalue ratio below {KIND_DOUBT:g} left the kind in doubt",
+}
+
+
+# --------------------------------------------------------------------------
+# containers
+
+
+@dataclass
+class Points:
+    """Every real critical point of every case, one row each, sorted by
+    (case, z). Floats; ``x_hp``/``y_hp`` hold decimal strings on the
+    high-precision path."""
+
+    case: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    residual: np.ndarray  # max |dz/dx|, |dz/dy| at the polished point
+    z: np.ndarray  # eq. (10a) from the data, >= 0
+    kind: np.ndarray  # index into KINDS
+    ev_lo: np.ndarray  # Hessian eigenvalues
+    ev_hi: np.ndarray
+    ill: np.ndarray  # bool: Newton did not reach the requested precision
+    x_hp: list = field(default_factory=list)
+    y_hp: list = field(default_factory=list)
+
+    @staticmethod
+    def cat(parts: list[Points]) -> Points:
+        names = ("case", "x", "y", "residual", "z", "kind", "ev_lo", "ev_hi", "ill")
+        cols = {k: np.concatenate([getattr(p, k) for p in parts]) for k in names}
+        xh = [v for p in parts for v in (p.x_hp or [None] * p.x.size)]
+        yh = [v for p in parts for v in (p.y_hp or [None] * p.x.size)]
+        order = np.lexsort((cols["z"], cols["case"]))
+        return Points(**{k: v[order] for k, v in cols.items()},
+                      x_hp=[xh[i] for i in order], y_hp=[yh[i] for i in order])
+
+
+@dataclass
+class Solution:
+    """Output of :func:`solve`: the points and, per case, how they were found."""
+
+    points: Points
+    n_real: np.ndarray  # proven distinct real roots of the octic
+    route: np.ndarray  # 0: inclusion discs (float64), 1: exact isolation
+    digits: np.ndarray  # working digits of the case (0: float64)
+    escalated: np.ndarray  # bit flags of ESCALATION (0: none)
+    octic: np.ndarray  # (c, 9) r8..r0 as floats
+    moments: np.ndarray  # (c, 10)
+    failed: np.ndarray  # bool: the octic vanishes identically (no count)
+    disc_y: np.ndarray  # (c, 8) real roots of the float route, +inf padded
+    disc_radius: np.ndarray  # (c, 8) radii of their inclusion discs
+    n_complex: np.ndarray  # proven non-real roots
+    certificates: dict = field(default_factory=dict)  # case -> Certificate
+    notes: dict = field(default_factory=dict)  # case -> list[str]
+
+
+# --------------------------------------------------------------------------
+# float64 stages
+
+
+def _cols(vals, shape) -> np.ndarray:
+    return np.array([np.broadcast_to(np.asarray(v, dtype=float), shape)
+                     for v in vals])
+
+
+def phi_float(rho, lo, hi, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """(phi1, phi2), each (c, n) in rad: n points uniform in phi1 over
+    [lo, hi] deg, ends included; phi2 from the steering condition (3a)."""
+    p1 = np.radians(np.linspace(lo, hi, n, axis=1))
+    p2 = np.asarray(kernels("numpy").phi2(p1, np.asarray(rho)[:, None]), dtype=float)
+    return p1, np.broadcast_to(p2, p1.shape)
+
+
+def pairwise_sum(a: np.ndarray) -> np.ndarray:
+    """Sum over the last axis in a fixed pairwise order: each row's result
+    depends on that row alone (not on the batch around it)."""
+    while a.shape[-1] > 1:
+        if a.shape[-1] % 2:
+            a = np.concatenate([a, np.zeros((*a.shape[:-1], 1))], axis=-1)
+        a = a[..., 0::2] + a[..., 1::2]
+    return a[..., 0]
+
+
+def data_float(p1: np.ndarray, p2: np.ndarray) -> np.ndarray:
+    """A..D (4, c, n) of eq. (9b) at every data point."""
+    return _cols(kernels("numpy").data(p1, p2), p1.shape)
+
+
+def data_error(rho, lo, hi, n: int, W: np.ndarray) -> np.ndarray:
+    """Bound (4, c, n) on |W - W_exact|: the float64 data against the same
+    data in extended precision (x 2, plus 4 ulps); where long double is plain
+    double, DATA_ULPS eps absolute."""
+    if _EXT_EPS >= _EPS:
+        return np.full(W.shape, DATA_ULPS * _EPS)
+    lx, hx = (np.asarray(v, dtype=np.longdouble) for v in (lo, hi))
+    p1 = np.radians(np.linspace(lx, hx, n, axis=1))
+    p2 = kernels("numpy").phi2(p1, np.asarray(rho, dtype=np.longdouble)[:, None])
+    Wx = np.array([np.broadcast_to(v, p1.shape)
+                   for v in kernels("numpy").data(p1, p2)])
+    return np.asarray(2 * np.abs(W - Wx), dtype=float) + 4 * _EPS * np.abs(W) \
+        + 1e-300
+
+
+def moments_float(W: np.ndarray, dW: np.ndarray | None = None):
+    """The ten moments sum_i J_i K_i (10, c) (eq. 10 through 9b) of the data
+    W (4, c, n), and a bound (10, c) on their distance from the exact data's
+    moments given the bound dW on the data (None: DATA_ULPS eps), the
+    pairwise sum adding (log2 n + 3) eps of the sum of |J K|."""
+    dW = np.full(W.shape, DATA_ULPS * _EPS) if dW is None else dW
+    pairs = [(i, j) for i in range(4) for j in range(i, 4)]
+    A = np.abs(W)
+    prod = [W[i] * W[j] for i, j in pairs]
+    s = pairwise_sum(np.stack(prod + [A[i] * A[j] for i, j in pairs]
+                              + [A[i] * dW[j] + A[j] * dW[i] + dW[i] * dW[j]
+                                 for i, j in pairs]))
+    M, P, D = s[:10], s[10:20], s[20:]
+    depth = math.ceil(math.log2(W.shape[-1])) + 3
+    return M, (D + depth * _EPS * (P + D)) * (1 + 1e-6)
+
+
+def _x_roots(p: np.ndarray) -> np.ndarray:
+    """Real parts of the roots of the cubics p (4, P): (P, 3), NaN padded."""
+    P = p.shape[1]
+    xr = np.full((P, 3), np.nan)
+    lead = p[0] != 0
+    if lead.any():
+        comp = np.zeros((int(lead.sum()), 3, 3))
+        comp[:, 0, :] = -(p[1:, lead] / p[0, lead]).T
+        comp[:, 1, 0] = comp[:, 2, 1] = 1.0
+        xr[lead] = np.linalg.eigvals(comp).real
+    for j in np.flatnonzero(~lead):  # a cubic of lower degree: rare
+        rts = np.roots(p[:, j]).real if np.any(p[:, j]) else []
+        xr[j, :len(rts)] = rts
+    return xr
+
+
+def x_candidates(case: np.ndarray, y: np.ndarray, M: np.ndarray):
+    """x for every (case, y): the real roots of (12) at which (13) nearly
+    vanishes. Returns flat (case, x, y) candidates."""
+    c = _cols(kernels("numpy").cubics(y, list(M[:, case])), y.shape)
+    p, q = c[:4], c[4:]
+    xr = _x_roots(p)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        qv = np.abs(sum(q[k][:, None] * xr ** (3 - k) for k in range(4)))
+        qs = sum(np.abs(q[k])[:, None] * np.abs(xr) ** (3 - k) for k in range(4))
+        rel = np.where(qs > 0, qv / qs, qv)
+        best = np.nanmin(np.where(np.isfinite(rel), rel, np.inf), axis=1,
+                         keepdims=True)
+        keep = np.isfinite(xr) & (rel <= np.maximum(X_KEEP[0] * best, X_KEEP[1]))
+    rows = np.nonzero(keep)[0]
+    return case[rows], xr[keep], y[rows]
+
+
+def newton(x: np.ndarray, y: np.ndarray, Mk: list) -> tuple:
+    """Newton on (11a)-(11b), the Jacobian being the Hessian kernel, for every
+    point. A point stops once its step no longer halves: the normality
+    conditions are cancellation-limited, and further steps only move it in
+    that noise. Returns (x, y, residual)."""
+    k = kernels("numpy")
+    x, y = x.copy(), y.copy()
+    act = np.ones(x.size, dtype=bool)
+    last = np.full(x.size, np.inf)
+    for _ in range(NEWTON_ITERS):
+        idx = np.flatnonzero(act)
+        if idx.size == 0:
+            break
+        Mi = [m[idx] for m in Mk]
+        xi, yi = x[idx], y[idx]
+        gx, gy = _cols(k.grad(xi, yi, Mi), xi.shape)
+        hxx, hxy, hyy = _cols(k.hess(xi, yi, Mi), xi.shape)
+        det = hxx * hyy - hxy * hxy
+        sing = ~(det != 0) | ~np.isfinite(det)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            dx = np.where(sing, 0.0, (-gx * hyy + gy * hxy) / det)
+            dy = np.where(sing, 0.0, (gx * hxy - gy * hxx) / det)
+        xi, yi = xi + dx, yi + dy
+        x[idx], y[idx] = xi, yi
+        size = np.maximum(np.abs(dx) / (1 + np.abs(xi)), np.abs(dy) / (1 + np.abs(yi)))
+        done = sing | (size <= 4e-16) | ((size < 1e-9) & (size > 0.5 * last[idx]))
+        last[idx] = size
+        act[idx[done]] = False
+    g = _cols(k.grad(x, y, Mk), x.shape)
+    return x, y, np.max(np.abs(g), axis=0)
+
+
+def is_origin(x, y):
+    """The origin a2 = 0 solves (11) for every data set; it is no linkage."""
+    return (abs(x) < ORIGIN) & (abs(y) < ORIGIN)
+
+
+def dedupe(case: np.ndarray, x: np.ndarray, y: np.ndarray, c: int) -> np.ndarray:
+    """Mask of the points kept: within a case (``case`` ascending), a point
+    closer than SAME_POINT (relative) to an earlier kept one is dropped."""
+    if case.size == 0:
+        return np.zeros(0, dtype=bool)
+    start = np.searchsorted(case, np.arange(c))
+    rank = np.arange(case.size) - start[case]
+    S = int(rank.max()) + 1
+    X = np.full((c, S), np.nan)
+    Y = np.full((c, S), np.nan)
+    X[case, rank], Y[case, rank] = x, y
+    kept = np.zeros((c, S), dtype=bool)
+    filled = np.zeros((c, S), dtype=bool)
+    filled[case, rank] = True
+    for j in range(S):
+        with np.errstate(invalid="ignore"):
+            Xp, Yp = X[:, :j], Y[:, :j]
+            near = ((np.abs(X[:, j:j + 1] - Xp) <= SAME_POINT * (1 + np.abs(Xp)))
+                    & (np.abs(Y[:, j:j + 1] - Yp) <= SAME_POINT * (1 + np.abs(Yp))))
+        kept[:, j] = filled[:, j] & ~np.any(near & kept[:, :j], axis=1)
+    return kept[case, rank]
+
+
+def distinct_y(case: np.ndarray, y: np.ndarray, c: int) -> np.ndarray:
+    """Distinct y per case (SAME_POINT relative)."""
+    o = np.lexsort((y, case))
+    cs, ys = case[o], y[o]
+    new = np.ones(cs.size, dtype=bool)
+    new[1:] = (cs[1:] != cs[:-1]) | (np.abs(ys[1:] - ys[:-1])
+                                     > SAME_POINT * (1 + np.abs(ys[1:])))
+    return np.bincount(cs[new], minlength=c)
+
+
+def classify(lo, hi) -> tuple[np.ndarray, np.ndarray]:
+    """Kind index into KINDS from the Hessian's eigenvalues lo <= hi, and
+    |l_min| / |l_max| (degenerate when that ratio is <= DEGENERATE)."""
+    lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+    big = np.maximum(np.abs(lo), np.abs(hi))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.where(big > 0, np.minimum(np.abs(lo), np.abs(hi)) / big, 0.0)
+    kind = np.where(lo > 0, 0, np.where(hi < 0, 2, 1))
+    return np.where(ratio <= DEGENERATE, 3, kind), ratio
+
+
+def relative_residual(x, y, residual, M) -> np.ndarray:
+    """|grad z| relative to the size of its terms, max|M| (1 + |x| + |y|)^3;
+    M (10, P) per point."""
+    scale = np.max(np.abs(M), axis=0) * (1 + np.abs(x) + np.abs(y)) ** 3
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(scale > 0, residual / scale, residual)
+
+
+def design_error(p1: np.ndarray, p2: np.ndarray, x: np.ndarray,
+                 y: np.ndarray) -> np.ndarray:
+    """z = 1/2 sum_i f_i^2 (eq. 10a) from the data themselves, per point
+    (p1, p2 (P, n)): never negative, unlike the moment form near z = 0."""
+    f = np.asarray(kernels("numpy").f(p1, p2, x[:, None], y[:, None]), dtype=float)
+    f = np.broadcast_to(f, p1.shape)
+    return 0.5 * pairwise_sum(f * f)
+
+
+def links(x, y) -> tuple[np.ndarray, ...]:
+    """(k2, beta rad, a2/a1, a3/a1) of every point, eqs. (17)-(18) derived."""
+    x = np.asarray(x, dtype=float)
+    return tuple(_cols(kernels("numpy").links(x, np.asarray(y, dtype=float)),
+                       x.shape))
+
+
+def _solve_float(rho, lo, hi, n: int):
+    """The float64 pipeline; returns (Points, n_real, escalated, r, M)."""
+    c = rho.size
+    p1, p2 = phi_float(rho, lo, hi, n)
+    W = data_float(p1, p2)
+    M, dM = moments_float(W, data_error(rho, lo, hi, n, W))
+    r, err = certify.octic_with_bound(M, dM)
+    ys, disc_rad, n_real, n_cx, proven = certify.disc_roots(r, err)
+    case, slot = np.nonzero(np.isfinite(ys))
+    pc, px, py = x_candidates(case, ys[case, slot], M)
+    px, py, res = newton(px, py, [m[pc] for m in M])
+    keep = ~is_origin(px, py)
+    pc, px, py, res = pc[keep], px[keep], py[keep], res[keep]
+    keep = dedupe(pc, px, py, c)
+    pc, px, py, res = pc[keep], px[keep], py[keep], res[keep]
+    Mk = M[:, pc]
+    hxx, hxy, hyy = _cols(kernels("numpy").hess(px, py, list(Mk)), px.shape)
+    mid, rad = 0.5 * (hxx + hyy), np.hypot(0.5 * (hxx - hyy), hxy)
+    kind, ratio = classify(mid - rad, mid + rad)
+    z = design_error(p1[pc], p2[pc], px, py)
+    esc = np.where(proven, 0, DISCS)
+    bad = ~(relative_residual(px, py, res, Mk) <= FLOAT_REL_TOL)
+    esc |= np.where(np.bincount(pc, weights=bad, minlength=c) > 0, RESIDUAL, 0)
+    esc |= np.where(proven & (distinct_y(pc, py, c) != n_real), COUNT, 0)
+    esc |= np.where(np.bincount(pc, weights=ratio < KIND_DOUBT, minlength=c) > 0,
+                    KIND, 0)
+    pts = Points(case=pc, x=px, y=py, residual=res, z=z, kind=kind,
+                 ev_lo=mid - rad, ev_hi=mid + rad, ill=np.zeros(pc.size, bool))
+    return pts, n_real, esc, r, M, (ys, disc_rad, n_cx)
+
+
+# --------------------------------------------------------------------------
+# high-precision stages (one case, a local mpmath context)
+
+
+def guard_digits(rho: float) -> int:
+    """Extra digits for phi1 - phi2, which shrinks like rho (tiny rho)."""
+    return 10 + max(0, math.ceil(-math.log10(rho)))
+
+
+def _phi_mp(ctx, rho, lo, hi, n):
+    k = kernels("mpctx")
+    lo_, hi_, r = ctx.mpf(repr(lo)), ctx.mpf(repr(hi)), ctx.mpf(repr(rho))
+    step = (hi_ - lo_) / (n - 1)
+    p1 = [ctx.radians(lo_ + i * step) for i in range(n)]
+    return p1, [k.phi2(v, r) for v in p1]
+
+
+def _moments_mp(ctx, p1, p2) -> list:
+    k = kernels("mpctx")
+    W = list(zip(*[k.data(a, b) for a, b in zip(p1, p2, strict=True)], strict=True))
+    return [ctx.fsum(u * v for u, v in zip(W[i], W[j], strict=True))
+            for i in range(4) for j in range(i, 4)]
+
+
+def _x_mp(ctx, y, M) -> list:
+    c = kernels("mpctx").cubics(y, M)
+    p, q = c[:4], c[4:]
+    while p and p[0] == 0:
+        p = p[1:]
+    if len(p) < 2:
+        return []
+    xs = [ctx.mpc(t).real for t in ctx.polyroots(p, maxsteps=200,
+                                                 extraprec=2 * ctx.prec)]
+    rel = []
+    for xv in xs:
+        qv = abs(ctx.polyval(q, xv))
+        qs = ctx.polyval([abs(t) for t in q], abs(xv))
+        rel.append(qv / qs if qs > 0 else qv)
+    best = min(rel)
+    return [xv for xv, rv in zip(xs, rel, strict=True)
+            if rv <= max(X_KEEP[0] * best, X_KEEP[1])]
+
+
+def _newton_mp(ctx, x, y, M, digits: int, iters: int = 60):
+    k = kernels("mpctx")
+    tol = ctx.mpf(10) ** (-digits)
+    ok = False
+    for _ in range(iters):
+        gx, gy = k.grad(x, y, M)
+        hxx, hxy, hyy = k.hess(x, y, M)
+        det = hxx * hyy - hxy * hxy
+        if det == 0:
+            break
+        dx = (-gx * hyy + gy * hxy) / det
+        dy = (gx * hxy - gy * hxx) / det
+        x, y = x + dx, y + dy
+        if abs(dx) <= tol * (1 + abs(x)) and abs(dy) <= tol * (1 + abs(y)):
+            ok = True
+            break
+    gx, gy = k.grad(x, y, M)
+    return x, y, max(abs(gx), abs(gy)), ok
+
+
+def _solve_mp_once(rho, lo, hi, n, digits, work):
+    k = kernels("mpctx")
+    with mp_context(work + 10) as ctx:
+        p1, p2 = _phi_mp(ctx, rho, lo, hi, n)
+        M = _moments_mp(ctx, p1, p2)
+        degree, roots, r0z = certify.isolate(M, int(3.4 * (work + 10)) + 32)
+        cert = certify.certify_from_roots(degree, roots, r0z, M)
+        pts, all_ok = [], True
+        for root, _m in sorted((t for t in roots if t[0].imag == 0),
+                               key=lambda t: float(t[0].real.mid())):
+            m, e = root.real.mid().man_exp()
+            yv = ctx.mpf((int(m), int(e)))
+            for xv in _x_mp(ctx, yv, M):
+                x, y, res, ok = _newton_mp(ctx, xv, yv, M, work)
+                all_ok &= ok
+                if not is_origin(x, y):
+                    pts.append((x, y, res, ok))
+        fx = np.array([float(p[0]) for p in pts])
+        fy = np.array([float(p[1]) for p in pts])
+        keep = dedupe(np.zeros(fx.size, dtype=int), fx, fy, 1)
+        pts = [p for p, kk in zip(pts, keep, strict=True) if kk]
+        out = []
+        for x, y, res, ok in pts:
+            hxx, hxy, hyy = k.hess(x, y, M)
+            mid = (hxx + hyy) / 2
+            rad = ctx.sqrt(((hxx - hyy) / 2) ** 2 + hxy ** 2)
+            f = [k.f(a, b, x, y) for a, b in zip(p1, p2, strict=True)]
+            z = ctx.fsum(v * v for v in f) / 2
+            out.append((x, y, float(res), float(z), float(mid - rad),
+                        float(mid + rad), not ok, ctx.nstr(x, digits),
+                        ctx.nstr(y, digits)))
+        octic = [float(v) for v in k.octic(M)]
+        moms = [float(v) for v in M]
+        distinct = int(distinct_y(np.zeros(fy[keep].size, dtype=int), fy[keep], 1)[0]) \
+            if pts else 0
+        return out, cert, octic, moms, all_ok and distinct == cert.n_real
+
+
+def solve_mp(rho: float, lo: float, hi: float, n: int, digits: int):
+    """One case at ``digits`` from the decimal data; precision doubles (up to
+    twice) where Newton does not converge. Returns (rows, Certificate, octic,
+    moments, digits used, notes)."""
+    guard = guard_digits(rho)
+    notes = []
+    for attempt in range(3):
+        rows, cert, octic, moms, ok = _solve_mp_once(rho, lo, hi, n, digits,
+                                                     digits + guard)
+        if ok:
+            break
+        if attempt < 2:
+            notes.append(f"Newton did not converge at {digits} digits; precision "
+                         f"raised to {2 * digits}")
+            digits *= 2
+    else:
+        notes.append(f"some points remain ill-conditioned at {digits} digits "
+                     "(flag 'ill_conditioned')")
+    return rows, cert, octic, moms, digits, notes
+
+
+def _mp_points(case: int, rows) -> Points:
+    cols = list(zip(*rows, strict=True)) if rows else [()] * 9
+    x, y, res, z, lo, hi, ill, xh, yh = cols
+    kind, _ = classify(np.array(lo, float), np.array(hi, float))
+    return Points(case=np.full(len(rows), case), x=np.array(x, float),
+                  y=np.array(y, float), residual=np.array(res, float),
+                  z=np.array(z, float), kind=kind.astype(int),
+                  ev_lo=np.array(lo, float), ev_hi=np.array(hi, float),
+                  ill=np.array(ill, bool), x_hp=list(xh), y_hp=list(yh))
+
+
+# --------------------------------------------------------------------------
+
+
+def solve(rho, lo, hi, n: int, digits: int | None = None) -> Solution:
+    """Every real critical point of z for each case (arrays rho, lo, hi in
+    degrees; validated by the caller). ``digits=None``: float64, with each
+    undecided case rerun at ESCALATION_DIGITS; else every case at ``digits``."""
+    rho, lo, hi = (np.asarray(v, dtype=float).reshape(-1) for v in (rho, lo, hi))
+    c = rho.size
+    route = np.zeros(c, dtype=np.int8)
+    used = np.zeros(c, dtype=int)
+    if digits is None:
+        pts, n_real, esc, r, M, (dy, drad, n_cx) = _solve_float(rho, lo, hi, n)
+        todo = np.flatnonzero(esc)
+        target = ESCALATION_DIGITS
+    else:
+        pts, n_real, esc = None, np.zeros(c, dtype=int), np.zeros(c, dtype=int)
+        r, M = np.zeros((9, c)), np.zeros((10, c))
+        dy, drad = np.full((c, 8), np.inf), np.full((c, 8), np.inf)
+        n_cx = np.zeros(c, dtype=int)
+        todo = np.arange(c)
+        target = digits
+    octic, moms = r.T.copy(), M.T.copy()
+    parts = [] if pts is None else [pts]
+    if todo.size and pts is not None:
+        drop = np.isin(pts.case, todo)
+        parts = [Points(**{k: (v[~drop] if isinstance(v, np.ndarray) else v)
+                           for k, v in vars(pts).items()})]
+    certs, notes = {}, {}
+    failed = np.zeros(c, dtype=bool)
+    for i in todo:
+        route[i] = 1
+        try:
+            rows, cert, oc, mo, work, nt = solve_mp(float(rho[i]), float(lo[i]),
+                                                    float(hi[i]), n, target)
+        except NumericalError as exc:
+            failed[i], n_real[i] = True, 0
+            notes[int(i)] = [str(exc)]
+            continue
+        parts.append(_mp_points(int(i), rows))
+        n_real[i], n_cx[i], used[i] = cert.n_real, cert.n_complex, work
+        octic[i], moms[i], certs[int(i)] = oc, mo, cert
+        why = [t for b, t in ESCALATION.items() if esc[i] & b]
+        if why:
+            nt = [f"float64 could not decide this case ({'; '.join(why)}); the "
+                  f"whole pipeline reran from the data at {work} digits, which "
+                  "decides the result", *nt]
+        if nt:
+            notes[int(i)] = nt
+    dy[todo], drad[todo] = np.inf, np.inf
+    return Solution(points=Points.cat(parts), n_real=n_real, route=route,
+                    digits=used, escalated=esc, octic=octic, moments=moms,
+                    failed=failed, disc_y=dy, disc_radius=drad, n_complex=n_cx,
+                    certificates=certs, notes=notes)
