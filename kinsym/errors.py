@@ -132,9 +132,11 @@ def check_real_input(name: str, value: object) -> object:
     if value is np.ma.masked or isinstance(value, np.ma.MaskedArray):
         raise InputError(f"{name} is a masked value; allowed: a finite real number")
     if isinstance(value, bool | np.bool_):
-        raise InputError(f"{name}={value!r} is a boolean; allowed: a finite real number")
+        raise InputError(f"{name}={value!r} is a boolean; allowed: a finite real "
+                         "number")
     if isinstance(value, complex | np.complexfloating):
-        raise InputError(f"{name}={value!r} is complex; allowed: a finite real number")
+        raise InputError(f"{name}={value!r} is complex; allowed: a finite real "
+                         "number (the imaginary part is never dropped)")
     return value
 
 
@@ -172,9 +174,11 @@ def real_array(name: str, value: object):
     for i, v in enumerate(flat):
         label = f"{name}[{i}]" if arr.ndim else name
         check_real_input(label, v)
-        out[i] = _as_real(label, v) if not isinstance(v, str) else _no_str(label, v)
+        out[i] = _as_real(label, v) if not isinstance(v, str) else _no_str(label,
+                                                                            str(v))
     return out
 
 
 def _no_str(name: str, value: str) -> float:
-    raise InputError(f"{name}={value!r} is a string; allowed: a finite real number")
+    raise InputError(f"{name}={value!r} is not numeric (a string); allowed: a "
+                     "finite real number")

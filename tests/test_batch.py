@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from kinsym.errors import InputError
-from kinsym.fourbar import synthesize, vectorized
+from kinsym.fourbar import certify, synthesize
 from kinsym.fourbar.batch import (
     NO_ACCEPTABLE_MINIMUM,
     OK,
@@ -64,11 +64,19 @@ def test_dudita_global_minimum():
 
 
 def test_every_case_through_exact_isolation(monkeypatch):
-    """Doubt band widened to everything: the certified route, same answers."""
-    monkeypatch.setattr(vectorized, "DOUBT_TOL", np.inf)
+    """No disc proves anything: every case reruns at 30 digits and is proven
+    by exact isolation, with the same answers as synthesize."""
+    real = certify.disc_roots
+
+    def undecided(r, err):
+        y, rad, n_real, n_cx, proven = real(r, err)
+        return y, rad, n_real, n_cx, np.zeros_like(proven)
+
+    monkeypatch.setattr(certify, "disc_roots", undecided)
     rho, lo, hi = _cases(11, 6)
     res = synthesize_batch(rho, lo, hi, 40)
-    assert res.certified.all()
+    assert res.certified.all() and (res.route == 1).all()
+    assert (res.escalated == 1).all() and "discs" in res.escalation_text(0)
     _check_against_synthesize(res, rho, lo, hi)
 
 

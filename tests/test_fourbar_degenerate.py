@@ -1,4 +1,4 @@
-"""Degenerate data sets (issue 8): roots at infinity, a root y = 0 of the
+"""Degenerate data sets: roots at infinity, a root y = 0 of the
 octic, a non-simple origin; every case certified or flagged, never NaN."""
 
 from __future__ import annotations
@@ -9,11 +9,10 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from kinsym.fourbar.certify import certify_octic
+from kinsym.fourbar.certify import certify_octic, disc_roots, octic_with_bound
 from kinsym.fourbar.derivation import bundle
 from kinsym.fourbar.kernels import kernels
 from kinsym.fourbar.paper import points_from_moments
-from kinsym.fourbar.roots import real_roots_float
 from kinsym.symbols import moment_symbols
 
 
@@ -37,14 +36,15 @@ def test_roots_at_infinity_are_certified_and_counted():
     M = _moments(A, [1, 0, 2, 1, 3], [0, 1, 1, 3, 1], [2 * a for a in A])
     r = np.array(kernels("numpy").octic(M), dtype=float)
     assert r[0] == 0.0  # D = 2A: the leading coefficient vanishes exactly
-    roots = real_roots_float(r, np.array(M))
-    assert roots.method == "certified" and roots.leading_small
+    Mc = np.array(M)[:, None]
+    *_, proven = disc_roots(*octic_with_bound(Mc, np.zeros_like(Mc)))
+    assert not proven[0]  # no disc proves a degree it does not have
     cert = certify_octic(M)
     assert cert.degree < 8
     bz = cert.bezout
     assert bz["at_infinity"] == 8 - cert.degree >= 1
     assert bz["accounted"] is True
-    assert len(roots.y) == cert.n_real
+    assert len({round(p["y"], 9) for p in points_from_moments(M)}) == cert.n_real
     for p in points_from_moments(M):
         assert all(math.isfinite(p[k]) for k in ("x", "y", "beta_deg", "a2", "a3"))
 

@@ -1,5 +1,5 @@
 """Never lose a root: clustered real roots of the octic (16), decided three
-ways (float path, FLINT certificate, sympy's exact Sturm count)."""
+ways (inclusion discs, FLINT certificate, sympy's exact Sturm count)."""
 
 from __future__ import annotations
 
@@ -12,12 +12,16 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from kinsym.fourbar import roots as roots_mod
 from kinsym.fourbar import synthesize
-from kinsym.fourbar.certify import Certificate, certify_octic, exact_octic, to_fmpq
+from kinsym.fourbar.certify import (
+    certify_octic,
+    disc_roots,
+    exact_octic,
+    octic_with_bound,
+    to_fmpq,
+)
 from kinsym.fourbar.data import make_problem, moments
 from kinsym.fourbar.kernels import kernels
-from kinsym.fourbar.roots import real_roots_float
 
 RANGE, N = (-40.0, 31.1918), 40
 
@@ -63,9 +67,9 @@ def test_clustered_roots_counts_agree(merge_rho, side, rel):
     M = _moments(rho)
     cert = certify_octic(M)
     assert cert.n_real == _sympy_real_count(M)
-    r = np.array(kernels("numpy").octic(M), dtype=float)
-    got = real_roots_float(r, M)
-    assert len(got.y) == cert.n_real
+    Mc = np.array(M)[:, None]
+    _y, _rad, n_real, _nc, proven = disc_roots(*octic_with_bound(Mc, 0 * Mc))
+    assert not proven[0] or n_real[0] == cert.n_real  # a proof is never wrong
     res = synthesize(rho, RANGE, N, digits=None, certify=True)
     # synthesize may raise precision next to the merge (its float residuals
     # stall there); it then solves the high-precision data set, whose own
@@ -78,28 +82,28 @@ def test_clustered_roots_counts_agree(merge_rho, side, rel):
         # the regression case really is clustered
         ys = sorted(0.5 * (lo + hi) for lo, hi, _ in cert.intervals)
         assert min(np.diff(ys)) < 1e-5
-        assert got.method == "certified"
 
 
-def test_clustered_roots_certify_true_consistent(merge_rho):
+def test_clustered_roots_decided_by_the_data(merge_rho):
+    """At the float moments' merge the data's own count decides: float64
+    reruns the case from the data and agrees with digits=50, with a note."""
     a, _ = merge_rho
     res = synthesize(a, RANGE, N, digits=None, certify=True)
-    assert res.certificate.n_real == len(res.critical_points) == 4
-    kinds = sorted(c.kind for c in res.critical_points)
-    assert kinds == ["minimum", "minimum", "saddle", "saddle"]
+    ref = synthesize(a, RANGE, N, digits=50)
+    assert res.certificate.n_real == ref.certificate.n_real == len(
+        {round(c.y, 9) for c in res.critical_points})
+    assert [c.kind for c in res.critical_points] == \
+        [c.kind for c in ref.critical_points]
+    assert res.digits is not None and "reran from the data" in res.notes[0]
 
 
-# -- synthetic octics, certification stubbed with sympy's exact isolation ----
+# -- synthetic octics: a disc proof is right or absent, never wrong -----------
 
 
-def _sympy_certificate(coeffs: list[Fraction]) -> Certificate:
+def _sympy_count(coeffs: list[Fraction]) -> int:
     poly = sp.Poly([sp.Rational(c.numerator, c.denominator) for c in coeffs],
                    sp.Symbol("y"), domain=sp.QQ)
-    ivs = poly.intervals(eps=sp.Rational(1, 10**12))
-    real = [(float(lo), float(hi), int(m)) for (lo, hi), m in ivs]
-    return Certificate(method="sympy stub", degree=poly.degree(), n_real=len(real),
-                       n_complex=poly.degree() - sum(m for *_, m in real),
-                       intervals=real, r0_is_zero=coeffs[-1] == 0)
+    return len(poly.intervals())
 
 
 def _octic(real_roots: list[Fraction], quads: list[tuple[Fraction, Fraction]]):
@@ -119,41 +123,53 @@ CASES = {
     # near-double real pair (separation 1e-9), four more reals, a complex pair
     "near_double": ([Fraction(1), Fraction(1) + Fraction(1, 10**9), Fraction(-2),
                      Fraction(3), Fraction(-4), Fraction(5)],
-                    [(Fraction(1, 2), Fraction(4))], 6),
+                    [(Fraction(1, 2), Fraction(4))]),
     # near-real complex pair (Im = 1e-6) among six simple real roots
     "near_real_pair": ([Fraction(-1), Fraction(5, 2), Fraction(4), Fraction(-3),
                         Fraction(6), Fraction(-5)],
-                       [(Fraction(2), Fraction(1, 10**12))], 6),
+                       [(Fraction(2), Fraction(1, 10**12))]),
     # both at once, plus a true double root
     "both": ([Fraction(3, 2), Fraction(3, 2) + Fraction(1, 10**8), Fraction(7, 3),
               Fraction(7, 3)], [(Fraction(-1), Fraction(1, 10**14)),
-                                (Fraction(0), Fraction(1))], 3),
+                                (Fraction(0), Fraction(1))]),
 }
 
 
+def _discs(coeffs, rel_err=0.0):
+    """Discs for the exact coefficients: their float rounding is the box."""
+    r = np.array([[float(c)] for c in coeffs])
+    box = np.array([[abs(float(c - Fraction(float(c))))] for c in coeffs])
+    return disc_roots(r, np.abs(r) * rel_err + 2 * box)
+
+
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_real_roots_float_synthetic(monkeypatch, name):
-    reals, quads, expected = CASES[name]
+def test_discs_refuse_clusters(name):
+    reals, quads = CASES[name]
     coeffs = _octic(reals, quads)
-    assert len(coeffs) == 9
-    monkeypatch.setattr(roots_mod, "certify_octic",
-                        lambda _M: _sympy_certificate(coeffs))
-    r = np.array([float(c) for c in coeffs])
-    got = real_roots_float(r, M=None)
-    assert got.method == "certified"  # the doubt was noticed
-    assert len(got.y) == expected == _sympy_certificate(coeffs).n_real
-    distinct = sorted(set(reals))
-    for yv in got.y:
-        assert min(abs(yv - float(t)) for t in distinct) < 1e-7
+    *_, proven = _discs(coeffs)
+    assert not proven[0]  # the cluster is noticed: the exact route decides
 
 
-def test_real_roots_float_well_separated_stays_float(monkeypatch):
+def test_discs_prove_well_separated_roots():
     coeffs = _octic([Fraction(k) for k in (-3, -1, 1, 2, 4, 6)],
                     [(Fraction(0), Fraction(1))])
-    monkeypatch.setattr(roots_mod, "certify_octic", lambda _M: pytest.fail("doubt"))
-    got = real_roots_float(np.array([float(c) for c in coeffs]), M=None)
-    assert got.method == "float"
-    assert np.allclose(got.y, [-3, -1, 1, 2, 4, 6], rtol=1e-12)
+    y, rad, n_real, n_cx, proven = _discs(coeffs)
+    assert proven[0] and n_real[0] == 6 == _sympy_count(coeffs) and n_cx[0] == 2
+    assert np.allclose(y[0, :6], [-3, -1, 1, 2, 4, 6], rtol=1e-12)
+    assert np.all(rad[0, :6] < 1e-9)
+
+
+def test_discs_never_prove_a_wrong_count():
+    rng = np.random.default_rng(5)
+    for _ in range(60):
+        k = int(rng.integers(0, 5))
+        reals = [Fraction(int(v), 7) for v in rng.integers(-30, 30, 8 - 2 * k)]
+        quads = [(Fraction(int(u), 5), Fraction(int(v), 10**int(rng.integers(0, 9))))
+                 for u, v in rng.integers(1, 20, (k, 2))]
+        coeffs = _octic(reals, quads)
+        _y, _rad, n_real, _nc, proven = _discs(coeffs, 1e-14)
+        if proven[0]:
+            assert n_real[0] == _sympy_count(coeffs)
 
 
 # -- exact conversion ---------------------------------------------------------

@@ -86,12 +86,20 @@ def _pairwise(a: np.ndarray) -> np.ndarray:
     return a[..., 0]
 
 
+BLOCK = 32  # cases per block: the (block, 9, T) terms stay in cache
+
+
 def _octic_terms(Mt: np.ndarray, trip, pair, idx, coef) -> np.ndarray:
-    """(c, 9) octic of the moments Mt (c, 10), in a fixed order of roundings."""
-    d3 = Mt[:, trip[:, 0]] * Mt[:, trip[:, 1]] * Mt[:, trip[:, 2]]
-    mono = d3[:, pair[:, 0]] * d3[:, pair[:, 1]]
-    mono = np.concatenate([mono, np.zeros((mono.shape[0], 1))], axis=1)
-    return _pairwise(mono[:, idx] * coef)
+    """(c, 9) octic of the moments Mt (c, 10), in a fixed order of roundings
+    (blocks of cases only bound memory; each case's arithmetic is its own)."""
+    out = np.empty((Mt.shape[0], 9))
+    for s in range(0, Mt.shape[0], BLOCK):
+        m = Mt[s:s + BLOCK]
+        d3 = m[:, trip[:, 0]] * m[:, trip[:, 1]] * m[:, trip[:, 2]]
+        mono = np.zeros((m.shape[0], pair.shape[0] + 1))
+        np.multiply(d3[:, pair[:, 0]], d3[:, pair[:, 1]], out=mono[:, :-1])
+        out[s:s + BLOCK] = _pairwise(mono[:, idx] * coef)
+    return out
 
 
 def octic_with_bound(M: np.ndarray, dM: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

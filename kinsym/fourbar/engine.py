@@ -26,7 +26,7 @@ from kinsym.fourbar import certify
 from kinsym.fourbar.kernels import kernels, mp_context
 
 __all__ = ["Points", "Solution", "solve", "phi_float", "moments_float",
-           "pairwise_sum", "data_float", "data_error", "links", "classify", "KINDS", "ESCALATION",
+           "pairwise_sum", "points_of_moments", "newton", "data_float", "data_error", "links", "classify", "KINDS", "ESCALATION",
            "ESCALATION_DIGITS", "relative_residual"]
 
 KINDS = ("minimum", "saddle", "maximum", "degenerate")
@@ -305,6 +305,26 @@ def links(x, y) -> tuple[np.ndarray, ...]:
     x = np.asarray(x, dtype=float)
     return tuple(_cols(kernels("numpy").links(x, np.asarray(y, dtype=float)),
                        x.shape))
+
+
+def points_of_moments(M) -> list[tuple[float, float, float]]:
+    """(x, y, residual) of every real critical point for given moments (10,)
+    by the float64 stages; the y are proven by discs or, failing them, by
+    exact isolation of these moments."""
+    M = np.asarray(M, dtype=float).reshape(10, 1)
+    r, err = certify.octic_with_bound(M, np.zeros_like(M))
+    ys, _rad, n_real, _nc, proven = certify.disc_roots(r, err)
+    y = ys[0, :n_real[0]]
+    if not proven[0]:
+        cert = certify.certify_octic(M[:, 0].tolist())
+        y = np.array([0.5 * (a + b) for a, b, _ in cert.intervals])
+    pc, px, py = x_candidates(np.zeros(y.size, dtype=int), y, M)
+    px, py, res = newton(px, py, [m[pc] for m in M])
+    keep = ~is_origin(px, py)
+    pc, px, py, res = pc[keep], px[keep], py[keep], res[keep]
+    keep = dedupe(pc, px, py, 1)
+    return [(float(a), float(b), float(c)) for a, b, c in
+            zip(px[keep], py[keep], res[keep], strict=True)]
 
 
 def _solve_float(rho, lo, hi, n: int):

@@ -13,10 +13,9 @@ from itertools import combinations
 
 import numpy as np
 
-from kinsym.fourbar import synthesis
+from kinsym.fourbar import engine, synthesis
 from kinsym.fourbar.derive_normality import coefficient_forms
 from kinsym.fourbar.kernels import kernels
-from kinsym.fourbar.roots import real_roots_float
 from kinsym.fourbar.structural import structural_error
 from kinsym.fourbar.synthesis import FourBarSynthesis, synthesize
 from kinsym.symbols import MOMENT_NAMES
@@ -134,10 +133,9 @@ def points_from_moments(M) -> list[dict]:
     k = kernels("numpy")
     M = [float(m) for m in M]
     r = np.array(k.octic(M), float)
-    roots = real_roots_float(r, np.array(M))
     out = []
     # the same back-substitution and polish as synthesize (origin excluded)
-    for x, y, res in synthesis._float_points(M, roots.y):
+    for x, y, res in engine.points_of_moments(M):
         k2, beta, a2, a3 = (float(v) for v in k.links(x, y))
         kind, _ = synthesis.classify(*(float(v) for v in k.hess(x, y, M)))
         out.append({"x": x, "y": y, "beta_deg": math.degrees(beta), "a2": a2,

@@ -25,7 +25,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from kinsym.errors import InputError, NumericalError, check_int
-from kinsym.fourbar import polish, synthesize
+from kinsym.fourbar import engine, synthesize
 from kinsym.fourbar.data import make_problem
 from kinsym.fourbar.kernels import kernels as fourbar_kernels
 from kinsym.fourbar.structural import N_EVAL, structural_error
@@ -52,8 +52,9 @@ def continuum_design_optimum(x0: float, y0: float, rho: float,
     p1, w = _gauss(*phi1_deg, n_quad)
     p2 = np.asarray(fourbar_kernels("numpy").phi2(p1, rho), dtype=float)
     M = list(_weighted_moments(p1, p2, w))
-    x, y, _res = polish.newton_float(x0, y0, M)
-    return float(x), float(y)
+    x, y, _res = engine.newton(np.array([float(x0)]), np.array([float(y0)]),
+                               [np.array([float(m)]) for m in M])
+    return float(x[0]), float(y[0])
 
 
 def _weighted_moments(p1, p2, w) -> np.ndarray:
