@@ -1,0 +1,182 @@
+"""The staged core: one pipeline for synthesize and the batch, proven counts,
+deterministic values, thread safety, one input rule and stated resource
+bounds. Each reproducer here once gave a wrong or silent answer."""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ThreadPoolExecutor
+
+import mpmath as mp
+import numpy as np
+import pytest
+
+from kinsym.errors import InputError
+from kinsym.fourbar import engine, synthesize, synthesize_batch
+from kinsym.fourbar.data import n_limit
+
+DUDITA = (0.46, (-40.0, 31.1918), 40)
+
+
+def _kinds(res) -> list[str]:
+    return [c.kind for c in res.critical_points]
+
+
+# -- reproducers ---------------------------------------------------------------
+
+
+def test_batch_z_is_from_the_data_and_never_negative():
+    res = synthesize_batch([2.830990851735679], [-1.9208013033325224],
+                           [3.5281976377063993], n=28)
+    assert res.valid[0] and res.z[0] >= 0
+    one = synthesize(2.830990851735679, (-1.9208013033325224, 3.5281976377063993),
+                     28, digits=None)
+    assert all(c.z >= 0 for c in one.critical_points)
+
+
+def test_case_does_not_depend_on_its_batch_mates():
+    case = (0.4069611230994834, -0.6497981893904125, 0.606422193376356)
+    alone = synthesize_batch(*([v] for v in case), n=173)
+    rng = np.random.default_rng(2)
+    mates = (np.r_[case[0], rng.uniform(0.3, 1, 5), case[0]],
+             np.r_[case[1], rng.uniform(-50, -20, 5), case[1]],
+             np.r_[case[2], rng.uniform(10, 30, 5), case[2]])
+    many = synthesize_batch(*mates, n=173)
+    for name in ("valid", "n_real", "n_critical", "n_minima", "route", "x", "y",
+                 "z", "error_rms_deg"):
+        a, b = getattr(alone, name), getattr(many, name)
+        a, b = np.ma.getdata(a), np.ma.getdata(b)
+        assert a[0] == b[0] == b[-1], name
+    M1 = engine.moments_float(engine.data_float(*engine.phi_float(
+        np.array([case[0]]), np.array([case[1]]), np.array([case[2]]), 173)))[0]
+    M7 = engine.moments_float(engine.data_float(*engine.phi_float(*mates, 173)))[0]
+    assert np.array_equal(M1[:, 0], M7[:, 0]) and np.array_equal(M1[:, 0], M7[:, -1])
+
+
+@pytest.mark.parametrize("width", [2.0, 6.0, 12.0])
+def test_narrow_ranges_count_like_high_precision(width):
+    lo, hi = -0.6 * width, 0.4 * width
+    batch = synthesize_batch([0.46, 0.8], [lo, lo], [hi, hi], 40)
+    for i, rho in enumerate((0.46, 0.8)):
+        ref = synthesize(rho, (lo, hi), 40, digits=50)
+        fast = synthesize(rho, (lo, hi), 40, digits=None)
+        assert batch.n_critical[i] == len(ref.critical_points) == len(
+            fast.critical_points)
+        assert batch.n_minima[i] == _kinds(ref).count("minimum")
+        assert _kinds(fast) == _kinds(ref)
+
+
+@pytest.mark.parametrize("rho", [0.5176549492681306, 0.517654949267705])
+def test_near_fold_float_path_reruns_from_the_data(rho):
+    fast = synthesize(rho, (-40.0, 31.1918), 40, digits=None)
+    ref = synthesize(rho, (-40.0, 31.1918), 40, digits=50)
+    assert _kinds(fast) == _kinds(ref)
+    assert fast.certificate.n_real == ref.certificate.n_real
+    assert any("reran from the data" in n for n in fast.notes)
+
+
+@pytest.mark.parametrize("rho", [1e-17, 1e-20])
+def test_tiny_rho_escalates_and_finds_every_point(rho):
+    fast = synthesize(rho, (-40.0, 31.1918), 40, digits=None)
+    ref = synthesize(rho, (-40.0, 31.1918), 40, digits=50)
+    assert len(fast.critical_points) == len(ref.critical_points) == 4
+    assert _kinds(fast) == _kinds(ref)
+    assert any("tiny rho" in n for n in fast.notes)
+
+
+def test_thread_safety_mixed_digits_digit_for_digit():
+    digits = (200, 15, 50, 100)
+    before = mp.mp.dps
+    single = {d: synthesize(0.46, digits=d) for d in digits}
+    with ThreadPoolExecutor(4) as pool:
+        for _ in range(2):
+            got = dict(zip(digits, pool.map(lambda d: synthesize(0.46, digits=d),
+                                            digits), strict=True))
+            for d in digits:
+                a, b = single[d].critical_points, got[d].critical_points
+                assert [c.x_hp for c in a] == [c.x_hp for c in b]
+                assert [c.y_hp for c in a] == [c.y_hp for c in b]
+                assert len(b[0].x_hp.replace("-", "").replace(".", "")) >= d - 2
+    assert mp.mp.dps == before
+    # 200 requested digits are 200 correct digits: against a 300-digit run
+    hi = synthesize(0.46, digits=300).critical_points[0]
+    lo = single[200].critical_points[0]
+    assert abs(mp.mpf(hi.x_hp) - mp.mpf(lo.x_hp)) < mp.mpf(10) ** -195
+
+
+# -- one input rule ------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("value", "word"), [
+    (np.bool_(True), "boolean"), (True, "boolean"), (1 + 2j, "complex"),
+    (np.complex128(0.46), "complex"), (None, "None"), (np.ma.masked, "masked")])
+def test_scalar_inputs_refused_clearly(value, word):
+    with pytest.raises(InputError, match=word):
+        synthesize(value, digits=None)
+    with pytest.raises(InputError, match=word):
+        synthesize(0.46, (value, 31.0), digits=None)
+
+
+@pytest.mark.parametrize(("value", "word"), [
+    ([np.bool_(True)], "boolean"), ([0.46 + 1j], "complex"), ([None], "None"),
+    (np.ma.MaskedArray([0.46, 0.5], mask=[False, True]), "masked"),
+    (["0.46"], "string")])
+def test_batch_inputs_follow_the_same_rule(value, word):
+    with pytest.raises(InputError, match=word):
+        synthesize_batch(value, -40.0, 31.0)
+    assert "nan" not in str(pytest.raises(InputError, synthesize_batch, value,
+                                          -40.0, 31.0).value)
+
+
+def test_unmasked_masked_array_is_honoured():
+    res = synthesize_batch(np.ma.MaskedArray([0.46], mask=[False]), -40.0, 31.1918)
+    assert res.valid[0]
+
+
+@pytest.mark.parametrize("digits", [None, 50, 1000])
+def test_n_limit_is_stated_per_precision(digits):
+    lim = n_limit(digits)
+    with pytest.raises(InputError) as info:
+        synthesize(0.46, n=lim + 1, digits=digits)
+    msg = str(info.value)
+    assert str(lim) in msg and "within a minute" in msg
+
+
+# -- agreement on random problems ----------------------------------------------
+
+
+def _random_problems(k: int, seed: int = 20):
+    rng = np.random.default_rng(seed)
+    rho = np.exp(rng.uniform(np.log(0.05), np.log(5), k))
+    top = np.degrees(np.arctan2(1.0, rho))
+    width = rng.uniform(0.5, 85.0, k)
+    frac = rng.uniform(0.2, 0.8, k)
+    lo = -np.minimum(width * frac, 89.0)
+    hi = np.minimum(width * (1 - frac), 0.98 * top)
+    n = rng.integers(3, 301, k)
+    return rho, lo, hi, n
+
+
+def test_scalar_float_high_precision_and_batch_agree():
+    """Counts, kinds and the global minimum agree three ways; where float64
+    could not decide, it says why (and the case reran from the data).
+    KINSYM_AGREEMENT_CASES raises the count (2000 takes about 20 minutes)."""
+    rho, lo, hi, n = _random_problems(int(os.environ.get("KINSYM_AGREEMENT_CASES",
+                                                         "60")))
+    for i in range(rho.size):
+        args = (float(rho[i]), (float(lo[i]), float(hi[i])), int(n[i]))
+        fast = synthesize(*args, digits=None)
+        ref = synthesize(*args, digits=50)
+        batch = synthesize_batch(rho[i:i + 1], lo[i:i + 1], hi[i:i + 1], int(n[i]))
+        assert _kinds(fast) == _kinds(ref), args
+        assert fast.certificate.n_real == ref.certificate.n_real == batch.n_real[0]
+        assert batch.n_critical[0] == len(ref.critical_points)
+        assert batch.n_minima[0] == _kinds(ref).count("minimum")
+        assert fast.global_minimum == ref.global_minimum
+        if ref.global_minimum is not None:
+            cf = fast.critical_points[fast.global_minimum]
+            cr = ref.critical_points[ref.global_minimum]
+            assert cf.x == pytest.approx(cr.x, rel=1e-6)
+            assert batch.valid[0] and batch.x[0] == pytest.approx(cr.x, rel=1e-6)
+        if batch.escalated[0]:
+            assert batch.escalation_text(0) and fast.notes
