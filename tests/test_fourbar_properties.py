@@ -3,7 +3,6 @@ NaN, and mirror symmetry of the data set (turning the other way)."""
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import mpmath as mp

@@ -21,7 +21,6 @@ from kinsym.fourbar.certify import (
     to_fmpq,
 )
 from kinsym.fourbar.data import make_problem, moments
-from kinsym.fourbar.kernels import kernels
 
 RANGE, N = (-40.0, 31.1918), 40
 

@@ -8,8 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from kinsym.fourbar.cli import format_table
-from kinsym.fourbar.synthesis import FourBarSynthesis, synthesize
+from kinsym.fourbar import FourBarSynthesis, synthesize
 
 __all__ = ["ExplorerState", "explore"]
 
@@ -24,7 +23,7 @@ class ExplorerState:
     n: int
     result: FourBarSynthesis
     roots: list[float]  # distinct real roots y of the octic (16), ascending
-    table: list[str]  # rows of kinsym.fourbar.cli.format_table
+    table: list[str]  # rows of FourBarSynthesis.table()
     global_minimum: int | None  # index into result.critical_points
     figures: dict = field(default_factory=dict)  # name -> matplotlib Figure
     note: str = ""
@@ -75,7 +74,7 @@ def explore(rho: float, lo: float, hi: float, n: int = 40, *,
         rho=res.problem.rho, lo_deg=res.problem.lo_deg, hi_deg=res.problem.hi_deg,
         n=res.problem.n, result=res,
         roots=_distinct([c.y for c in res.critical_points]),
-        table=format_table(res).splitlines(), global_minimum=gm, note=note)
+        table=res.table().splitlines(), global_minimum=gm, note=note)
     if draw:
         state.figures = _figures(state)
     return state

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 from kinsym.errors import InputError
 from kinsym.explorer.state import ExplorerState, explore
-from kinsym.fourbar.data import phi1_upper_limit_deg
+from kinsym.fourbar import phi1_upper_limit_deg
 
 __all__ = ["Explorer", "make_widgets", "DEFAULTS"]
 

@@ -7,7 +7,13 @@ True
 """
 
 from kinsym.fourbar.batch import BatchResult, synthesize_batch
-from kinsym.fourbar.synthesis import CriticalPoint, FourBarSynthesis, synthesize
+from kinsym.fourbar.data import phi1_upper_limit_deg
+from kinsym.fourbar.synthesis import (
+    CriticalPoint,
+    FourBarSynthesis,
+    design_error_function,
+    synthesize,
+)
 
-__all__ = ["BatchResult", "CriticalPoint", "FourBarSynthesis", "synthesize",
-           "synthesize_batch"]
+__all__ = ["BatchResult", "CriticalPoint", "FourBarSynthesis", "design_error_function",
+           "phi1_upper_limit_deg", "synthesize", "synthesize_batch"]

@@ -73,28 +73,6 @@ def run(args) -> dict | str:
     return res.to_dict() if args.json else format_table(res)
 
 
-def _fmt(v, spec: str) -> str:
-    return "-" if v is None else format(v, spec)
-
-
 def format_table(res: FourBarSynthesis) -> str:
     """A readable table of the critical points, lowest z first."""
-    p = res.problem
-    lines = [
-        f"steering four-bar: rho={p.rho:g}, phi1 in [{p.lo_deg:g}, {p.hi_deg:g}] "
-        f"deg, n={p.n}, precision="
-        f"{res.digits if res.digits else 'float64'} ({res.root_method} root count)",
-        f"{'#':>2} {'kind':<10} {'x':>9} {'y':>9} {'beta':>8} {'a2=a4':>8} "
-        f"{'a3':>8} {'z':>10} {'e_rms':>9} {'e_max':>9}  flags",
-    ]
-    for i, c in enumerate(res.critical_points):
-        star = "*" if i == res.global_minimum else " "
-        lines.append(
-            f"{i:>2}{star}{c.kind:<10} {c.x:>9.5f} {c.y:>9.5f} {c.beta_deg:>8.3f} "
-            f"{c.a2:>8.4f} {c.a3:>8.4f} {c.z:>10.3e} "
-            f"{_fmt(c.structural_error_rms_deg, '9.3g')} "
-            f"{_fmt(c.structural_error_max_deg, '9.3g')}  {','.join(c.flags)}")
-    lines.append("beta and e_rms/e_max (structural error) in degrees; lengths in "
-                 "the unit of a1; * = global minimum")
-    lines += [f"note: {n}" for n in res.notes]
-    return "\n".join(lines)
+    return res.table()

@@ -25,9 +25,10 @@ from kinsym.errors import NumericalError
 from kinsym.fourbar import certify
 from kinsym.fourbar.kernels import kernels, mp_context
 
-__all__ = ["Points", "Solution", "solve", "phi_float", "moments_float",
-           "pairwise_sum", "points_of_moments", "newton", "data_float", "data_error", "links", "classify", "KINDS", "ESCALATION",
-           "ESCALATION_DIGITS", "relative_residual"]
+__all__ = ["Points", "Solution", "solve", "phi_float", "data_float", "data_error",
+           "moments_float", "pairwise_sum", "points_of_moments", "newton", "links",
+           "classify", "KINDS", "ESCALATION", "ESCALATION_DIGITS",
+           "relative_residual"]
 
 KINDS = ("minimum", "saddle", "maximum", "degenerate")
 ESCALATION_DIGITS = 30

@@ -29,7 +29,7 @@ from kinsym.fourbar.structural import structural_many
 
 __all__ = ["CriticalPoint", "FourBarSynthesis", "synthesize", "classify",
            "relative_residual", "DIGITS_RANGE", "A1_MAX", "COUPLER_MIN",
-           "usable"]
+           "usable", "design_error_function"]
 
 DIGITS_RANGE = (15, 1000)
 A1_MAX = 1e6  # metres: lengths stay finite and printable
@@ -112,6 +112,33 @@ class FourBarSynthesis:
             out["certificate"] = self.certificate.to_dict()
         return out
 
+    def table(self) -> str:
+        """A readable table of the critical points, lowest z first."""
+        p = self.problem
+
+        def fmt(v, spec: str) -> str:
+            return "-" if v is None else format(v, spec)
+
+        lines = [
+            f"steering four-bar: rho={p.rho:g}, phi1 in [{p.lo_deg:g}, "
+            f"{p.hi_deg:g}] deg, n={p.n}, precision="
+            f"{self.digits if self.digits else 'float64'} ({self.root_method} "
+            "root count)",
+            f"{'#':>2} {'kind':<10} {'x':>9} {'y':>9} {'beta':>8} {'a2=a4':>8} "
+            f"{'a3':>8} {'z':>10} {'e_rms':>9} {'e_max':>9}  flags",
+        ]
+        for i, c in enumerate(self.critical_points):
+            star = "*" if i == self.global_minimum else " "
+            lines.append(
+                f"{i:>2}{star}{c.kind:<10} {c.x:>9.5f} {c.y:>9.5f} "
+                f"{c.beta_deg:>8.3f} {c.a2:>8.4f} {c.a3:>8.4f} {c.z:>10.3e} "
+                f"{fmt(c.structural_error_rms_deg, '9.3g')} "
+                f"{fmt(c.structural_error_max_deg, '9.3g')}  {','.join(c.flags)}")
+        lines.append("beta and e_rms/e_max (structural error) in degrees; lengths "
+                     "in the unit of a1; * = global minimum")
+        lines += [f"note: {n}" for n in self.notes]
+        return "\n".join(lines)
+
 
 def _check_digits(digits) -> int | None:
     if digits is None:
@@ -153,6 +180,20 @@ def _validate(rho, phi1_deg, n, digits, a1):
     problem, digits, a1 = collect([(make_problem, rho, phi1_deg, n, d),
                                    (_check_digits, digits), (_check_a1, a1)])
     return problem, digits, a1
+
+
+def design_error_function(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
+                          n: int = 40):
+    """(z, grad z) of one data set as plain float64 callables of v = (x, y),
+    eqs. (10a)-(11) from the moments: e.g. for a general-purpose optimizer."""
+    from kinsym.fourbar.data import moments
+    from kinsym.fourbar.kernels import kernels
+
+    p = make_problem(rho, phi1_deg, n)
+    M = moments(*p.phi()).tolist()
+    k = kernels("numpy")
+    return (lambda v: float(k.z(v[0], v[1], M)),
+            lambda v: np.array(k.grad(v[0], v[1], M), dtype=float))
 
 
 def _disc_certificate(sol: engine.Solution) -> Certificate:
