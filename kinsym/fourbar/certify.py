@@ -295,28 +295,39 @@ class Certificate:
 
 
 @cache
-def _exact_hessian():
+def _origin_hessian():
     from kinsym.fourbar.derivation import bundle
     from kinsym.symbols import x, y
 
     b = bundle()
-    return sp.lambdify((x, y, moment_symbols()), [b["hxx"], b["hxy"], b["hyy"]],
-                       modules=[{}])
+    ctx = flint.fmpz_mpoly_ctx.get(tuple(str(s) for s in moment_symbols()), "lex")
+    out = []
+    for key in ("hxx", "hxy", "hyy"):
+        P = sp.Poly(b[key].subs({x: 0, y: 0}), *moment_symbols())
+        if any(not c.is_Integer for c in P.coeffs()):
+            P = sp.Poly(2 * P.as_expr(), *moment_symbols())  # a common factor only
+        out.append(ctx.from_dict({tuple(int(t) for t in k): int(v)
+                                  for k, v in P.terms()}))
+    return out
+
+
+def _scaled_ints(M) -> list[flint.fmpz]:
+    me = [_man_exp(m) for m in M]
+    e0 = min((e for m, e in me if m), default=0)
+    return [flint.fmpz(m * 2 ** (e - e0)) if m else flint.fmpz(0) for m, e in me]
 
 
 def origin_simple(M) -> bool:
-    """The Hessian of z at the origin is nonsingular, exactly."""
-    hxx, hxy, hyy = (flint.fmpq(v) for v in _exact_hessian()(
-        flint.fmpq(0), flint.fmpq(0), [to_fmpq(m) for m in M]))
+    """The Hessian of z at the origin is nonsingular, exactly (it is linear
+    in the moments: scaled to integers, only its sign pattern matters)."""
+    ints = _scaled_ints(M)
+    hxx, hxy, hyy = (p(*ints) for p in _origin_hessian())
     return hxx * hyy - hxy * hxy != 0
 
 
 def r0_is_zero(M) -> bool:
     """r0, the octic's constant term, vanishes exactly for these moments."""
-    me = [_man_exp(m) for m in M]
-    e0 = min((e for m, e in me if m), default=0)
-    ints = [flint.fmpz(m * 2 ** (e - e0)) if m else flint.fmpz(0) for m, e in me]
-    return _mpolys()[-1](*ints) == 0
+    return _mpolys()[-1](*_scaled_ints(M)) == 0
 
 
 def certify_from_roots(degree: int, roots, r0_zero: bool, M,

@@ -218,8 +218,7 @@ def newton(x: np.ndarray, y: np.ndarray, Mk: list) -> tuple:
             break
         Mi = [m[idx] for m in Mk]
         xi, yi = x[idx], y[idx]
-        gx, gy = _cols(k.grad(xi, yi, Mi), xi.shape)
-        hxx, hxy, hyy = _cols(k.hess(xi, yi, Mi), xi.shape)
+        gx, gy, hxx, hxy, hyy = _cols(k.newton(xi, yi, Mi), xi.shape)
         det = hxx * hyy - hxy * hxy
         sing = ~(det != 0) | ~np.isfinite(det)
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -292,12 +291,13 @@ def relative_residual(x, y, residual, M) -> np.ndarray:
         return np.where(scale > 0, residual / scale, residual)
 
 
-def design_error(p1: np.ndarray, p2: np.ndarray, x: np.ndarray,
-                 y: np.ndarray) -> np.ndarray:
-    """z = 1/2 sum_i f_i^2 (eq. 10a) from the data themselves, per point
-    (p1, p2 (P, n)): never negative, unlike the moment form near z = 0."""
-    f = np.asarray(kernels("numpy").f(p1, p2, x[:, None], y[:, None]), dtype=float)
-    f = np.broadcast_to(f, p1.shape)
+def design_error(W: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """z = 1/2 sum_i f_i^2 (eq. 10a) from the data themselves, per point:
+    f_i = sum_J c_J(x, y) J_i (eq. 9) with W (4, P, n) the data of each
+    point's case. Never negative, unlike the moment form near z = 0."""
+    c = _cols(kernels("numpy").fc(x, y), x.shape)
+    f = c[0][:, None] * W[0] + c[1][:, None] * W[1] + c[2][:, None] * W[2] \
+        + c[3][:, None] * W[3]
     return 0.5 * pairwise_sum(f * f)
 
 
@@ -347,7 +347,7 @@ def _solve_float(rho, lo, hi, n: int):
     hxx, hxy, hyy = _cols(kernels("numpy").hess(px, py, list(Mk)), px.shape)
     mid, rad = 0.5 * (hxx + hyy), np.hypot(0.5 * (hxx - hyy), hxy)
     kind, ratio = classify(mid - rad, mid + rad)
-    z = design_error(p1[pc], p2[pc], px, py)
+    z = design_error(W[:, pc], px, py)
     esc = np.where(proven, 0, DISCS)
     bad = ~(relative_residual(px, py, res, Mk) <= FLOAT_REL_TOL)
     esc |= np.where(np.bincount(pc, weights=bad, minlength=c) > 0, RESIDUAL, 0)
@@ -376,27 +376,49 @@ def _phi_mp(ctx, rho, lo, hi, n):
     return p1, [k.phi2(v, r) for v in p1]
 
 
-def _moments_mp(ctx, p1, p2) -> list:
+def _data_mp(p1, p2) -> list:
     k = kernels("mpctx")
-    W = list(zip(*[k.data(a, b) for a, b in zip(p1, p2, strict=True)], strict=True))
+    return list(zip(*[k.data(a, b) for a, b in zip(p1, p2, strict=True)],
+                    strict=True))
+
+
+def _moments_mp(ctx, p1, p2, W=None) -> list:
+    W = _data_mp(p1, p2) if W is None else W
     return [ctx.fsum(u * v for u, v in zip(W[i], W[j], strict=True))
             for i in range(4) for j in range(i, 4)]
 
 
 def _x_mp(ctx, y, M) -> list:
+    """Real roots x of the cubic (12) at y where (13) nearly vanishes: float
+    seeds refined by Newton on (12) in the context's precision."""
     c = kernels("mpctx").cubics(y, M)
     p, q = c[:4], c[4:]
     while p and p[0] == 0:
         p = p[1:]
     if len(p) < 2:
         return []
-    xs = [ctx.mpc(t).real for t in ctx.polyroots(p, maxsteps=200,
-                                                 extraprec=2 * ctx.prec)]
+    tol = ctx.mpf(2) ** (8 - ctx.prec)
+    xs = []
+    for z0 in np.roots([float(t) for t in p]):
+        if abs(z0.imag) > 1e-3 * (1 + abs(z0)):
+            continue  # a clear complex pair: no real x here
+        xv = ctx.mpf(float(z0.real))
+        for _ in range(200):
+            v, dv = ctx.polyval(p, xv, derivative=True)
+            if dv == 0:
+                break
+            step = v / dv
+            xv -= step
+            if abs(step) <= tol * (1 + abs(xv)):
+                xs.append(xv)
+                break
     rel = []
     for xv in xs:
         qv = abs(ctx.polyval(q, xv))
         qs = ctx.polyval([abs(t) for t in q], abs(xv))
         rel.append(qv / qs if qs > 0 else qv)
+    if not rel:
+        return []
     best = min(rel)
     return [xv for xv, rv in zip(xs, rel, strict=True)
             if rv <= max(X_KEEP[0] * best, X_KEEP[1])]
@@ -426,7 +448,8 @@ def _solve_mp_once(rho, lo, hi, n, digits, work):
     k = kernels("mpctx")
     with mp_context(work + 10) as ctx:
         p1, p2 = _phi_mp(ctx, rho, lo, hi, n)
-        M = _moments_mp(ctx, p1, p2)
+        W = _data_mp(p1, p2)
+        M = _moments_mp(ctx, p1, p2, W)
         degree, roots, r0z = certify.isolate(M, int(3.4 * (work + 10)) + 32)
         cert = certify.certify_from_roots(degree, roots, r0z, M)
         pts, all_ok = [], True
@@ -448,12 +471,13 @@ def _solve_mp_once(rho, lo, hi, n, digits, work):
             hxx, hxy, hyy = k.hess(x, y, M)
             mid = (hxx + hyy) / 2
             rad = ctx.sqrt(((hxx - hyy) / 2) ** 2 + hxy ** 2)
-            f = [k.f(a, b, x, y) for a, b in zip(p1, p2, strict=True)]
-            z = ctx.fsum(v * v for v in f) / 2
+            cA, cB, cC, cD = k.fc(x, y)
+            z = ctx.fsum((cA * a + cB * b + cC * cc + cD * d) ** 2
+                         for a, b, cc, d in zip(*W, strict=True)) / 2
             out.append((x, y, float(res), float(z), float(mid - rad),
                         float(mid + rad), not ok, ctx.nstr(x, digits),
                         ctx.nstr(y, digits)))
-        octic = [float(v) for v in k.octic(M)]
+        octic = [float(v) for v in certify.exact_octic(M)]
         moms = [float(v) for v in M]
         distinct = int(distinct_y(np.zeros(fy[keep].size, dtype=int), fy[keep], 1)[0]) \
             if pts else 0

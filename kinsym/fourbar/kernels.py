@@ -62,10 +62,12 @@ class Kernels:
     cubics: Any  # (y, M) -> [p1..p4, q1..q4], eqs. (12)-(13)
     grad: Any  # (x, y, M) -> [dz/dx, dz/dy], eq. (11)
     hess: Any  # (x, y, M) -> [hxx, hxy, hyy]
+    newton: Any  # (x, y, M) -> [dz/dx, dz/dy, hxx, hxy, hyy] in one pass
     z: Any  # (x, y, M) -> z, eq. (10a)
     links: Any  # (x, y) -> [k2, beta, a2/a1, a3/a1], eqs. (17)-(18) derived
     pqr: Any  # (phi1, x, y) -> [P, Q, R]: P cos phi2 + Q sin phi2 + R = 0
     f: Any  # (phi1, phi2, x, y) -> f, eq. (9a) derived
+    fc: Any  # (x, y) -> [cA, cB, cC, cD]: f = sum c_J J, eq. (9)
 
 
 class _Local(threading.local):
@@ -116,9 +118,12 @@ def kernels(backend: str = "numpy") -> Kernels:
                    + [b[f"q{i}"] for i in range(1, 5)]),
         grad=lam((x, y, M), [b["gx"], b["gy"]], cse=True),
         hess=lam((x, y, M), [b["hxx"], b["hxy"], b["hyy"]], cse=True),
+        newton=lam((x, y, M), [b["gx"], b["gy"], b["hxx"], b["hxy"], b["hyy"]],
+                   cse=True),
         z=lam((x, y, M), b["z"], cse=True),
         links=lam((x, y), [b["k2"], b["beta"], b["a2"].subs(a1, 1),
                            b["a3"].subs(a1, 1)]),
         pqr=lam((phi1, x, y), [b["P"], b["Q"], b["R"]], cse=True),
         f=lam((phi1, phi2, x, y), fxy),
+        fc=lam((x, y), [b[f"c{j}"] for j in "ABCD"]),
     )
