@@ -1,4 +1,4 @@
-"""Interactive explorer (issue 6): explore() state and the widget wiring."""
+"""Interactive explorer: explore() state and the widget wiring."""
 
 from __future__ import annotations
 

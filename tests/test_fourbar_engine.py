@@ -75,7 +75,7 @@ def test_near_fold_float_path_reruns_from_the_data(rho):
     assert any("reran from the data" in n for n in fast.notes)
 
 
-@pytest.mark.parametrize("rho", [1e-17, 1e-20])
+@pytest.mark.parametrize("rho", [1e-17, 1e-30])
 def test_tiny_rho_escalates_and_finds_every_point(rho):
     fast = synthesize(rho, (-40.0, 31.1918), 40, digits=None)
     ref = synthesize(rho, (-40.0, 31.1918), 40, digits=50)
@@ -102,6 +102,14 @@ def test_thread_safety_mixed_digits_digit_for_digit():
     hi = synthesize(0.46, digits=300).critical_points[0]
     lo = single[200].critical_points[0]
     assert abs(mp.mpf(hi.x_hp) - mp.mpf(lo.x_hp)) < mp.mpf(10) ** -195
+
+
+@pytest.mark.parametrize("rho", [1e-31, 1e-100, 1e-320])
+def test_rho_below_the_verified_range_is_refused_clearly(rho):
+    with pytest.raises(InputError, match="1e-30 <= rho"):
+        synthesize(rho, digits=None)
+    with pytest.raises(InputError, match="1e-30 <= rho"):
+        synthesize_batch([rho], -40.0, 31.1918)
 
 
 # -- one input rule ------------------------------------------------------------

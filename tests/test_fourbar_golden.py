@@ -104,7 +104,7 @@ def test_certificate_counts_four_real_roots(digits):
 
 
 def test_certificate_intervals_contain_hp_roots():
-    """Regression (fixed in 23d2a0a): with digits set, the certificate was of
+    """Regression: with digits set, the certificate was of
     the float64-rounded moments and its intervals excluded the hp roots."""
     res = synthesize(0.46, (-40.0, 31.1918), 40, digits=50, certify=True)
     for c in res.critical_points:

@@ -194,7 +194,7 @@ def test_exact_octic_equals_sympy_evaluation():
 
 
 def test_to_fmpq_negative_mpf():
-    """Regression (fixed in 23d2a0a): the mpf sign was dropped, 3/2 for -1.5."""
+    """Regression: the mpf sign was dropped, 3/2 for -1.5."""
     for v in ("-1.5", "-0.026005381257247124", "-3", "-1e-40"):
         with mp.workdps(50):
             q = to_fmpq(mp.mpf(v))
@@ -204,6 +204,6 @@ def test_to_fmpq_negative_mpf():
 
 
 def test_certify_mpf_moments_same_as_float_moments():
-    """Regression (23d2a0a): mpf moments gave 6 real roots instead of 4."""
+    """Regression: mpf moments gave 6 real roots instead of 4."""
     M = _moments(0.46)
     assert certify_octic([mp.mpf(m) for m in M]).n_real == certify_octic(M).n_real

@@ -1,4 +1,4 @@
-"""Interactive explorer of the steering four-bar (issue 6, beyond the paper).
+"""Interactive explorer of the steering four-bar (beyond the paper).
 
 ``explore`` is the logic (plain function, testable without a display);
 ``make_widgets`` wraps it in ipywidgets sliders for JupyterLab.

@@ -25,7 +25,7 @@ import numpy as np
 
 from kinsym.errors import InputError, check_int, real_array
 from kinsym.fourbar import engine
-from kinsym.fourbar.data import RHO_MAX, check_n
+from kinsym.fourbar.data import RHO_MAX, RHO_MIN, check_n
 from kinsym.fourbar.structural import N_EVAL, structural_many
 from kinsym.fourbar.synthesis import usable
 
@@ -129,10 +129,10 @@ def _validate(rho, lo_deg, hi_deg, n):
                          "lengths or scalars") from None
     r, lo, hi = (np.array(a, dtype=float) for a in (r, lo, hi))
     with np.errstate(invalid="ignore"):
-        bad_r = ~np.isfinite(r) | (r <= 0) | (r > RHO_MAX)
+        bad_r = ~np.isfinite(r) | (r < RHO_MIN) | (r > RHO_MAX)
         top = np.degrees(np.arctan2(1.0, np.where(bad_r, 1.0, r)))
         checks = [
-            _first_bad("rho", r, bad_r, f"0 < rho <= {RHO_MAX:g}"),
+            _first_bad("rho", r, bad_r, f"{RHO_MIN:g} <= rho <= {RHO_MAX:g}"),
             _first_bad("lo_deg", lo, ~np.isfinite(lo) | (lo <= -90) | (lo >= 0),
                        "(-90, 0) in degrees"),
             _first_bad("hi_deg", hi, ~np.isfinite(hi) | (hi <= 0) | (hi >= top),

@@ -22,9 +22,10 @@ from kinsym.errors import (
 from kinsym.fourbar import engine
 
 __all__ = ["Problem", "make_problem", "phi1_upper_limit_deg", "moments",
-           "moments_mp", "n_limit", "check_n", "RHO_MAX", "N_MAX"]
+           "moments_mp", "n_limit", "check_n", "RHO_MAX", "RHO_MIN", "N_MAX"]
 
 RHO_MAX = 10.0  # b/a: a kingpin track ten times the wheelbase is no vehicle
+RHO_MIN = 1e-30  # smaller: y ~ 1/rho, every linkage degenerate (verified to here)
 N_MAX = 1_000_000  # float64 path: ~0.5 GB of data arrays at the limit
 # high-precision path: n * digits within this budget finishes in about a
 # minute on a 2-core machine (the moments are O(n) mpmath trigonometry)
@@ -81,6 +82,11 @@ def make_problem(rho: float, phi1_deg: tuple[float, float], n: int,
     try:
         check_real_input("rho", rho)
         rho = check_positive("rho", rho, upper=RHO_MAX, upper_closed=True)
+        if rho < RHO_MIN:
+            raise InputError(
+                f"rho={rho!r} is out of range; allowed: {RHO_MIN:g} <= rho <= "
+                f"{RHO_MAX:g} (the critical points grow like 1/rho: below this "
+                "the linkages degenerate and leave the float64 range)")
     except InputError as exc:
         problems.append(str(exc))
         rho = None

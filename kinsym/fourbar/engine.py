@@ -79,7 +79,10 @@ class Points:
     @staticmethod
     def cat(parts: list[Points]) -> Points:
         names = ("case", "x", "y", "residual", "z", "kind", "ev_lo", "ev_hi", "ill")
-        cols = {k: np.concatenate([getattr(p, k) for p in parts]) for k in names}
+        empty = {"case": np.zeros(0, int), "kind": np.zeros(0, int),
+                 "ill": np.zeros(0, bool)}
+        cols = {k: np.concatenate([empty.get(k, np.zeros(0))]
+                                  + [getattr(p, k) for p in parts]) for k in names}
         xh = [v for p in parts for v in (p.x_hp or [None] * p.x.size)]
         yh = [v for p in parts for v in (p.y_hp or [None] * p.x.size)]
         order = np.lexsort((cols["z"], cols["case"]))
@@ -267,8 +270,9 @@ def distinct_y(case: np.ndarray, y: np.ndarray, c: int) -> np.ndarray:
     o = np.lexsort((y, case))
     cs, ys = case[o], y[o]
     new = np.ones(cs.size, dtype=bool)
-    new[1:] = (cs[1:] != cs[:-1]) | (np.abs(ys[1:] - ys[:-1])
-                                     > SAME_POINT * (1 + np.abs(ys[1:])))
+    with np.errstate(invalid="ignore"):
+        new[1:] = (cs[1:] != cs[:-1]) | (np.abs(ys[1:] - ys[:-1])
+                                         > SAME_POINT * (1 + np.abs(ys[1:])))
     return np.bincount(cs[new], minlength=c)
 
 
@@ -399,7 +403,8 @@ def _x_mp(ctx, y, M) -> list:
         return []
     tol = ctx.mpf(2) ** (8 - ctx.prec)
     xs = []
-    for z0 in np.roots([float(t) for t in p]):
+    big = max(abs(t) for t in p)
+    for z0 in np.roots([float(t / big) for t in p]):
         if abs(z0.imag) > 1e-3 * (1 + abs(z0)):
             continue  # a clear complex pair: no real x here
         xv = ctx.mpf(float(z0.real))
@@ -464,6 +469,11 @@ def _solve_mp_once(rho, lo, hi, n, digits, work):
                     pts.append((x, y, res, ok))
         fx = np.array([float(p[0]) for p in pts])
         fy = np.array([float(p[1]) for p in pts])
+        if not (np.all(np.isfinite(fx)) and np.all(np.isfinite(fy))):
+            raise NumericalError(
+                f"a critical point lies beyond the float64 range (|x| or |y| > "
+                f"1.8e308) for rho={rho:g}: the wheels turn alike and the linkage "
+                "degenerates; allowed: a larger rho")
         keep = dedupe(np.zeros(fx.size, dtype=int), fx, fy, 1)
         pts = [p for p, kk in zip(pts, keep, strict=True) if kk]
         out = []

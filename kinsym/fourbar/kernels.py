@@ -9,6 +9,7 @@ polishing.
 
 from __future__ import annotations
 
+import sys
 import threading
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -42,8 +43,7 @@ def _derive_octic_cse() -> dict[str, sp.Expr]:
 @cache
 def octic_cse() -> tuple[list[tuple[sp.Symbol, sp.Expr]], list[sp.Expr]]:
     """Common subexpressions of r8..r0, cached on disk as expressions."""
-    from kinsym.fourbar import kernels as this
-
+    this = sys.modules[__name__]
     blob = _cache.cached_expressions("octic-cse", _derive_octic_cse,
                                      (*derivation._MODULES, this))
     n_sub = sum(1 for k in blob if k.startswith("sub"))
