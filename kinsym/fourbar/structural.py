@@ -16,7 +16,7 @@ import numpy as np
 
 from kinsym.fourbar.kernels import kernels
 
-__all__ = ["StructuralError", "output_angle", "structural_error", "structural_many",
+__all__ = ["StructuralError", "assembly_sign", "output_angle", "structural_error", "structural_many",
            "N_EVAL"]
 
 N_EVAL = 1001  # dense uniform grid in phi1 for max/rms of the structural error
@@ -31,6 +31,18 @@ def _wrap(a: np.ndarray) -> np.ndarray:
     return a - _TWO_PI * np.rint(a / _TWO_PI)
 
 
+def assembly_sign(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """The assembly branch s (+1 or -1) of each linkage: the one that gives
+    phi2 = 0 straight ahead (phi1 = 0)."""
+    k = kernels("numpy")
+    with np.errstate(invalid="ignore", divide="ignore"):
+        P0, Q0, R0 = (np.broadcast_to(np.asarray(v, dtype=float), np.shape(x))
+                      for v in k.pqr(0.0, x, y))
+        c0 = np.arctan2(Q0, P0)
+        h0 = np.arccos(np.clip(-R0 / np.hypot(P0, Q0), -1, 1))
+    return np.where(np.abs(_wrap(c0 + h0)) <= np.abs(_wrap(c0 - h0)), 1.0, -1.0)
+
+
 def output_angle(phi1: np.ndarray, x: float, y: float,
                  sign: int | None = None) -> tuple[np.ndarray, np.ndarray, int]:
     """phi2 of the linkage (x, y) at phi1 (rad), the margin and the sign.
@@ -42,10 +54,7 @@ def output_angle(phi1: np.ndarray, x: float, y: float,
     k = kernels("numpy")
     phi1 = np.asarray(phi1, dtype=float)
     if sign is None:
-        P0, Q0, R0 = (float(v) for v in k.pqr(0.0, x, y))
-        c0 = np.arctan2(Q0, P0)
-        h0 = np.arccos(np.clip(-R0 / np.hypot(P0, Q0), -1, 1))
-        sign = 1 if abs(_wrap(c0 + h0)) <= abs(_wrap(c0 - h0)) else -1
+        sign = int(assembly_sign(np.asarray(x, dtype=float), np.asarray(y, float)))
     P, Q, R = (np.broadcast_to(np.asarray(v, dtype=float), phi1.shape)
                for v in k.pqr(phi1, x, y))
     norm = np.hypot(P, Q)
@@ -109,11 +118,7 @@ def structural_many(x, y, rho, lo, hi, n_eval: int = N_EVAL):
         sl = slice(s, s + step)
         xs, ys = x[sl, None], y[sl, None]
         with np.errstate(invalid="ignore", divide="ignore"):
-            P0, Q0, R0 = (np.broadcast_to(np.asarray(v, dtype=float), xs.shape)
-                          for v in k.pqr(0.0, xs, ys))
-            c0 = np.arctan2(Q0, P0)
-            h0 = np.arccos(np.clip(-R0 / np.hypot(P0, Q0), -1, 1))
-            sign = np.where(np.abs(_wrap(c0 + h0)) <= np.abs(_wrap(c0 - h0)), 1.0, -1.0)
+            sign = assembly_sign(xs, ys)
             phi1 = np.radians(np.linspace(lo[sl], hi[sl], n_eval, axis=1))
             P, Q, R = (np.broadcast_to(v, phi1.shape) for v in k.pqr(phi1, xs, ys))
             ratio = np.sqrt(P * P + Q * Q)
