@@ -16,8 +16,8 @@ import numpy as np
 
 from kinsym.fourbar.kernels import kernels
 
-__all__ = ["StructuralError", "assembly_sign", "output_angle", "structural_error", "structural_many",
-           "N_EVAL"]
+__all__ = ["StructuralError", "assembly_sign", "output_angle", "structural_error",
+           "structural_many", "N_EVAL"]
 
 N_EVAL = 1001  # dense uniform grid in phi1 for max/rms of the structural error
 
