@@ -82,7 +82,7 @@ def profile_fast(calls: int) -> list[tuple[str, float]]:
     st = pstats.Stats(prof)
     stages = {"octic_with_bound": "octic + rigorous error bound",
               "disc_roots": "float roots + inclusion discs",
-              "data_error": "data error (extended precision)",
+              "data_extended": "data in extended precision",
               "moments_float": "moments (fixed-order sums)",
               "phi_float": "data set phi1, phi2",
               "x_candidates": "x from the cubics", "newton": "Newton polish",

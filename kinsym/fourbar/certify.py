@@ -102,25 +102,38 @@ def _octic_terms(Mt: np.ndarray, trip, pair, idx, coef) -> np.ndarray:
     return out
 
 
+DATA_SAFETY = 4.0  # factor on the estimated effect of the data's rounding
+_LIFT = 2.0**20  # the moment shift is scaled up so that rounding cannot hide it
+
+
 def octic_with_bound(M: np.ndarray, dM: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The octic (9, c) from moments M (10, c) and a bound E (9, c) on
-    |r - r_exact(M')| over every moment vector M' with |M' - M| <= dM.
+    """The octic (9, c) from moments M (10, c) and a bound E (9, c) on its
+    distance from the exact octic of M + dM.
 
     Each case is first scaled by a power of two (exact; the octic is
     homogeneous of degree 6, so its roots do not change); each coefficient's
     monomials are then evaluated with a fixed number of roundings and summed
-    pairwise, so |fl(r) - r| <= gamma_K times the same sum of |terms|."""
+    pairwise, so |fl(r) - r(M)| <= gamma_K times the same sum of |terms|
+    (rigorous). The shift dM (the data's rounding, estimated) moves r by
+    r(M + t dM) - r(M) over t to first order, t = 2^20; DATA_SAFETY times that
+    is added."""
     trip, pair, idx, coef, gamma = _monomial_table()
     with np.errstate(all="ignore"):
         big = np.max(np.abs(M), axis=0)
         e = np.where(big > 0, np.frexp(np.where(big > 0, big, 1.0))[1], 0)
         Ms, dMs = np.ldexp(M, -e), np.ldexp(dM, -e)
-        aM = np.abs(Ms).T
         r = _octic_terms(Ms.T, trip, pair, idx, coef)
-        a1 = _octic_terms(aM, trip, pair, idx, np.abs(coef))
-        a2 = _octic_terms(aM + dMs.T, trip, pair, idx, np.abs(coef))
-        err = (a2 - a1) + 3 * gamma * a2 + 2.0**-1000 * np.abs(coef).sum(axis=1)
+        a1 = _octic_terms(np.abs(Ms).T, trip, pair, idx, np.abs(coef))
+        rounding = 3 * gamma * a1 + 2.0**-1000 * np.abs(coef).sum(axis=1)
+        err = rounding
+        if np.any(dMs):
+            r1 = _octic_terms((Ms + _LIFT * dMs).T, trip, pair, idx, coef)
+            a2 = _octic_terms(np.abs(Ms + _LIFT * dMs).T, trip, pair, idx,
+                              np.abs(coef))
+            shift = (np.abs(r1 - r) + 3 * gamma * (a1 + a2)) / _LIFT
+            err = rounding + DATA_SAFETY * shift
         return np.ldexp(r, 6 * e[:, None]).T, np.ldexp(err, 6 * e[:, None]).T
+
 
 def _horner(coef: np.ndarray, z: np.ndarray) -> np.ndarray:
     out = np.zeros_like(z)

@@ -25,7 +25,7 @@ from kinsym.errors import NumericalError
 from kinsym.fourbar import certify
 from kinsym.fourbar.kernels import kernels, mp_context
 
-__all__ = ["Points", "Solution", "solve", "phi_float", "data_float", "data_error",
+__all__ = ["Points", "Solution", "solve", "phi_float", "data_float", "data_extended",
            "moments_float", "pairwise_sum", "points_of_moments", "newton", "links",
            "classify", "KINDS", "ESCALATION", "ESCALATION_DIGITS",
            "relative_residual"]
@@ -38,7 +38,6 @@ DEGENERATE = 1e-10  # ... below this: "degenerate"
 SAME_POINT = 1e-7  # two polished points closer than this (relative) are one
 ORIGIN = 1e-12  # |x|, |y| below this: the origin a2 = 0, never a linkage
 X_KEEP = (10.0, 1e-8)  # x kept when its (13)-residual <= max(10 best, 1e-8)
-DATA_ULPS = 32  # absolute error of each data value A..D (eq. 9b), in units of eps
 NEWTON_ITERS = 30
 _EPS = float(np.finfo(float).eps)
 _EXT_EPS = float(np.finfo(np.longdouble).eps)
@@ -141,36 +140,32 @@ def data_float(p1: np.ndarray, p2: np.ndarray) -> np.ndarray:
     return _cols(kernels("numpy").data(p1, p2), p1.shape)
 
 
-def data_error(rho, lo, hi, n: int, W: np.ndarray) -> np.ndarray:
-    """Bound (4, c, n) on |W - W_exact|: the float64 data against the same
-    data in extended precision (x 2, plus 4 ulps); where long double is plain
-    double, DATA_ULPS eps absolute."""
+def data_extended(rho, lo, hi, n: int) -> np.ndarray | None:
+    """A..D (4, c, n) of the same data in extended precision (long double),
+    or None where long double is plain double."""
     if _EXT_EPS >= _EPS:
-        return np.full(W.shape, DATA_ULPS * _EPS)
+        return None
     lx, hx = (np.asarray(v, dtype=np.longdouble) for v in (lo, hi))
     p1 = np.radians(np.linspace(lx, hx, n, axis=1))
     p2 = kernels("numpy").phi2(p1, np.asarray(rho, dtype=np.longdouble)[:, None])
-    Wx = np.array([np.broadcast_to(v, p1.shape)
-                   for v in kernels("numpy").data(p1, p2)])
-    return np.asarray(2 * np.abs(W - Wx), dtype=float) + 4 * _EPS * np.abs(W) \
-        + 1e-300
+    return np.array([np.broadcast_to(v, p1.shape)
+                     for v in kernels("numpy").data(p1, p2)])
 
 
-def moments_float(W: np.ndarray, dW: np.ndarray | None = None):
-    """The ten moments sum_i J_i K_i (10, c) (eq. 10 through 9b) of the data
-    W (4, c, n), and a bound (10, c) on their distance from the exact data's
-    moments given the bound dW on the data (None: DATA_ULPS eps), the
-    pairwise sum adding (log2 n + 3) eps of the sum of |J K|."""
-    dW = np.full(W.shape, DATA_ULPS * _EPS) if dW is None else dW
+def _moment_sums(W: np.ndarray) -> np.ndarray:
     pairs = [(i, j) for i in range(4) for j in range(i, 4)]
-    A = np.abs(W)
-    prod = [W[i] * W[j] for i, j in pairs]
-    s = pairwise_sum(np.stack(prod + [A[i] * A[j] for i, j in pairs]
-                              + [A[i] * dW[j] + A[j] * dW[i] + dW[i] * dW[j]
-                                 for i, j in pairs]))
-    M, P, D = s[:10], s[10:20], s[20:]
-    depth = math.ceil(math.log2(W.shape[-1])) + 3
-    return M, (D + depth * _EPS * (P + D)) * (1 + 1e-6)
+    return pairwise_sum(np.stack([W[i] * W[j] for i, j in pairs]))
+
+
+def moments_float(W: np.ndarray, W_ext: np.ndarray | None = None):
+    """The ten moments sum_i J_i K_i (10, c) (eq. 10 through 9b) of the data
+    W (4, c, n), summed pairwise in a fixed order, and their signed distance
+    from the data's moments in extended precision (zero without W_ext): the
+    estimate of the float64 data's rounding that the root proof includes."""
+    M = _moment_sums(W)
+    if W_ext is None:
+        return M, np.zeros_like(M)
+    return M, np.asarray(_moment_sums(W_ext) - M, dtype=float)
 
 
 def _x_roots(p: np.ndarray) -> np.ndarray:
@@ -337,7 +332,7 @@ def _solve_float(rho, lo, hi, n: int):
     c = rho.size
     p1, p2 = phi_float(rho, lo, hi, n)
     W = data_float(p1, p2)
-    M, dM = moments_float(W, data_error(rho, lo, hi, n, W))
+    M, dM = moments_float(W, data_extended(rho, lo, hi, n))
     r, err = certify.octic_with_bound(M, dM)
     ys, disc_rad, n_real, n_cx, proven = certify.disc_roots(r, err)
     case, slot = np.nonzero(np.isfinite(ys))
