@@ -223,30 +223,32 @@ def synthesize_batch(rho, lo_deg, hi_deg, n: int = 40, *, chunk: int = CHUNK,
     chunk = max(1, min(chunk, (CHUNK * 1000) // n))  # bound the (chunk, n) arrays
     bounds = [(s, min(N, s + chunk)) for s in range(0, N, chunk)]
 
-    def run(b):
+    names = [f.name for f in fields(BatchResult)
+             if f.name not in ("rho", "lo_deg", "hi_deg", "n", "valid")]
+    kinds = {"reason": np.int8, "route": np.int8, "certified": bool,
+             "ill_conditioned": bool, "n_real": int, "n_critical": int,
+             "n_minima": int, "escalated": int}
+    out = {k: np.zeros(N, dtype=kinds.get(k, float)) for k in names}
+
+    def run(b):  # each chunk writes its own slice: no per-chunk copies kept
         s, e = b
         sol = engine.solve(rho[s:e], lo[s:e], hi[s:e], n)
-        return _optimum(sol, rho[s:e], lo[s:e], hi[s:e], n_eval)
+        for k, v in _optimum(sol, rho[s:e], lo[s:e], hi[s:e], n_eval).items():
+            out[k][s:e] = v
 
     if workers > 1 and len(bounds) > 1:
         with ThreadPoolExecutor(max_workers=workers) as pool:
-            parts = list(pool.map(run, bounds))
+            list(pool.map(run, bounds))
     else:
-        parts = [run(b) for b in bounds]
-    names = [f.name for f in fields(BatchResult)
-             if f.name not in ("rho", "lo_deg", "hi_deg", "n", "valid")]
-    cat = {k: (np.concatenate([p[k] for p in parts]) if parts else np.zeros(0))
-           for k in names}
-    finite = np.all([np.isfinite(cat[k]) for k in _VALUES], axis=0)
-    reason = cat["reason"].astype(np.int8)
+        for b in bounds:
+            run(b)
+    reason = out["reason"]
+    with np.errstate(invalid="ignore"):
+        finite = np.all([np.isfinite(out[k]) for k in _VALUES], axis=0)
     reason[(reason == OK) & ~finite] = NON_FINITE
     valid = reason == OK
-    vals = {k: np.ma.MaskedArray(np.where(valid, cat[k], 0.0), mask=~valid)
-            for k in _VALUES}
-    ints = {k: cat[k].astype(int) for k in ("n_real", "n_critical", "n_minima",
-                                             "escalated")}
+    for k in _VALUES:
+        out[k][~valid] = 0.0
+        out[k] = np.ma.MaskedArray(out[k], mask=~valid, copy=False)
     return BatchResult(rho=rho, lo_deg=lo, hi_deg=hi, n=np.full(N, n), valid=valid,
-                       reason=reason, certified=cat["certified"].astype(bool),
-                       route=cat["route"].astype(np.int8),
-                       ill_conditioned=cat["ill_conditioned"].astype(bool),
-                       **ints, **vals)
+                       **out)
