@@ -68,8 +68,8 @@ def test_every_case_through_exact_isolation(monkeypatch):
     by exact isolation, with the same answers as synthesize."""
     real = certify.disc_roots
 
-    def undecided(r, err):
-        y, rad, n_real, n_cx, proven = real(r, err)
+    def undecided(r, err, centres=None):
+        y, rad, n_real, n_cx, proven = real(r, err, centres)
         return y, rad, n_real, n_cx, np.zeros_like(proven)
 
     monkeypatch.setattr(certify, "disc_roots", undecided)

@@ -67,7 +67,7 @@ def test_clustered_roots_counts_agree(merge_rho, side, rel):
     cert = certify_octic(M)
     assert cert.n_real == _sympy_real_count(M)
     Mc = np.array(M)[:, None]
-    _y, _rad, n_real, _nc, proven = disc_roots(*octic_with_bound(Mc, 0 * Mc))
+    _y, _rad, n_real, _nc, proven = disc_roots(*octic_with_bound(Mc, 0 * Mc)[:2])
     assert not proven[0] or n_real[0] == cert.n_real  # a proof is never wrong
     res = synthesize(rho, RANGE, N, digits=None, certify=True)
     # synthesize may raise precision next to the merge (its float residuals
@@ -207,3 +207,24 @@ def test_certify_mpf_moments_same_as_float_moments():
     """Regression: mpf moments gave 6 real roots instead of 4."""
     M = _moments(0.46)
     assert certify_octic([mp.mpf(m) for m in M]).n_real == certify_octic(M).n_real
+
+
+def test_exact_centred_discs_agree_with_exact_isolation():
+    """Discs around FLINT's roots, with the data shift as the only box, prove
+    the counts the float octic's rounding left open, and prove them right."""
+    from kinsym.fourbar import certify, engine
+
+    rng = np.random.default_rng(3)
+    rho = rng.uniform(0.05, 3.0, 40)
+    lo = -rng.uniform(1.0, 40.0, 40)
+    hi = np.minimum(rng.uniform(1.0, 40.0, 40), 0.9 * np.degrees(np.arctan2(1, rho)))
+    W = engine.data_float(*engine.phi_float(rho, lo, hi, 40))
+    M, dM = engine.moments_float(W, engine.data_extended(rho, lo, hi, 40))
+    _r, _e, shift = certify.octic_with_bound(M, dM)
+    proved = 0
+    for i in range(rho.size):
+        got = certify.exact_discs(M[:, i].tolist(), shift[:, i])
+        if got is not None and got[4][0]:
+            proved += 1
+            assert got[2][0] == certify_octic(M[:, i].tolist()).n_real
+    assert proved >= 20

@@ -32,7 +32,7 @@ from kinsym.fourbar.kernels import _octic_exprs
 from kinsym.symbols import moment_symbols
 
 __all__ = ["Certificate", "exact_octic", "certify_octic", "to_fmpq",
-           "octic_with_bound", "disc_roots", "isolate", "DISCS", "EXACT"]
+           "octic_with_bound", "disc_roots", "exact_discs", "isolate", "DISCS", "EXACT"]
 
 DISCS = "inclusion discs (float64 octic with a rigorous error bound)"
 EXACT = "exact isolation (flint arb_fmpz_poly_complex_roots on the exact octic " \
@@ -106,9 +106,10 @@ DATA_SAFETY = 4.0  # factor on the estimated effect of the data's rounding
 _LIFT = 2.0**20  # the moment shift is scaled up so that rounding cannot hide it
 
 
-def octic_with_bound(M: np.ndarray, dM: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The octic (9, c) from moments M (10, c) and a bound E (9, c) on its
-    distance from the exact octic of M + dM.
+def octic_with_bound(M: np.ndarray, dM: np.ndarray):
+    """The octic (9, c) from moments M (10, c), a bound E (9, c) on its
+    distance from the exact octic of M + dM, and the part S <= E of that
+    bound due to dM alone (the exact octic of M is within S of that of M + dM).
 
     Each case is first scaled by a power of two (exact; the octic is
     homogeneous of degree 6, so its roots do not change); each coefficient's
@@ -116,7 +117,7 @@ def octic_with_bound(M: np.ndarray, dM: np.ndarray) -> tuple[np.ndarray, np.ndar
     pairwise, so |fl(r) - r(M)| <= gamma_K times the same sum of |terms|
     (rigorous). The shift dM (the data's rounding, estimated) moves r by
     r(M + t dM) - r(M) over t to first order, t = 2^20; DATA_SAFETY times that
-    is added."""
+    is added. Returns (r, E, S)."""
     trip, pair, idx, coef, gamma = _monomial_table()
     with np.errstate(all="ignore"):
         big = np.max(np.abs(M), axis=0)
@@ -125,14 +126,15 @@ def octic_with_bound(M: np.ndarray, dM: np.ndarray) -> tuple[np.ndarray, np.ndar
         r = _octic_terms(Ms.T, trip, pair, idx, coef)
         a1 = _octic_terms(np.abs(Ms).T, trip, pair, idx, np.abs(coef))
         rounding = 3 * gamma * a1 + 2.0**-1000 * np.abs(coef).sum(axis=1)
-        err = rounding
+        shift = np.zeros_like(r)
         if np.any(dMs):
             r1 = _octic_terms((Ms + _LIFT * dMs).T, trip, pair, idx, coef)
             a2 = _octic_terms(np.abs(Ms + _LIFT * dMs).T, trip, pair, idx,
                               np.abs(coef))
-            shift = (np.abs(r1 - r) + 3 * gamma * (a1 + a2)) / _LIFT
-            err = rounding + DATA_SAFETY * shift
-        return np.ldexp(r, 6 * e[:, None]).T, np.ldexp(err, 6 * e[:, None]).T
+            shift = DATA_SAFETY * (np.abs(r1 - r) + 3 * gamma * (a1 + a2)) / _LIFT
+        up = 6 * e[:, None]
+        return (np.ldexp(r, up).T, np.ldexp(rounding, up).T + np.ldexp(shift, up).T,
+                np.ldexp(shift, up).T)
 
 
 def _horner(coef: np.ndarray, z: np.ndarray) -> np.ndarray:
@@ -142,12 +144,13 @@ def _horner(coef: np.ndarray, z: np.ndarray) -> np.ndarray:
     return out
 
 
-def disc_roots(r: np.ndarray, err: np.ndarray):
+def disc_roots(r: np.ndarray, err: np.ndarray, centres: np.ndarray | None = None):
     """Float roots of every octic and whether discs prove the real count.
 
-    r, err : (9, c), highest degree first. Returns (y (c, 8) real roots
-    ascending, +inf padded; radius (c, 8) of their discs; n_real (c,);
-    n_complex (c,); proven (c,) bool).
+    r, err : (9, c), highest degree first; centres : (c, 8) complex root
+    approximations, conjugate-symmetric (None: companion eigenvalues).
+    Returns (y (c, 8) real roots ascending, +inf padded; radius (c, 8) of
+    their discs; n_real (c,); n_complex (c,); proven (c,) bool).
     """
     c = r.shape[1]
     y = np.full((c, 8), np.inf)
@@ -166,7 +169,7 @@ def disc_roots(r: np.ndarray, err: np.ndarray):
     comp[:, 0, :] = -(rn[1:] / rn[0]).T
     comp[:, np.arange(1, 8), np.arange(7)] = 1.0
     with np.errstate(all="ignore"):
-        z = np.linalg.eigvals(comp)
+        z = np.linalg.eigvals(comp) if centres is None else centres[idx]
         snap = np.abs(z.imag) <= SNAP * (1 + np.abs(z))
         z = np.where(snap, z.real + 0j, z)
         az = np.abs(z)
@@ -196,6 +199,25 @@ def disc_roots(r: np.ndarray, err: np.ndarray):
 
 # --------------------------------------------------------------------------
 # exact route
+
+
+def exact_discs(M, shift: np.ndarray):
+    """disc_roots for one case around the exact octic's roots (FLINT), with
+    only the data shift (9,) as the coefficient box: proves counts that the
+    float octic's rounding could not. None when FLINT finds a multiple root
+    or a degree below 8."""
+    degree, roots, _ = isolate(M)
+    if degree != 8 or any(m != 1 for _, m in roots):
+        return None
+    z = [complex(float(t.real.mid()), 0.0) for t, _ in roots if t.imag == 0]
+    up = [complex(float(t.real.mid()), float(t.imag.mid())) for t, _ in roots
+          if t.imag != 0 and float(t.imag.mid()) > 0]
+    z += up + [w.conjugate() for w in up]
+    if len(z) != 8:
+        return None
+    r = np.array([[float(v)] for v in exact_octic(M)])
+    err = (np.asarray(shift, dtype=float) + 2 * _U * np.abs(r[:, 0]))[:, None]
+    return disc_roots(r, err, np.array([z]))
 
 
 def _mpf_ratio(v) -> tuple[int, int]:

@@ -33,7 +33,7 @@ __all__ = ["Points", "Solution", "solve", "phi_float", "data_float", "data_exten
 KINDS = ("minimum", "saddle", "maximum", "degenerate")
 ESCALATION_DIGITS = 30
 FLOAT_REL_TOL = 1e-8  # float64 points above this relative residual: escalate
-KIND_DOUBT = 1e-6  # Hessian |l_min| / |l_max| below this: the kind is in doubt
+KIND_DOUBT = 1e-9  # |l_min| below this times max|M| (1 + |x| + |y|)^2: in doubt
 DEGENERATE = 1e-10  # ... below this: "degenerate"
 SAME_POINT = 1e-7  # two polished points closer than this (relative) are one
 ORIGIN = 1e-12  # |x|, |y| below this: the origin a2 = 0, never a linkage
@@ -49,7 +49,8 @@ ESCALATION = {
     "near-double root, a near-singular data set or a tiny rho)",
     RESIDUAL: f"a float64 point kept a relative residual above {FLOAT_REL_TOL:g}",
     COUNT: "float64 polished fewer distinct points than the proven real roots",
-    KIND: f"a Hessian eigenvalue ratio below {KIND_DOUBT:g} left the kind in doubt",
+    KIND: f"a Hessian eigenvalue below {KIND_DOUBT:g} of the size of its terms "
+    "left the kind in doubt",
 }
 
 
@@ -312,7 +313,7 @@ def points_of_moments(M) -> list[tuple[float, float, float]]:
     by the float64 stages; the y are proven by discs or, failing them, by
     exact isolation of these moments."""
     M = np.asarray(M, dtype=float).reshape(10, 1)
-    r, err = certify.octic_with_bound(M, np.zeros_like(M))
+    r, err, _ = certify.octic_with_bound(M, np.zeros_like(M))
     ys, _rad, n_real, _nc, proven = certify.disc_roots(r, err)
     y = ys[0, :n_real[0]]
     if not proven[0]:
@@ -333,8 +334,15 @@ def _solve_float(rho, lo, hi, n: int):
     p1, p2 = phi_float(rho, lo, hi, n)
     W = data_float(p1, p2)
     M, dM = moments_float(W, data_extended(rho, lo, hi, n))
-    r, err = certify.octic_with_bound(M, dM)
+    r, err, shift = certify.octic_with_bound(M, dM)
     ys, disc_rad, n_real, n_cx, proven = certify.disc_roots(r, err)
+    for i in np.flatnonzero(~proven):  # exact centres, where rounding hid them
+        try:
+            got = certify.exact_discs(M[:, i].tolist(), shift[:, i])
+        except NumericalError:
+            continue
+        if got is not None and got[4][0]:
+            ys[i], disc_rad[i], n_real[i], n_cx[i], proven[i] = (v[0] for v in got)
     case, slot = np.nonzero(np.isfinite(ys))
     pc, px, py = x_candidates(case, ys[case, slot], M)
     px, py, res = newton(px, py, [m[pc] for m in M])
@@ -351,8 +359,11 @@ def _solve_float(rho, lo, hi, n: int):
     bad = ~(relative_residual(px, py, res, Mk) <= FLOAT_REL_TOL)
     esc |= np.where(np.bincount(pc, weights=bad, minlength=c) > 0, RESIDUAL, 0)
     esc |= np.where(proven & (distinct_y(pc, py, c) != n_real), COUNT, 0)
-    esc |= np.where(np.bincount(pc, weights=ratio < KIND_DOUBT, minlength=c) > 0,
-                    KIND, 0)
+    # the kind is in doubt where the smaller eigenvalue is within reach of the
+    # Hessian's rounding: KIND_DOUBT of the size of its terms, as in the residual
+    size = np.max(np.abs(Mk), axis=0) * (1 + np.abs(px) + np.abs(py)) ** 2
+    doubt = np.minimum(np.abs(mid - rad), np.abs(mid + rad)) < KIND_DOUBT * size
+    esc |= np.where(np.bincount(pc, weights=doubt, minlength=c) > 0, KIND, 0)
     pts = Points(case=pc, x=px, y=py, residual=res, z=z, kind=kind,
                  ev_lo=mid - rad, ev_hi=mid + rad, ill=np.zeros(pc.size, bool))
     return pts, n_real, esc, r, M, (ys, disc_rad, n_cx)
