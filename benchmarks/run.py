@@ -70,29 +70,35 @@ def multistart() -> list[tuple[float, float, float]]:
     return out
 
 
-def profile_fast(calls: int) -> list[tuple[str, float]]:
-    """Where synthesize(digits=None) spends its time: per-call seconds of each
+STAGES = {"octic_with_bound": "octic + rigorous error bound",
+          "disc_roots": "float roots + inclusion discs",
+          "data_extended": "data in extended precision",
+          "moments_float": "moments (fixed-order sums)",
+          "phi_float": "data set phi1, phi2",
+          "x_candidates": "x from the cubics", "newton": "Newton polish",
+          "design_error": "z from the data",
+          "structural_many": "structural error (1001 points)",
+          "_disc_certificate": "certificate (exact r0, origin Hessian)",
+          "_data_mp": "data at high precision (mpmath trigonometry)",
+          "_moments_mp": "moments at high precision",
+          "isolate": "exact octic + FLINT isolation",
+          "_x_mp": "x from the cubics (high precision)",
+          "_newton_mp": "Newton polish (high precision)",
+          "synthesize": "total"}
+
+
+def profile(calls: int, digits: int | None) -> list[tuple[str, float]]:
+    """Where synthesize(digits=...) spends its time: per-call seconds of each
     stage (cumulative time of the engine's functions), largest first."""
-    synthesize(*DUDITA, digits=None)
+    synthesize(*DUDITA, digits=digits)
     prof = cProfile.Profile()
     prof.enable()
     for _ in range(calls):
-        synthesize(*DUDITA, digits=None)
+        synthesize(*DUDITA, digits=digits)
     prof.disable()
-    st = pstats.Stats(prof)
-    stages = {"octic_with_bound": "octic + rigorous error bound",
-              "disc_roots": "float roots + inclusion discs",
-              "data_extended": "data in extended precision",
-              "moments_float": "moments (fixed-order sums)",
-              "phi_float": "data set phi1, phi2",
-              "x_candidates": "x from the cubics", "newton": "Newton polish",
-              "design_error": "z from the data", "structural_many":
-              "structural error (1001 points)", "_disc_certificate":
-              "certificate (exact r0, origin Hessian)", "synthesize": "total"}
-    out = []
-    for (_f, _l, name), row in st.stats.items():
-        if name in stages:
-            out.append((stages[name], row[3] / calls))
+    out = [(STAGES[name], row[3] / calls)
+           for (_f, _l, name), row in pstats.Stats(prof).stats.items()
+           if name in STAGES]
     return sorted(out, key=lambda t: -t[1])
 
 
@@ -114,7 +120,8 @@ def run_all(quick: bool) -> dict:
     rep["digits50"] = measure(lambda: synthesize(*DUDITA, digits=50), repeats=reps,
                               min_time=0.5)
     print("profile ...", flush=True)
-    rep["profile"] = profile_fast(100 if quick else 300)
+    rep["profile"] = profile(100 if quick else 300, None)
+    rep["profile50"] = profile(10 if quick else 30, 50)
     print("batch (subprocesses) ...", flush=True)
     sizes = (20_000, 60_000) if not quick else (4_000, 12_000)
     rep["batch"] = [_sub(["batch", str(n), "2"]) for n in sizes]
@@ -128,6 +135,7 @@ def judge(rep: dict) -> list[tuple[str, str, str, bool | None, str]]:
     g = rep["goals"]
     prof = dict(rep["profile"])
     top = [f"{k} {fmt_time(v)}" for k, v in rep["profile"] if k != "total"][:3]
+    top50 = [f"{k} {fmt_time(v)}" for k, v in rep["profile50"] if k != "total"][:3]
     fast = rep["fast"]["median_s"]
     ratio = rep["multistart"]["median_s"] / fast
     target = (f"<= {fmt_time(g['fast_median_s'])} (stretch "
@@ -142,8 +150,7 @@ def judge(rep: dict) -> list[tuple[str, str, str, bool | None, str]]:
             ("synthesize(digits=50)", f"<= {fmt_time(g['digits50_median_s'])}",
              fmt_time(rep["digits50"]["median_s"]),
              rep["digits50"]["median_s"] <= g["digits50_median_s"],
-             "mpmath trigonometry for the data and the Newton polish of every "
-             "point at 60 working digits")]
+             "per call: " + ", ".join(top50))]
     ok = [b for b in rep["batch"] if "syntheses_per_s" in b]
     if ok:
         big = ok[-1]
@@ -151,14 +158,15 @@ def judge(rep: dict) -> list[tuple[str, str, str, bool | None, str]]:
         rows.append(("batch, proven syntheses per second (2 threads)",
                      f">= {g['batch_per_s']:,.0f}", f"{rate:,.0f}",
                      rate >= g["batch_per_s"],
-                     f"{big['escalated']} of {big['cases']} cases left float64 and "
-                     "reran at 30 digits (about 10 ms each); the float64 stages "
-                     "(octic and its bound, eigenvalues, structural error on 1001 "
-                     "points) cost the rest"))
+                     f"{big['escalated']} of {big['cases']:,} cases reran at 30 "
+                     f"digits; per case {fmt_time(2 * big['seconds'] / big['cases'])}"
+                     " of core time, mostly the float64 stages on chunks (profile "
+                     "above: structural error, Newton, discs)"))
         if len(ok) > 1:
             a, b = ok[0], ok[-1]
-            slope = (b["peak_rss_mib"] - a["peak_rss_mib"]) / (b["cases"] - a["cases"])
-            est = b["peak_rss_mib"] + slope * (1e6 - b["cases"])
+            slope = max(0.0, (b["peak_rss_mib"] - a["peak_rss_mib"])
+                        / (b["cases"] - a["cases"]))
+            est = max(a["peak_rss_mib"], b["peak_rss_mib"]) + slope * (1e6 - b["cases"])
             rows.append(("peak memory for 10^6 cases",
                          f"<= {g['batch_1e6_mib']:,.0f} MiB",
                          f"{est:,.0f} MiB (extrapolated from {a['peak_rss_mib']:.0f} "
@@ -200,6 +208,9 @@ def markdown(rep: dict, rows) -> str:
               "## Where the time goes: synthesize(digits=None), per call", "",
               "| stage | time |", "|---|---|"]
     lines += [f"| {k} | {fmt_time(v)} |" for k, v in rep["profile"]]
+    lines += ["", "## Where the time goes: synthesize(digits=50), per call", "",
+              "| stage | time |", "|---|---|"]
+    lines += [f"| {k} | {fmt_time(v)} |" for k, v in rep["profile50"]]
     lines += ["", "## Batch runs", "", "| cases | seconds | per second | escalated "
               "| peak RSS |", "|---|---|---|---|---|"]
     for b in rep["batch"]:

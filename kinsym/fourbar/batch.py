@@ -5,10 +5,11 @@
 on chunks of cases and keeps, per case, the lowest-z minimum that is usable
 (coupler, x, y away from zero) and assembles over the whole range, with its
 structural error from exact loop closure (same grid as ``synthesize``).
-Each case's real-root count is proven: by inclusion discs in float64, or,
-where float64 cannot decide, by exact isolation after the whole case reran
-from the data at 30 digits (``route``, ``escalated`` say which and why). A
-case's result depends on its own data only, never on its batch-mates.
+Each case's real-root count is proven: by inclusion discs in float64 (around
+the float roots, or around the exact octic's roots where rounding hides
+them), or, where float64 cannot decide, by exact isolation after the whole
+case reran from the data at 30 digits (``route``, ``escalated`` say which and
+why). A case's result depends on its own data only, never on its batch-mates.
 
 Chunks bound memory and may run on several threads (numpy releases the GIL
 in its loops; FLINT's precision is set under a lock, mpmath works in a

@@ -8,6 +8,8 @@ rounding on the moments. Around the float roots z_i the Weierstrass discs
 |z - z_i| <= 8 |p(z_i) / (r8 prod_{j != i} (z_i - z_j))| hold every root of
 every octic in that coefficient box; when they are pairwise disjoint each
 holds exactly one root, a real-centred disc a real one. That proves the count.
+Where the float octic's rounding hides it, the same discs are drawn around
+the exact octic's roots (FLINT) with only the data's rounding as the box.
 
 Exact isolation (FLINT). The moments (float or mpf) are exact binary
 rationals; scaled by a common power of two they are integers, and the octic,
