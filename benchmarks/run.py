@@ -160,8 +160,8 @@ def judge(rep: dict) -> list[tuple[str, str, str, bool | None, str]]:
                      rate >= g["batch_per_s"],
                      f"{big['escalated']} of {big['cases']:,} cases reran at 30 "
                      f"digits; per case {fmt_time(2 * big['seconds'] / big['cases'])}"
-                     " of core time, mostly the float64 stages on chunks (profile "
-                     "above: structural error, Newton, discs)"))
+                     " of core time: the float64 stages on chunks and the "
+                     "1001-point structural error of each chosen minimum"))
         if len(ok) > 1:
             a, b = ok[0], ok[-1]
             slope = max(0.0, (b["peak_rss_mib"] - a["peak_rss_mib"])
