@@ -168,9 +168,9 @@ def _random_problems(k: int, seed: int = 20):
 def test_scalar_float_high_precision_and_batch_agree():
     """Counts, kinds and the global minimum agree three ways; where float64
     could not decide, it says why (and the case reran from the data).
-    KINSYM_AGREEMENT_CASES raises the count (2000 takes about 20 minutes)."""
+    KINSYM_AGREEMENT_CASES sets the count (2000 take about 2 minutes)."""
     rho, lo, hi, n = _random_problems(int(os.environ.get("KINSYM_AGREEMENT_CASES",
-                                                         "60")))
+                                                         "200")))
     for i in range(rho.size):
         args = (float(rho[i]), (float(lo[i]), float(hi[i])), int(n[i]))
         fast = synthesize(*args, digits=None)
