@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from kinsym.errors import InputError
-from kinsym.fourbar import synthesize, vectorized
+from kinsym.fourbar import certify, synthesize
 from kinsym.fourbar.batch import (
     NO_ACCEPTABLE_MINIMUM,
     OK,
@@ -64,11 +64,19 @@ def test_dudita_global_minimum():
 
 
 def test_every_case_through_exact_isolation(monkeypatch):
-    """Doubt band widened to everything: the certified route, same answers."""
-    monkeypatch.setattr(vectorized, "DOUBT_TOL", np.inf)
+    """No disc proves anything: every case reruns at 30 digits and is proven
+    by exact isolation, with the same answers as synthesize."""
+    real = certify.disc_roots
+
+    def undecided(r, err, centres=None):
+        y, rad, n_real, n_cx, proven = real(r, err, centres)
+        return y, rad, n_real, n_cx, np.zeros_like(proven)
+
+    monkeypatch.setattr(certify, "disc_roots", undecided)
     rho, lo, hi = _cases(11, 6)
     res = synthesize_batch(rho, lo, hi, 40)
-    assert res.certified.all()
+    assert res.certified.all() and (res.route == 1).all()
+    assert (res.escalated == 1).all() and "discs" in res.escalation_text(0)
     _check_against_synthesize(res, rho, lo, hi)
 
 
@@ -116,7 +124,7 @@ def test_scalars_broadcast():
 @pytest.mark.parametrize(
     ("kwargs", "words"),
     [
-        ({"rho": [0.4, -1.0, 0.5]}, ["rho[1]=-1.0", "0 < rho <= 10"]),
+        ({"rho": [0.4, -1.0, 0.5]}, ["rho[1]=-1.0", "1e-30 <= rho <= 10"]),
         ({"rho": [0.4, 0.5, 11.0]}, ["rho[2]=11.0"]),
         ({"lo_deg": [-40.0, 5.0, -40.0]}, ["lo_deg[1]=5.0", "(-90, 0)"]),
         ({"hi_deg": [31.0, 31.0, 80.0]}, ["hi_deg[2]=80.0", "acot(rho)"]),

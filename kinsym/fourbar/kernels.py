@@ -9,17 +9,21 @@ polishing.
 
 from __future__ import annotations
 
+import sys
+import threading
+from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import cache
 from typing import Any
 
+import mpmath
 import sympy as sp
 
 from kinsym import cache as _cache
 from kinsym.fourbar import derivation
 from kinsym.symbols import a1, moment_symbols, phi1, phi2, rho, x, y
 
-__all__ = ["Kernels", "kernels", "octic_cse"]
+__all__ = ["Kernels", "kernels", "octic_cse", "mp_context"]
 
 _MOD = "numpy"
 
@@ -39,8 +43,7 @@ def _derive_octic_cse() -> dict[str, sp.Expr]:
 @cache
 def octic_cse() -> tuple[list[tuple[sp.Symbol, sp.Expr]], list[sp.Expr]]:
     """Common subexpressions of r8..r0, cached on disk as expressions."""
-    from kinsym.fourbar import kernels as this
-
+    this = sys.modules[__name__]
     blob = _cache.cached_expressions("octic-cse", _derive_octic_cse,
                                      (*derivation._MODULES, this),
                                      validate=derivation.check_octic_cse)
@@ -60,18 +63,52 @@ class Kernels:
     cubics: Any  # (y, M) -> [p1..p4, q1..q4], eqs. (12)-(13)
     grad: Any  # (x, y, M) -> [dz/dx, dz/dy], eq. (11)
     hess: Any  # (x, y, M) -> [hxx, hxy, hyy]
+    newton: Any  # (x, y, M) -> [dz/dx, dz/dy, hxx, hxy, hyy] in one pass
     z: Any  # (x, y, M) -> z, eq. (10a)
     links: Any  # (x, y) -> [k2, beta, a2/a1, a3/a1], eqs. (17)-(18) derived
     pqr: Any  # (phi1, x, y) -> [P, Q, R]: P cos phi2 + Q sin phi2 + R = 0
     f: Any  # (phi1, phi2, x, y) -> f, eq. (9a) derived
+    fc: Any  # (x, y) -> [cA, cB, cC, cD]: f = sum c_J J, eq. (9)
+
+
+class _Local(threading.local):
+    ctx = mpmath.mp
+
+
+_TLS = _Local()
+_MP_NAMES = ("mpf", "sin", "cos", "tan", "atan", "atan2", "asin", "acos", "sqrt",
+             "exp", "log", "sinh", "cosh", "hypot")
+
+
+def _dispatch(name: str):
+    return lambda *a: getattr(_TLS.ctx, name)(*a)
+
+
+@contextmanager
+def mp_context(dps: int):
+    """A fresh mpmath context at ``dps`` digits for this thread's "mpctx"
+    kernels; nothing process-wide changes (mpmath.mp is left alone)."""
+    ctx = mpmath.MPContext()
+    ctx.dps = dps
+    prev, _TLS.ctx = _TLS.ctx, ctx
+    try:
+        yield ctx
+    finally:
+        _TLS.ctx = prev
 
 
 @cache
 def kernels(backend: str = "numpy") -> Kernels:
-    """Build (once per backend) every kernel from the derived expressions."""
+    """Build (once per backend) every kernel from the derived expressions.
+
+    ``"mpctx"``: mpmath kernels that compute in the context of the enclosing
+    :func:`mp_context` of the calling thread.
+    """
     b = derivation.bundle()
     M = moment_symbols()
-    lam = lambda args, ex, **kw: sp.lambdify(args, ex, modules=backend, **kw)  # noqa: E731
+    mods = ([{n: _dispatch(n) for n in _MP_NAMES}, "mpmath"] if backend == "mpctx"
+            else backend)
+    lam = lambda args, ex, **kw: sp.lambdify(args, ex, modules=mods, **kw)  # noqa: E731
     reps, reduced = octic_cse()
     fxy = sum(b[f"c{j}"] * b[j] for j in "ABCD")
     return Kernels(
@@ -82,9 +119,12 @@ def kernels(backend: str = "numpy") -> Kernels:
                    + [b[f"q{i}"] for i in range(1, 5)]),
         grad=lam((x, y, M), [b["gx"], b["gy"]], cse=True),
         hess=lam((x, y, M), [b["hxx"], b["hxy"], b["hyy"]], cse=True),
+        newton=lam((x, y, M), [b["gx"], b["gy"], b["hxx"], b["hxy"], b["hyy"]],
+                   cse=True),
         z=lam((x, y, M), b["z"], cse=True),
         links=lam((x, y), [b["k2"], b["beta"], b["a2"].subs(a1, 1),
                            b["a3"].subs(a1, 1)]),
         pqr=lam((phi1, x, y), [b["P"], b["Q"], b["R"]], cse=True),
         f=lam((phi1, phi2, x, y), fxy),
+        fc=lam((x, y), [b[f"c{j}"] for j in "ABCD"]),
     )
