@@ -20,7 +20,6 @@ else; it never calls ``eval``, ``sympify`` or ``parse_expr``.
 
 from __future__ import annotations
 
-import keyword
 import re
 from collections.abc import Mapping
 
@@ -129,8 +128,10 @@ class _Table:
 
 
 def _safe_name(name: str) -> bool:
-    return bool(_IDENT.match(name)) and not keyword.iskeyword(name) \
-        and not name.startswith("__")
+    # A plain identifier, no dunder.  Python keywords (Sec. 3's ``lambda``)
+    # are fine: lambdify replaces any name that is not a safe identifier by a
+    # Dummy before it writes code.
+    return bool(_IDENT.match(name)) and not name.startswith("__")
 
 
 def _rebuild_poly(gens, terms) -> sp.Expr:

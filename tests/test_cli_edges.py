@@ -127,7 +127,7 @@ def test_numerical_warnings_never_reach_the_terminal():
     res = _run(["fourbar", "--rho", "1e-50"])
     assert res.returncode == 2
     line = _one_clean_line(res.stderr)
-    assert "RuntimeWarning" not in res.stderr and "numerical error" in line
+    assert "RuntimeWarning" not in res.stderr and "rho=1e-50" in line
     assert res.stdout == ""
 
 

@@ -52,11 +52,12 @@ def test_local_chunks_equal_one_batch():
     _same(synthesize_chunks(rho, -40.0, 25.0, 30, chunk=2), whole, rtol=1e-10)
 
 
-def test_concat_refuses_mixed_batches():
+def test_concat_keeps_per_case_fields():
     a = synthesize_batch([0.46], -40.0, 30.0, 20)
     b = synthesize_batch([0.46], -40.0, 30.0, 25)
-    with pytest.raises(InputError, match="'n'"):
-        concat_results([a, b])
+    both = concat_results([a, b])
+    assert list(both.n) == [20, 25]
+    assert both.x[1] == b.x[0] and both.x[0] == a.x[0]
     with pytest.raises(InputError, match="empty"):
         concat_results([])
 
