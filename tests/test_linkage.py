@@ -128,3 +128,16 @@ def test_damaged_cached_derivation_is_rederived(monkeypatch):
     bad = lambda: Dyad(good.closure, good.K1, good.K2, good.K3 + 1)  # noqa: E731
     with pytest.raises(ArithmeticError, match="Dyad.linear in cos, sin"):
         derived.load(Dyad, "dyad", bad, ())
+
+
+def test_critical_point_linkage_is_the_shared_four_bar():
+    """A Sec. 2 critical point and Sec. 3's constructor give one FourBar."""
+    from kinsym.focal import fourbar_from_lengths
+    from kinsym.fourbar import synthesize
+
+    for cp in synthesize(0.46).critical_points:
+        L = cp.linkage()
+        assert isinstance(L, FourBar)
+        assert (L.a1, L.a2, L.a3, L.a4) == pytest.approx((cp.a1, cp.a2, cp.a3, cp.a4))
+        assert L == fourbar_from_lengths(cp.a2, cp.a4, abs(cp.a3), cp.a1,
+                                         beta_deg=cp.beta_deg, crossed=cp.a3 < 0)

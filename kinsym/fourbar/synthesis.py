@@ -26,6 +26,7 @@ from kinsym.fourbar import engine
 from kinsym.fourbar.certify import Certificate
 from kinsym.fourbar.data import Problem, make_problem
 from kinsym.fourbar.structural import structural_many
+from kinsym.linkage import FourBar
 
 __all__ = ["CriticalPoint", "FourBarSynthesis", "synthesize", "classify",
            "relative_residual", "DIGITS_RANGE", "A1_MAX", "COUPLER_MIN",
@@ -64,6 +65,12 @@ class CriticalPoint:
         d = asdict(self)
         d["hessian_eigenvalues"] = list(self.hessian_eigenvalues)
         return d
+
+    def linkage(self) -> FourBar:
+        """The linkage as the package's one four-bar type (Secs. 2, 3 and the
+        design share it), assembled on the branch of eq. (17)'s signed a3."""
+        return FourBar.from_links(self.a1, self.a2, self.a3, self.a4,
+                                  math.radians(self.beta_deg))
 
 
 @dataclass
