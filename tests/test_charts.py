@@ -117,7 +117,7 @@ def test_plot_every_quantity(small):
 
     for q in QUANTITIES:
         fig, ax = plot_design_chart(small, q)
-        assert ax.get_xlabel().startswith("rho") and len(ax.collections) >= 1
+        assert ax.get_xlabel().startswith(r"$\rho$") and len(ax.collections) >= 1
         plt.close(fig)
     with pytest.raises(InputError, match="quantity"):
         plot_design_chart(small, "gamma")

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.patches import Patch
 
-from kinsym.plotting.style import finish, new_axes
+from kinsym.plotting.style import finish, label, new_axes
 
 __all__ = ["plot_design_chart"]
 
@@ -31,11 +31,11 @@ def plot_design_chart(data, quantity: str, ax=None, name: str | None = None,
     from kinsym.charts.chart import QUANTITIES
 
     values = data.quantity(quantity)  # raises InputError for unknown names
-    label = QUANTITIES[quantity][1]
+    qlabel = QUANTITIES[quantity][1]
     fig, ax = new_axes(ax)
     X, Y = _edges(data.rho), _edges(data.max_inner_deg)
     mesh = ax.pcolormesh(X, Y, values.T, cmap="viridis", shading="flat")
-    fig.colorbar(mesh, ax=ax, label=label)
+    fig.colorbar(mesh, ax=ax, label=qlabel)
     handles = []
     if (~data.valid).any():
         grey = np.ma.MaskedArray(np.ones(data.shape), mask=data.valid)
@@ -50,8 +50,8 @@ def plot_design_chart(data, quantity: str, ax=None, name: str | None = None,
             ax.clabel(cs, fontsize=7, fmt="%.3g")
     if handles:
         ax.legend(handles=handles, loc="best", fontsize=8)
-    ax.set_xlabel("rho = b/a")
-    ax.set_ylabel("max inner-wheel angle (deg)")
-    ax.set_title(f"{label}, n = {data.n}")
+    ax.set_xlabel(label("rho", "-") + " = track / wheelbase (eq. 3b)")
+    ax.set_ylabel(label("max inner-wheel angle", "deg"))
+    ax.set_title(f"{qlabel}, n = {data.n}")
     ax.grid(False)
     return finish(fig, ax, name)

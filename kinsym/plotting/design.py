@@ -16,7 +16,7 @@ from kinsym.design.built import (
     linkage_states,
 )
 from kinsym.fourbar.structural import structural_error
-from kinsym.plotting.style import COLORS, finish, house_style, new_axes
+from kinsym.plotting.style import COLORS, finish, house_style, label, new_axes
 
 __all__ = ["plot_design", "plot_candidate_errors", "plot_ackermann",
            "plot_drawing", "animate_design", "animate_linkage"]
@@ -38,8 +38,8 @@ def plot_candidate_errors(design, ax=None, name: str | None = None):
                 label=f"{c.label}{' (recommended)' if rec else ''}: max "
                 f"{c.max_deg:.4f} deg")
     ax.axhline(0, color="0.5", lw=0.8)
-    ax.set_xlabel("phi1, left wheel angle (deg)")
-    ax.set_ylabel("structural error (deg)")
+    ax.set_xlabel(label("phi1", "deg") + ", left wheel")
+    ax.set_ylabel(label("structural error", "deg"))
     ax.set_title("candidates: steering error over the range", fontsize=9)
     ax.legend(fontsize=7)
     return finish(fig, ax, name)
@@ -58,12 +58,12 @@ def plot_ackermann(design, ax=None, name: str | None = None):
         ax.plot(inner[sel], outer[sel], ls, color=COLORS[0],
                 label=f"built, {side}")
     ax.plot(inner, ideal, ":", color="k", lw=1.2, label="ideal (eq. 3a)")
-    ax.set_xlabel("inner wheel angle (deg)")
-    ax.set_ylabel("outer wheel angle (deg)")
+    ax.set_xlabel(label("inner wheel angle", "deg"))
+    ax.set_ylabel(label("outer wheel angle", "deg"))
     ax2 = ax.twinx()
     for sel, ls in ((right, "-"), (~right, "--")):
         ax2.plot(inner[sel], err[sel], ls, color=COLORS[1], lw=1.0)
-    ax2.set_ylabel("outer angle error, built - ideal (deg)", color=COLORS[1])
+    ax2.set_ylabel(label("outer angle error, built - ideal", "deg"), color=COLORS[1])
     ax.set_title("Ackermann error curve", fontsize=9)
     ax.legend(fontsize=7, loc="upper left")
     return finish(fig, ax, name)
@@ -119,8 +119,8 @@ def plot_design(design, name: str | None = "design"):
                           f"balance {sb.balance():.2f}", fontsize=9)
     for ax in axes[:2]:
         ax.set_aspect("equal", adjustable="datalim")
-        ax.set_xlabel("x (mm)")
-        ax.set_ylabel("y, forward (mm)")
+        ax.set_xlabel(label("x", "mm"))
+        ax.set_ylabel(label("y, forward", "mm"))
     plot_ackermann(design, ax=axes[2])
     plot_candidate_errors(design, ax=axes[3])
     fig.suptitle(f"steering design: wheelbase {design.wheelbase:g} m, track "
@@ -177,8 +177,8 @@ def plot_drawing(design, ax=None, name: str | None = None):
     _dim(ax, z["A"], z["S"], f"AS = {sb.s * 1e3:.1f}", -2.5 * off)
     _dim(ax, z["S"], z["D"], f"SD = {(sb.d - sb.s) * 1e3:.1f}", -2.5 * off)
     _dim(ax, z["A"], z["D"], f"AD = track = {sb.d * 1e3:.1f}", -4.0 * off)
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("y, forward (mm)")
+    ax.set_xlabel(label("x", "mm"))
+    ax.set_ylabel(label("y, forward", "mm"))
     ax.set_title(f"focal six-bar straight ahead, dimensions in mm\n"
                  f"wheelbase {design.wheelbase * 1e3:.0f} mm, lambda = "
                  f"{sb.lambda_:.4f}; the four-bar is its theoretical equivalent",
@@ -222,14 +222,14 @@ def animate_linkage(sixbar, phi1_deg, path, *, frames: int = 24, fps: int = 8,
         ax.plot([0, track], [0, 0], color="k", lw=2)
         ax.set_title(name, fontsize=9)
         ax.locator_params(nbins=4)
-        ax.set_xlabel("x (mm)")
-        ax.set_ylabel("y, forward (mm)")
+        ax.set_xlabel(label("x", "mm"))
+        ax.set_ylabel(label("y, forward", "mm"))
         z = _z(js, 0)
         lines = _links(ax, z, pairs, color=col, marker="o", ms=3, lw=1.8)
         wheels = [_wheel(ax, z[K], 0.0, 0.45 * track, 0.15 * track,
                          color="0.3", lw=2) for K in ("A", "D")]
         arts.append((ax, pairs, lines, wheels))
-    label = fig.suptitle("")
+    sup = fig.suptitle("")
 
     def draw(i):
         z = _z(js, i)
@@ -243,7 +243,7 @@ def animate_linkage(sixbar, phi1_deg, path, *, frames: int = 24, fps: int = 8,
                 wheels[j] = _wheel(ax, z[K], ang, 0.45 * track, 0.15 * track,
                                    color="0.3", lw=2)
             out += lines + wheels
-        label.set_text(f"{title}{'; ' if title else ''}left wheel phi1 = "
+        sup.set_text(f"{title}{'; ' if title else ''}left wheel phi1 = "
                        f"{js['phi1_deg'][i]:6.2f} deg, right wheel phi2 = "
                        f"{js['phi2_deg'][i]:6.2f} deg")
         return out
