@@ -99,7 +99,8 @@ def _cycles(graph: dict[str, set[str]]) -> list[set[str]]:
 
 
 @pytest.mark.parametrize("prefix", ["kinsym.focal", "kinsym.spherical",
-                                    "kinsym.linkage", "kinsym.derived"])
+                                    "kinsym.linkage", "kinsym.derived",
+                                    "kinsym"])
 def test_no_import_cycle(prefix):
     bad = [c for c in _cycles(_imports()) if any(m.startswith(prefix) for m in c)]
     assert bad == []
