@@ -6,7 +6,7 @@ from pathlib import Path
 
 from kinsym.charts.chart import N_RANGE, QUANTITIES, design_chart, write_csv
 from kinsym.charts.grid import COUNT_MAX, check_values, parse_spec
-from kinsym.design.cli import HelpFormatter
+from kinsym.cli_help import HelpFormatter
 from kinsym.errors import InputError, collect
 
 __all__ = ["register", "run", "summary"]

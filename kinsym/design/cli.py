@@ -2,22 +2,12 @@
 
 from __future__ import annotations
 
-import argparse
-
+from kinsym.cli_help import HelpFormatter
 from kinsym.design.output import FILES, text_summary, write_design
 from kinsym.design.vehicle import ROOTS, design_vehicle
 from kinsym.progress import Progress
 
-__all__ = ["register", "run", "HelpFormatter"]
-
-
-class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
-    """Show a default only where there is one to show."""
-
-    def _get_help_string(self, action):
-        if action.required or action.default in (None, False, argparse.SUPPRESS):
-            return action.help
-        return super()._get_help_string(action)
+__all__ = ["register", "run"]
 
 
 def register(subparsers) -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 
+from kinsym.cli_help import HelpFormatter
 from kinsym.errors import InputError
 from kinsym.fourbar.synthesis import DIGITS_RANGE, FourBarSynthesis, synthesize
 
@@ -32,15 +33,6 @@ def _digits(text: str) -> int | None:
     return _int(text)
 
 
-class _Help(argparse.ArgumentDefaultsHelpFormatter):
-    """Show a default only where there is one to show."""
-
-    def _get_help_string(self, action):
-        if action.required or action.default in (None, False, argparse.SUPPRESS):
-            return action.help
-        return super()._get_help_string(action)
-
-
 def register(sub) -> None:
     p = sub.add_parser(
         "fourbar",
@@ -50,7 +42,7 @@ def register(sub) -> None:
         "classified, polished and turned into link lengths. The number of real "
         "roots of the octic is always proven by exact isolation; --certify "
         "prints that proof.",
-        formatter_class=_Help,
+        formatter_class=HelpFormatter,
     )
     p.add_argument("--rho", type=_real, required=True,
                    help="b/a, kingpin track over wheelbase (dimensionless, eq. 3b)")

@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-import argparse
-
+from kinsym.cli_help import HelpFormatter
 from kinsym.errors import check_int, check_positive
 from kinsym.spherical.offsets import optimize_offsets
 from kinsym.spherical.pairs import K_PAPER, io_pairs
@@ -13,19 +12,10 @@ from kinsym.spherical.synthesis import synthesize
 __all__ = ["register", "run", "format_table"]
 
 
-class _Help(argparse.ArgumentDefaultsHelpFormatter):
-    """Show a default only where there is one to show."""
-
-    def _get_help_string(self, action):
-        if action.required or action.default in (None, False, argparse.SUPPRESS):
-            return action.help
-        return super()._get_help_string(action)
-
-
 def register(subparsers) -> None:
     p = subparsers.add_parser(
         "spherical", help="synthesise the spherical four-bar drive (Sec. 4)",
-        formatter_class=_Help,
+        formatter_class=HelpFormatter,
         description="Least-squares spherical four-bar (eqs. 34-36) driving the "
                     "focal six-bar's link SF; Table 2 (given offsets) or Table 3 "
                     "(--optimize-offsets). Prints a table; --json for JSON.")
