@@ -67,6 +67,9 @@ class Kernels:
     z: Any  # (x, y, M) -> z, eq. (10a)
     links: Any  # (x, y) -> [k2, beta, a2/a1, a3/a1], eqs. (17)-(18) derived
     pqr: Any  # (phi1, x, y) -> [P, Q, R]: P cos phi2 + Q sin phi2 + R = 0
+    pqr_lin: Any  # (x, y) -> [P_c, P_s, P_1, Q_c, ..., R_1]: P = P_c cos phi1
+    # + P_s sin phi1 + P_1, the same for Q and R (P, Q, R are linear in them)
+    phi2_dir: Any  # (cos phi1, sin phi1, rho) -> (v, u): phi2 = atan2(v, u), (3a)
     f: Any  # (phi1, phi2, x, y) -> f, eq. (9a) derived
     fc: Any  # (x, y) -> [cA, cB, cC, cD]: f = sum c_J J, eq. (9)
 
@@ -97,6 +100,14 @@ def mp_context(dps: int):
         _TLS.ctx = prev
 
 
+def _linear(ex: sp.Expr, cs) -> list[sp.Expr]:
+    """[coefficient of cs[0], of cs[1], rest] of ``ex``, linear in cs."""
+    P = sp.Poly(ex, *cs)
+    if P.total_degree() > 1:
+        raise TypeError(f"{ex} is not linear in {cs}")
+    return [P.coeff_monomial(cs[0]), P.coeff_monomial(cs[1]), P.coeff_monomial(1)]
+
+
 @cache
 def kernels(backend: str = "numpy") -> Kernels:
     """Build (once per backend) every kernel from the derived expressions.
@@ -110,6 +121,10 @@ def kernels(backend: str = "numpy") -> Kernels:
             else backend)
     lam = lambda args, ex, **kw: sp.lambdify(args, ex, modules=mods, **kw)  # noqa: E731
     reps, reduced = octic_cse()
+    cs = sp.symbols("c_phi1 s_phi1", real=True)
+    on_cs = {sp.cos(phi1): cs[0], sp.sin(phi1): cs[1]}
+    if b["phi2"].func != sp.atan2:
+        raise TypeError("phi2 of eq. (3a) is expected as atan2(v, u)")
     fxy = sum(b[f"c{j}"] * b[j] for j in "ABCD")
     return Kernels(
         data=lam((phi1, phi2), [b[j] for j in "ABCD"]),
@@ -125,6 +140,9 @@ def kernels(backend: str = "numpy") -> Kernels:
         links=lam((x, y), [b["k2"], b["beta"], b["a2"].subs(a1, 1),
                            b["a3"].subs(a1, 1)]),
         pqr=lam((phi1, x, y), [b["P"], b["Q"], b["R"]], cse=True),
+        pqr_lin=lam((x, y), [t for k in "PQR" for t in _linear(b[k].xreplace(on_cs),
+                                                               cs)]),
+        phi2_dir=lam((*cs, rho), [a.xreplace(on_cs) for a in b["phi2"].args]),
         f=lam((phi1, phi2, x, y), fxy),
         fc=lam((x, y), [b[f"c{j}"] for j in "ABCD"]),
     )

@@ -23,7 +23,7 @@ N_EVAL = 1001  # dense uniform grid in phi1 for max/rms of the structural error
 
 
 _TWO_PI = 2 * np.pi
-_GRID_BUDGET = 1024 * 1001  # elements per sub-chunk of structural_many
+_GRID_BUDGET = 32 * 1001  # elements per sub-chunk of structural_many (in cache)
 
 
 def _wrap(a: np.ndarray) -> np.ndarray:
@@ -103,34 +103,65 @@ def structural_error(x: float, y: float, rho: float, lo_deg: float, hi_deg: floa
                            min_margin=float(np.nanmin(margin)))
 
 
+def _rows(coef, like) -> list[np.ndarray]:
+    return [np.broadcast_to(np.asarray(v, dtype=float), like.shape) for v in coef]
+
+
+def _lin(t, c1, s1) -> np.ndarray:
+    """t[0] c1 + t[1] s1 + t[2] with t (rows, 1) coefficients."""
+    out = c1 * t[0]
+    out += s1 * t[1]
+    out += t[2]
+    return out
+
+
+def _grid(lo, hi, n_eval: int) -> tuple[np.ndarray, np.ndarray]:
+    """cos and sin of the uniform phi1 grid of every row (rows, n_eval)."""
+    phi1 = np.radians(np.linspace(lo, hi, n_eval, axis=-1))
+    return np.cos(phi1), np.sin(phi1)
+
+
 def structural_many(x, y, rho, lo, hi, n_eval: int = N_EVAL):
     """:func:`structural_error` for many linkages at once: (assemblable, rms
     deg, max deg) arrays; x, y, rho, lo, hi (deg) are per-linkage arrays.
 
-    Same grid, sign rule and margin test as structural.output_angle; the error
-    is wrapped once (wrap(wrap(a) - b) = wrap(a - b)).
+    Same grid, sign rule and margin test as structural.output_angle. The
+    error phi2_linkage - phi2_steering is one angle: the direction (P, Q)
+    turned back by the steering direction (u, v) of eq. (3a) and on by the
+    branch angle s acos(-R / |P, Q|), composed as plane rotations, so that
+    one atan2 gives it in [-pi, pi]. A sub-chunk whose linkages share one
+    data range evaluates cos, sin of that grid once.
     """
     k = kernels("numpy")
+    x, y, rho, lo, hi = (np.asarray(v, dtype=float).reshape(-1)
+                         for v in (x, y, rho, lo, hi))
     out_ok = np.zeros(x.size, dtype=bool)
     out_rms, out_max = np.zeros(x.size), np.zeros(x.size)
     step = max(1, _GRID_BUDGET // n_eval)
     for s in range(0, x.size, step):
         sl = slice(s, s + step)
         xs, ys = x[sl, None], y[sl, None]
+        rs, ls, hs = rho[sl], lo[sl], hi[sl]
+        if np.all(rs == rs[0]) and np.all(ls == ls[0]) and np.all(hs == hs[0]):
+            rs, ls, hs = rs[:1], ls[:1], hs[:1]
         with np.errstate(invalid="ignore", divide="ignore"):
             sign = assembly_sign(xs, ys)
-            phi1 = np.radians(np.linspace(lo[sl], hi[sl], n_eval, axis=1))
-            P, Q, R = (np.broadcast_to(v, phi1.shape) for v in k.pqr(phi1, xs, ys))
+            c1, s1 = _grid(ls[:, None], hs[:, None], n_eval)
+            c1, s1 = c1[:, 0], s1[:, 0]
+            v, u = k.phi2_dir(c1, s1, rs[:, None])
+            co = _rows(k.pqr_lin(xs, ys), xs)
+            P, Q, R = (_lin(co[i:i + 3], c1, s1) for i in (0, 3, 6))
             ratio = np.sqrt(P * P + Q * Q)
             np.divide(R, ratio, out=ratio)
             np.negative(ratio, out=ratio)
-            ok = np.all(1.0 - ratio * ratio >= -1e-12, axis=1)  # False for NaN
+            cosb = 1.0 - ratio * ratio
+            ok = np.all(cosb >= -1e-12, axis=1)  # False for NaN
             np.clip(ratio, -1, 1, out=ratio)
-            err = np.arccos(ratio, out=ratio)
-            err *= sign
-            err += np.arctan2(Q, P)
-            err -= np.asarray(k.phi2(phi1, rho[sl, None]), dtype=float)
-            err = _wrap(err)
+            sinb = np.sqrt(np.maximum(1.0 - ratio * ratio, 0.0))
+            sinb *= sign
+            a = P * u + Q * v  # (P, Q) turned back by the steering phi2
+            b = Q * u - P * v
+            err = np.arctan2(b * ratio + a * sinb, a * ratio - b * sinb)
         err[~ok] = 0.0
         out_ok[sl] = ok
         out_rms[sl] = np.degrees(np.sqrt(np.mean(err * err, axis=1)))
