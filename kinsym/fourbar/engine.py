@@ -386,6 +386,70 @@ def _phi_mp(ctx, rho, lo, hi, n):
     return p1, [k.phi2(v, r) for v in p1]
 
 
+def _to_mpf(ctx, a):
+    m, e = a.mid().man_exp()
+    return ctx.mpf((int(m), int(e)))
+
+
+def _data_moments_hp(ctx, rho, lo, hi, n) -> tuple[list, list]:
+    """A..D (4 lists of n) and the ten moments at the context's precision,
+    from the decimals, in Arb ball arithmetic (FLINT precision set under the
+    lock, restored after). Per point one cos/sin of phi1/2; phi2 of (3a) is
+    atan2(v, u), with u > 0 on the validated range (|phi2| < 90 deg), so its
+    half-angle cos and sin are algebraic in (u, v); the data kernel is eq.
+    (9b) in half angles. The moments are summed in a fixed order; the working
+    precision rises until every moment's ball radius is within 2^-prec of the
+    sum of its |terms|, so the midpoints are as accurate as the context's own
+    arithmetic would make them. Returns mpf midpoints."""
+    import flint
+
+    k = kernels("mpctx")
+    A = flint.arb
+    extra = 32
+    with certify._FLINT_LOCK:
+        old = flint.ctx.prec
+        try:
+            for _ in range(6):
+                flint.ctx.prec = ctx.prec + extra
+                lo_, hi_, r = A(repr(lo)), A(repr(hi)), A(repr(rho))
+                step = (hi_ - lo_) / (n - 1)
+                to_half = A.pi() / 360
+                rows = []
+                for i in range(n):
+                    s1, c1 = ((lo_ + i * step) * to_half).sin_cos()
+                    v, u = k.phi2_dir(c1 * c1 - s1 * s1, 2 * s1 * c1, r)
+                    if u > 0:
+                        h = (u * u + v * v).sqrt()
+                        c2 = ((1 + u / h) / 2).sqrt()
+                        s2 = v / (2 * h * c2)
+                    else:  # outside the validated range: the angle itself
+                        s2, c2 = (A.atan2(v, u) / 2).sin_cos()
+                    rows.append(k.data_half(c1, s1, c2, s2))
+                W = list(zip(*rows, strict=True))
+                M, size = [], []
+                for a in range(4):
+                    for b in range(a, 4):
+                        acc, mag = A(0), A(0)
+                        for p, q in zip(W[a], W[b], strict=True):
+                            t = p * q
+                            acc += t
+                            mag += abs(t)
+                        M.append(acc)
+                        size.append(mag.mid())
+                tol = A(2) ** (-ctx.prec)
+                if all(m.rad() <= tol * z for m, z in zip(M, size, strict=True)):
+                    break
+                extra *= 2
+            else:
+                raise NumericalError(
+                    f"the moments of rho={rho!r}, phi1 in [{lo!r}, {hi!r}] deg, "
+                    f"n={n} do not reach {ctx.dps} digits at {flint.ctx.prec} bits")
+            return ([[_to_mpf(ctx, v) for v in col] for col in W],
+                    [_to_mpf(ctx, m) for m in M])
+        finally:
+            flint.ctx.prec = old
+
+
 def _data_mp(p1, p2) -> list:
     k = kernels("mpctx")
     return list(zip(*[k.data(a, b) for a, b in zip(p1, p2, strict=True)],
@@ -394,8 +458,7 @@ def _data_mp(p1, p2) -> list:
 
 def _moments_mp(ctx, p1, p2, W=None) -> list:
     W = _data_mp(p1, p2) if W is None else W
-    return [ctx.fsum(u * v for u, v in zip(W[i], W[j], strict=True))
-            for i in range(4) for j in range(i, 4)]
+    return [ctx.fdot(W[i], W[j]) for i in range(4) for j in range(i, 4)]
 
 
 def _x_mp(ctx, y, M) -> list:
@@ -458,9 +521,7 @@ def _newton_mp(ctx, x, y, M, digits: int, iters: int = 60):
 def _solve_mp_once(rho, lo, hi, n, digits, work):
     k = kernels("mpctx")
     with mp_context(work + 10) as ctx:
-        p1, p2 = _phi_mp(ctx, rho, lo, hi, n)
-        W = _data_mp(p1, p2)
-        M = _moments_mp(ctx, p1, p2, W)
+        W, M = _data_moments_hp(ctx, rho, lo, hi, n)
         degree, roots, r0z = certify.isolate(M, int(3.4 * (work + 10)) + 32)
         cert = certify.certify_from_roots(degree, roots, r0z, M)
         pts, all_ok = [], True
@@ -488,8 +549,8 @@ def _solve_mp_once(rho, lo, hi, n, digits, work):
             mid = (hxx + hyy) / 2
             rad = ctx.sqrt(((hxx - hyy) / 2) ** 2 + hxy ** 2)
             cA, cB, cC, cD = k.fc(x, y)
-            z = ctx.fsum((cA * a + cB * b + cC * cc + cD * d) ** 2
-                         for a, b, cc, d in zip(*W, strict=True)) / 2
+            f = [ctx.fdot((cA, cB, cC, cD), row) for row in zip(*W, strict=True)]
+            z = ctx.fdot(f, f) / 2
             out.append((x, y, float(res), float(z), float(mid - rad),
                         float(mid + rad), not ok, ctx.nstr(x, digits),
                         ctx.nstr(y, digits)))

@@ -58,6 +58,7 @@ class Kernels:
     """Lambdified kernels for one backend ("numpy" or "mpmath")."""
 
     data: Any  # (phi1, phi2) -> (A, B, C, D), eq. (9b)
+    data_half: Any  # (cos, sin of phi1/2, cos, sin of phi2/2) -> (A, B, C, D)
     phi2: Any  # (phi1, rho) -> phi2 on the steering condition, eq. (3a)
     octic: Any  # (M) -> [r8, ..., r0], eq. (16)
     cubics: Any  # (y, M) -> [p1..p4, q1..q4], eqs. (12)-(13)
@@ -125,9 +126,19 @@ def kernels(backend: str = "numpy") -> Kernels:
     on_cs = {sp.cos(phi1): cs[0], sp.sin(phi1): cs[1]}
     if b["phi2"].func != sp.atan2:
         raise TypeError("phi2 of eq. (3a) is expected as atan2(v, u)")
+    half = sp.symbols("t_phi1 t_phi2", real=True)
+    hcs = sp.symbols("c_half1 s_half1 c_half2 s_half2", real=True)
+    on_half = {sp.cos(half[0]): hcs[0], sp.sin(half[0]): hcs[1],
+               sp.cos(half[1]): hcs[2], sp.sin(half[1]): hcs[3]}
+    data_half = [sp.expand_trig(b[j].xreplace({phi1: 2 * half[0], phi2: 2 * half[1]}))
+                 .xreplace(on_half) for j in "ABCD"]
+    if any(ex.has(sp.sin, sp.cos) for ex in data_half):
+        raise TypeError("A..D of eq. (9b) are expected as trigonometric "
+                        "polynomials of phi1/2, phi2/2")
     fxy = sum(b[f"c{j}"] * b[j] for j in "ABCD")
     return Kernels(
         data=lam((phi1, phi2), [b[j] for j in "ABCD"]),
+        data_half=lam(hcs, data_half),
         phi2=lam((phi1, rho), b["phi2"]),
         octic=lam([M], _octic_exprs(), cse=lambda _e: (reps, reduced)),
         cubics=lam((y, M), [b[f"p{i}"] for i in range(1, 5)]
