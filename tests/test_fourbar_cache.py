@@ -105,7 +105,8 @@ def test_cached_bundle_equals_fresh_derivation(tmp_path, monkeypatch):
 
 
 _WARM = ("from kinsym.fourbar import synthesize; "
-         "synthesize(0.46, digits=50, certify=True)")
+         "synthesize(0.46, digits=50, certify=True); "
+         "from kinsym.fourbar.kernels import kernels; kernels('numpy').octic")
 
 _NO_DERIVATION = textwrap.dedent("""
     import sys
@@ -121,6 +122,7 @@ _NO_DERIVATION = textwrap.dedent("""
     from kinsym.fourbar import synthesize
     first = synthesize(0.46, digits=None)
     synthesize(0.46, digits=50, certify=True)  # builds the mpmath/exact kernels
+    kernels.kernels("numpy").octic  # built on first use, from the cached CSE
 
     import sympy
     names = ("simplify", "solve", "trigsimp", "expand", "expand_trig", "factor",

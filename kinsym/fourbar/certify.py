@@ -49,17 +49,24 @@ SNAP = 1e-7  # |Im z| / (1 + |z|) below this: the disc is centred on the axis
 
 
 @cache
+def _octic_terms_int() -> tuple[dict[tuple[int, ...], int], ...]:
+    """r8..r0 as {exponents of the ten moments: integer coefficient}."""
+    return tuple({tuple(int(t) for t in k): int(v)
+                  for k, v in sp.Poly(ex, *moment_symbols()).terms()}
+                 for ex in _octic_exprs())
+
+
+@cache
 def _monomial_table():
     """The derived octic as data: monomials of the moments (degree 6), each
     the product of two degree-3 monomials, and the integer coefficients."""
-    M = moment_symbols()
-    polys = [sp.Poly(ex, *M) for ex in _octic_exprs()]
-    monos = sorted({m for P in polys for m in P.monoms()})
+    polys = _octic_terms_int()
+    monos = sorted({m for P in polys for m in P})
     C = np.zeros((len(monos), 9))
     where = {m: i for i, m in enumerate(monos)}
     for k, P in enumerate(polys):
-        for m, v in P.terms():
-            C[where[m], k] = int(v)  # |v| < 2**53: exact
+        for m, v in P.items():
+            C[where[m], k] = v  # |v| < 2**53: exact
     halves: dict[tuple, int] = {}
     pair = []
     for m in monos:
@@ -250,12 +257,7 @@ def to_fmpq(v) -> flint.fmpq:
 def _mpolys():
     names = tuple(str(s) for s in moment_symbols())
     ctx = flint.fmpz_mpoly_ctx.get(names, "lex")
-    out = []
-    for ex in _octic_exprs():
-        P = sp.Poly(ex, *moment_symbols())
-        out.append(ctx.from_dict({tuple(int(t) for t in k): int(v)
-                                  for k, v in P.terms()}))
-    return out
+    return [ctx.from_dict(P) for P in _octic_terms_int()]
 
 
 def _integer_octic(M) -> tuple[list[flint.fmpz], int]:

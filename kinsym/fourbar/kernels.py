@@ -12,7 +12,6 @@ from __future__ import annotations
 import sys
 import threading
 from contextlib import contextmanager
-from dataclasses import dataclass
 from functools import cache
 from typing import Any
 
@@ -53,9 +52,11 @@ def octic_cse() -> tuple[list[tuple[sp.Symbol, sp.Expr]], list[sp.Expr]]:
     return reps, reduced
 
 
-@dataclass(frozen=True)
 class Kernels:
-    """Lambdified kernels for one backend ("numpy" or "mpmath")."""
+    """Lambdified kernels for one backend ("numpy" or "mpmath"), each built
+    on first use (a float64 synthesis never builds the mpmath ones, nor the
+    octic's own kernel, which the float route replaces by its monomial table).
+    """
 
     data: Any  # (phi1, phi2) -> (A, B, C, D), eq. (9b)
     data_half: Any  # (cos, sin of phi1/2, cos, sin of phi2/2) -> (A, B, C, D)
@@ -73,6 +74,20 @@ class Kernels:
     phi2_dir: Any  # (cos phi1, sin phi1, rho) -> (v, u): phi2 = atan2(v, u), (3a)
     f: Any  # (phi1, phi2, x, y) -> f, eq. (9a) derived
     fc: Any  # (x, y) -> [cA, cB, cC, cD]: f = sum c_J J, eq. (9)
+
+    def __init__(self, builders: dict[str, Any]):
+        self._builders = builders
+        self._lock = threading.Lock()
+
+    def __getattr__(self, name: str):
+        try:
+            build = self.__dict__["_builders"][name]
+        except KeyError:
+            raise AttributeError(name) from None
+        with self._lock:
+            if name not in self.__dict__:
+                self.__dict__[name] = build()
+        return self.__dict__[name]
 
 
 class _Local(threading.local):
@@ -120,8 +135,11 @@ def kernels(backend: str = "numpy") -> Kernels:
     M = moment_symbols()
     mods = ([{n: _dispatch(n) for n in _MP_NAMES}, "mpmath"] if backend == "mpctx"
             else backend)
-    lam = lambda args, ex, **kw: sp.lambdify(args, ex, modules=mods, **kw)  # noqa: E731
-    reps, reduced = octic_cse()
+
+    def lam(args, ex, **kw):
+        return lambda: sp.lambdify(args, ex() if callable(ex) else ex, modules=mods,
+                                   **kw)
+
     cs = sp.symbols("c_phi1 s_phi1", real=True)
     on_cs = {sp.cos(phi1): cs[0], sp.sin(phi1): cs[1]}
     if b["phi2"].func != sp.atan2:
@@ -130,17 +148,22 @@ def kernels(backend: str = "numpy") -> Kernels:
     hcs = sp.symbols("c_half1 s_half1 c_half2 s_half2", real=True)
     on_half = {sp.cos(half[0]): hcs[0], sp.sin(half[0]): hcs[1],
                sp.cos(half[1]): hcs[2], sp.sin(half[1]): hcs[3]}
-    data_half = [sp.expand_trig(b[j].xreplace({phi1: 2 * half[0], phi2: 2 * half[1]}))
-                 .xreplace(on_half) for j in "ABCD"]
-    if any(ex.has(sp.sin, sp.cos) for ex in data_half):
-        raise TypeError("A..D of eq. (9b) are expected as trigonometric "
-                        "polynomials of phi1/2, phi2/2")
+
+    def data_half():
+        out = [sp.expand_trig(b[j].xreplace({phi1: 2 * half[0], phi2: 2 * half[1]}))
+               .xreplace(on_half) for j in "ABCD"]
+        if any(ex.has(sp.sin, sp.cos) for ex in out):
+            raise TypeError("A..D of eq. (9b) are expected as trigonometric "
+                            "polynomials of phi1/2, phi2/2")
+        return out
+
     fxy = sum(b[f"c{j}"] * b[j] for j in "ABCD")
-    return Kernels(
+    return Kernels(dict(
         data=lam((phi1, phi2), [b[j] for j in "ABCD"]),
         data_half=lam(hcs, data_half),
         phi2=lam((phi1, rho), b["phi2"]),
-        octic=lam([M], _octic_exprs(), cse=lambda _e: (reps, reduced)),
+        octic=lambda: sp.lambdify([M], _octic_exprs(), modules=mods,
+                                  cse=lambda _e: octic_cse()),
         cubics=lam((y, M), [b[f"p{i}"] for i in range(1, 5)]
                    + [b[f"q{i}"] for i in range(1, 5)]),
         grad=lam((x, y, M), [b["gx"], b["gy"]], cse=True),
@@ -151,9 +174,9 @@ def kernels(backend: str = "numpy") -> Kernels:
         links=lam((x, y), [b["k2"], b["beta"], b["a2"].subs(a1, 1),
                            b["a3"].subs(a1, 1)]),
         pqr=lam((phi1, x, y), [b["P"], b["Q"], b["R"]], cse=True),
-        pqr_lin=lam((x, y), [t for k in "PQR" for t in _linear(b[k].xreplace(on_cs),
-                                                               cs)]),
+        pqr_lin=lam((x, y), lambda: [t for k in "PQR"
+                                     for t in _linear(b[k].xreplace(on_cs), cs)]),
         phi2_dir=lam((*cs, rho), [a.xreplace(on_cs) for a in b["phi2"].args]),
         f=lam((phi1, phi2, x, y), fxy),
         fc=lam((x, y), [b[f"c{j}"] for j in "ABCD"]),
-    )
+    ))
