@@ -86,29 +86,46 @@ def _monomial_table():
         idx[k, :nz.size], coef[k, :nz.size] = nz, C[nz, k]
     # rounding depth: 2 + 2 + 1 products, one by the coefficient, log2 T sums
     K = 6 + int(math.log2(T))
-    return trip, np.array(pair), idx, coef, K * _U / (1 - K * _U)
+    # slot j is stored at the bit-reversal of j: halving a contiguous row then
+    # adds slots j and j ^ 1 first, and so on, the pairwise tree of the
+    # natural order (a + b == b + a exactly), on contiguous memory
+    bits = int(math.log2(T))
+    rev = np.array([int(format(j, f"0{bits}b")[::-1], 2) if bits else 0
+                    for j in range(T)])
+    idx_r, coef_r = np.empty_like(idx), np.empty_like(coef)
+    idx_r[:, rev], coef_r[:, rev] = idx, coef
+    return trip, np.array(pair), idx_r.reshape(-1), coef_r, K * _U / (1 - K * _U)
 
 
 def _pairwise(a: np.ndarray) -> np.ndarray:
+    """The pairwise tree over the last axis, its slots in bit-reversed order."""
     while a.shape[-1] > 1:
-        a = a[..., 0::2] + a[..., 1::2]
+        h = a.shape[-1] // 2
+        a = a[..., :h] + a[..., h:]
     return a[..., 0]
 
 
 BLOCK = 32  # cases per block: the (block, 9, T) terms stay in cache
 
 
-def _octic_terms(Mt: np.ndarray, trip, pair, idx, coef) -> np.ndarray:
+def _octic_terms(Mt: np.ndarray, trip, pair, idx, coef) -> tuple[np.ndarray, ...]:
     """(c, 9) octic of the moments Mt (c, 10), in a fixed order of roundings
-    (blocks of cases only bound memory; each case's arithmetic is its own)."""
+    (blocks of cases only bound memory; each case's arithmetic is its own),
+    and (c, 9) the same sums of |terms| (the octic of |Mt| with |coef|,
+    exactly: the absolute value of a rounded product is the rounded product
+    of the absolute values)."""
     out = np.empty((Mt.shape[0], 9))
+    out_abs = np.empty((Mt.shape[0], 9))
     for s in range(0, Mt.shape[0], BLOCK):
         m = Mt[s:s + BLOCK]
         d3 = m[:, trip[:, 0]] * m[:, trip[:, 1]] * m[:, trip[:, 2]]
         mono = np.zeros((m.shape[0], pair.shape[0] + 1))
         np.multiply(d3[:, pair[:, 0]], d3[:, pair[:, 1]], out=mono[:, :-1])
-        out[s:s + BLOCK] = _pairwise(mono[:, idx] * coef)
-    return out
+        terms = np.take(mono, idx, axis=1).reshape(m.shape[0], *coef.shape)
+        terms *= coef
+        out[s:s + BLOCK] = _pairwise(terms)
+        out_abs[s:s + BLOCK] = _pairwise(np.abs(terms, out=terms))
+    return out, out_abs
 
 
 DATA_SAFETY = 4.0  # factor on the estimated effect of the data's rounding
@@ -132,14 +149,11 @@ def octic_with_bound(M: np.ndarray, dM: np.ndarray):
         big = np.max(np.abs(M), axis=0)
         e = np.where(big > 0, np.frexp(np.where(big > 0, big, 1.0))[1], 0)
         Ms, dMs = np.ldexp(M, -e), np.ldexp(dM, -e)
-        r = _octic_terms(Ms.T, trip, pair, idx, coef)
-        a1 = _octic_terms(np.abs(Ms).T, trip, pair, idx, np.abs(coef))
+        r, a1 = _octic_terms(Ms.T, trip, pair, idx, coef)
         rounding = 3 * gamma * a1 + 2.0**-1000 * np.abs(coef).sum(axis=1)
         shift = np.zeros_like(r)
         if np.any(dMs):
-            r1 = _octic_terms((Ms + _LIFT * dMs).T, trip, pair, idx, coef)
-            a2 = _octic_terms(np.abs(Ms + _LIFT * dMs).T, trip, pair, idx,
-                              np.abs(coef))
+            r1, a2 = _octic_terms((Ms + _LIFT * dMs).T, trip, pair, idx, coef)
             shift = DATA_SAFETY * (np.abs(r1 - r) + 3 * gamma * (a1 + a2)) / _LIFT
         up = 6 * e[:, None]
         return (np.ldexp(r, up).T, np.ldexp(rounding, up).T + np.ldexp(shift, up).T,
