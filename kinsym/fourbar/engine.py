@@ -114,6 +114,13 @@ class Solution:
 
 
 def _cols(vals, shape) -> np.ndarray:
+    """Kernel outputs (arrays of ``shape`` or constants) stacked: (k, *shape)."""
+    try:
+        a = np.array(vals, dtype=float)
+        if a.shape == (len(vals), *shape):
+            return a
+    except ValueError:  # a constant among the arrays
+        pass
     return np.array([np.broadcast_to(np.asarray(v, dtype=float), shape)
                      for v in vals])
 
@@ -215,8 +222,9 @@ def newton(x: np.ndarray, y: np.ndarray, Mk: list) -> tuple:
         idx = np.flatnonzero(act)
         if idx.size == 0:
             break
-        Mi = [m[idx] for m in Mk]
-        xi, yi = x[idx], y[idx]
+        full = idx.size == x.size  # every point still moving: no gathers
+        Mi = Mk if full else [m[idx] for m in Mk]
+        xi, yi = (x, y) if full else (x[idx], y[idx])
         gx, gy, hxx, hxy, hyy = _cols(k.newton(xi, yi, Mi), xi.shape)
         det = hxx * hyy - hxy * hxy
         sing = ~(det != 0) | ~np.isfinite(det)

@@ -36,8 +36,7 @@ def assembly_sign(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     phi2 = 0 straight ahead (phi1 = 0)."""
     k = kernels("numpy")
     with np.errstate(invalid="ignore", divide="ignore"):
-        P0, Q0, R0 = (np.broadcast_to(np.asarray(v, dtype=float), np.shape(x))
-                      for v in k.pqr(0.0, x, y))
+        P0, Q0, R0 = (_full(v, np.shape(x)) for v in k.pqr(0.0, x, y))
         c0 = np.arctan2(Q0, P0)
         h0 = np.arccos(np.clip(-R0 / np.hypot(P0, Q0), -1, 1))
     return np.where(np.abs(_wrap(c0 + h0)) <= np.abs(_wrap(c0 - h0)), 1.0, -1.0)
@@ -103,8 +102,14 @@ def structural_error(x: float, y: float, rho: float, lo_deg: float, hi_deg: floa
                            min_margin=float(np.nanmin(margin)))
 
 
+def _full(v, shape) -> np.ndarray:
+    """v as a float array of ``shape`` (kernel outputs may be constants)."""
+    a = np.asarray(v, dtype=float)
+    return a if a.shape == shape else np.full(shape, a)
+
+
 def _rows(coef, like) -> list[np.ndarray]:
-    return [np.broadcast_to(np.asarray(v, dtype=float), like.shape) for v in coef]
+    return [_full(v, like.shape) for v in coef]
 
 
 def _lin(t, c1, s1) -> np.ndarray:
