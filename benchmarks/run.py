@@ -79,8 +79,7 @@ STAGES = {"octic_with_bound": "octic + rigorous error bound",
           "design_error": "z from the data",
           "structural_many": "structural error (1001 points)",
           "_disc_certificate": "certificate (exact r0, origin Hessian)",
-          "_data_mp": "data at high precision (mpmath trigonometry)",
-          "_moments_mp": "moments at high precision",
+          "_data_moments_hp": "data and moments at high precision (Arb balls)",
           "isolate": "exact octic + FLINT isolation",
           "_x_mp": "x from the cubics (high precision)",
           "_newton_mp": "Newton polish (high precision)",
@@ -179,9 +178,13 @@ def judge(rep: dict) -> list[tuple[str, str, str, bool | None, str]]:
     fr = [f["import_plus_first_s"] for f in rep["fresh"] if "import_plus_first_s" in f]
     if fr:
         m = float(np.median(fr))
+        imp = float(np.median([f["import_s"] for f in rep["fresh"]
+                               if "import_s" in f]))
         rows.append(("warm import plus first synthesis", f"<= {g['fresh_s']:g} s",
                      fmt_time(m), m <= g["fresh_s"],
-                     "sympy import and lambdify of the kernels from the cache"))
+                     f"import {fmt_time(imp)} (numpy, sympy, mpmath, FLINT), first "
+                     f"synthesis {fmt_time(m - imp)}: loading and checking the "
+                     "cached derivation, lambdifying the kernels it uses"))
     return rows
 
 

@@ -48,12 +48,38 @@ SNAP = 1e-7  # |Im z| / (1 + |z|) below this: the disc is centred on the axis
 # float route
 
 
+def _integer_terms(ex: sp.Expr, syms) -> dict[tuple[int, ...], int] | None:
+    """{exponents: integer coefficient} of an expanded integer polynomial,
+    read term by term (None if ``ex`` is not one: then sympy's Poly decides)."""
+    where = {s: i for i, s in enumerate(syms)}
+    out: dict[tuple[int, ...], int] = {}
+    for t in sp.Add.make_args(ex):
+        c, m = t.as_coeff_Mul()
+        if not c.is_Integer:
+            return None
+        e = [0] * len(syms)
+        for f in sp.Mul.make_args(m):
+            if f == 1:
+                continue
+            b, k = f.as_base_exp()
+            if b not in where or not k.is_Integer or k < 0:
+                return None
+            e[where[b]] += int(k)
+        out[tuple(e)] = out.get(tuple(e), 0) + int(c)
+    return {k: v for k, v in out.items() if v}
+
+
 @cache
 def _octic_terms_int() -> tuple[dict[tuple[int, ...], int], ...]:
     """r8..r0 as {exponents of the ten moments: integer coefficient}."""
-    return tuple({tuple(int(t) for t in k): int(v)
-                  for k, v in sp.Poly(ex, *moment_symbols()).terms()}
-                 for ex in _octic_exprs())
+    M = moment_symbols()
+    out = []
+    for ex in _octic_exprs():
+        got = _integer_terms(ex, M)
+        out.append(got if got is not None else
+                   {tuple(int(t) for t in k): int(v)
+                    for k, v in sp.Poly(ex, *M).terms()})
+    return tuple(out)
 
 
 @cache
