@@ -408,7 +408,7 @@ def _data_moments_hp(ctx, rho, lo, hi, n) -> tuple[list, list]:
     (9b) in half angles. The moments are summed in a fixed order; the working
     precision rises until every moment's ball radius is within 2^-prec of the
     sum of its |terms|, so the midpoints are as accurate as the context's own
-    arithmetic would make them. Returns mpf midpoints."""
+    arithmetic would make them. Returns (A..D as Arb balls, mpf moments)."""
     import flint
 
     k = kernels("mpctx")
@@ -452,8 +452,27 @@ def _data_moments_hp(ctx, rho, lo, hi, n) -> tuple[list, list]:
                 raise NumericalError(
                     f"the moments of rho={rho!r}, phi1 in [{lo!r}, {hi!r}] deg, "
                     f"n={n} do not reach {ctx.dps} digits at {flint.ctx.prec} bits")
-            return ([[_to_mpf(ctx, v) for v in col] for col in W],
-                    [_to_mpf(ctx, m) for m in M])
+            return W, [_to_mpf(ctx, m) for m in M]
+        finally:
+            flint.ctx.prec = old
+
+
+def _z_hp(ctx, W, c) -> object:
+    """z = 1/2 sum_i f_i^2 (eq. 10a) from the data W (Arb balls of A..D) with
+    f_i = sum_J c_J J_i (eq. 9), c the mpf coefficients at the point: Arb,
+    a fixed order, 32 guard bits (FLINT precision under the lock)."""
+    import flint
+
+    with certify._FLINT_LOCK:
+        old = flint.ctx.prec
+        try:
+            flint.ctx.prec = ctx.prec + 32
+            cA, cB, cC, cD = (flint.arb(certify.to_fmpq(v)) for v in c)
+            acc = flint.arb(0)
+            for a, b, cc, d in zip(*W, strict=True):
+                f = cA * a + cB * b + cC * cc + cD * d
+                acc += f * f
+            return _to_mpf(ctx, acc) / 2
         finally:
             flint.ctx.prec = old
 
@@ -556,9 +575,7 @@ def _solve_mp_once(rho, lo, hi, n, digits, work):
             hxx, hxy, hyy = k.hess(x, y, M)
             mid = (hxx + hyy) / 2
             rad = ctx.sqrt(((hxx - hyy) / 2) ** 2 + hxy ** 2)
-            cA, cB, cC, cD = k.fc(x, y)
-            f = [ctx.fdot((cA, cB, cC, cD), row) for row in zip(*W, strict=True)]
-            z = ctx.fdot(f, f) / 2
+            z = _z_hp(ctx, W, k.fc(x, y))
             out.append((x, y, float(res), float(z), float(mid - rad),
                         float(mid + rad), not ok, ctx.nstr(x, digits),
                         ctx.nstr(y, digits)))
