@@ -222,6 +222,8 @@ def synthesize_batch(rho, lo_deg, hi_deg, n: int = 40, *, chunk: int = CHUNK,
                                                                       workers, 1)
     N = rho.size
     chunk = max(1, min(chunk, (CHUNK * 1000) // n))  # bound the (chunk, n) arrays
+    if workers > 1:  # a few chunks per thread, so that none waits on the last
+        chunk = min(chunk, max(512, -(-N // (4 * workers))))
     bounds = [(s, min(N, s + chunk)) for s in range(0, N, chunk)]
 
     names = [f.name for f in fields(BatchResult)
