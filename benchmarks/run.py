@@ -122,11 +122,23 @@ def run_all(quick: bool) -> dict:
     rep["profile"] = profile(100 if quick else 300, None)
     rep["profile50"] = profile(10 if quick else 30, 50)
     print("batch (subprocesses) ...", flush=True)
-    sizes = (20_000, 60_000) if not quick else (4_000, 12_000)
+    # both sizes large enough that the chunks are full size on two threads:
+    # the memory slope between them is then the per-case result arrays alone
+    sizes = (40_000, 80_000) if not quick else (4_000, 12_000)
     rep["batch"] = [_sub(["batch", str(n), "2"]) for n in sizes]
+    rep["batch_one_thread"] = _sub(["batch", str(sizes[0]), "1"])
     print("fresh import (subprocesses) ...", flush=True)
     rep["fresh"] = [_sub(["fresh"]) for _ in range(3)]
     return rep
+
+
+def _threads(one: dict, rate: float) -> str:
+    if "syntheses_per_s" not in one:
+        return ""
+    r1 = one["syntheses_per_s"]
+    return (f"; one thread: {r1:,.0f}/s, so the second thread adds "
+            f"{rate / r1 - 1:.0%}: the Python glue between numpy calls holds "
+            "the GIL")
 
 
 def judge(rep: dict) -> list[tuple[str, str, str, bool | None, str]]:
@@ -141,7 +153,8 @@ def judge(rep: dict) -> list[tuple[str, str, str, bool | None, str]]:
               f"{fmt_time(g['fast_stretch_s'])})")
     rows = [("synthesize(digits=None), count proven", target, fmt_time(fast),
              fast <= g["fast_median_s"],
-             "per call: " + ", ".join(top) + f" of {fmt_time(prof.get('total'))}; "
+             "under cProfile, per call: " + ", ".join(top)
+             + f" of {fmt_time(prof.get('total'))}; "
              "numpy's per-call overhead on arrays of one case dominates each stage"),
             ("speed-up over 64-start BFGS, same process",
              f">= {g['speedup_vs_multistart']:g}x", f"{ratio:.0f}x",
@@ -149,7 +162,7 @@ def judge(rep: dict) -> list[tuple[str, str, str, bool | None, str]]:
             ("synthesize(digits=50)", f"<= {fmt_time(g['digits50_median_s'])}",
              fmt_time(rep["digits50"]["median_s"]),
              rep["digits50"]["median_s"] <= g["digits50_median_s"],
-             "per call: " + ", ".join(top50))]
+             "under cProfile, per call: " + ", ".join(top50))]
     ok = [b for b in rep["batch"] if "syntheses_per_s" in b]
     if ok:
         big = ok[-1]
@@ -160,7 +173,8 @@ def judge(rep: dict) -> list[tuple[str, str, str, bool | None, str]]:
                      f"{big['escalated']} of {big['cases']:,} cases reran at 30 "
                      f"digits; per case {fmt_time(2 * big['seconds'] / big['cases'])}"
                      " of core time: the float64 stages on chunks and the "
-                     "1001-point structural error of each chosen minimum"))
+                     "1001-point structural error of each chosen minimum"
+                     + _threads(rep.get("batch_one_thread", {}), rate)))
         if len(ok) > 1:
             a, b = ok[0], ok[-1]
             slope = max(0.0, (b["peak_rss_mib"] - a["peak_rss_mib"])
@@ -209,9 +223,15 @@ def markdown(rep: dict, rows) -> str:
               f"{'found' if ms['found_global_minimum'] else 'missed'} the global "
               "minimum, and it cannot prove that no critical point was missed.", "",
               "## Where the time goes: synthesize(digits=None), per call", "",
+              "Cumulative time per stage under cProfile, whose overhead inflates "
+              "Python-heavy stages: the shares matter, the median above is the "
+              "time.", "",
               "| stage | time |", "|---|---|"]
     lines += [f"| {k} | {fmt_time(v)} |" for k, v in rep["profile"]]
     lines += ["", "## Where the time goes: synthesize(digits=50), per call", "",
+              "Cumulative time per stage under cProfile, whose overhead inflates "
+              "Python-heavy stages: the shares matter, the median above is the "
+              "time.", "",
               "| stage | time |", "|---|---|"]
     lines += [f"| {k} | {fmt_time(v)} |" for k, v in rep["profile50"]]
     lines += ["", "## Batch runs", "", "| cases | seconds | per second | escalated "

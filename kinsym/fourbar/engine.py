@@ -488,31 +488,53 @@ def _moments_mp(ctx, p1, p2, W=None) -> list:
     return [ctx.fdot(W[i], W[j]) for i in range(4) for j in range(i, 4)]
 
 
+def _newton_real(prec: int, p: list, seeds: list[float]) -> list:
+    """Newton on the polynomial p (mpf, highest first) from each float seed, in
+    Arb midpoint arithmetic at ``prec`` bits (FLINT precision under the lock):
+    the converged roots (step <= 2^(8 - prec) (1 + |x|)) as exact balls."""
+    import flint
+
+    A = flint.arb
+    out = []
+    with certify._FLINT_LOCK:
+        old = flint.ctx.prec
+        try:
+            flint.ctx.prec = prec
+            P = [A(certify.to_fmpq(t)) for t in p]
+            tol = A(2) ** (8 - prec)
+            for seed in seeds:
+                xv = A(seed)
+                for _ in range(200):
+                    v, dv = P[0], A(0)
+                    for t in P[1:]:
+                        dv = dv * xv + v
+                        v = v * xv + t
+                    dv = dv.mid()
+                    if dv == 0:
+                        break
+                    step = (v.mid() / dv).mid()
+                    xv = (xv - step).mid()
+                    if abs(step) <= tol * (1 + abs(xv)):
+                        out.append(xv)
+                        break
+        finally:
+            flint.ctx.prec = old
+    return out
+
+
 def _x_mp(ctx, y, M) -> list:
     """Real roots x of the cubic (12) at y where (13) nearly vanishes: float
-    seeds refined by Newton on (12) in the context's precision."""
+    seeds refined by Newton on (12) at the context's precision (in Arb)."""
     c = kernels("mpctx").cubics(y, M)
     p, q = c[:4], c[4:]
     while p and p[0] == 0:
         p = p[1:]
     if len(p) < 2:
         return []
-    tol = ctx.mpf(2) ** (8 - ctx.prec)
-    xs = []
     big = max(abs(t) for t in p)
-    for z0 in np.roots([float(t / big) for t in p]):
-        if abs(z0.imag) > 1e-3 * (1 + abs(z0)):
-            continue  # a clear complex pair: no real x here
-        xv = ctx.mpf(float(z0.real))
-        for _ in range(200):
-            v, dv = ctx.polyval(p, xv, derivative=True)
-            if dv == 0:
-                break
-            step = v / dv
-            xv -= step
-            if abs(step) <= tol * (1 + abs(xv)):
-                xs.append(xv)
-                break
+    seeds = [float(z0.real) for z0 in np.roots([float(t / big) for t in p])
+             if abs(z0.imag) <= 1e-3 * (1 + abs(z0))]  # else a clear complex pair
+    xs = [_to_mpf(ctx, v) for v in _newton_real(ctx.prec, p, seeds)]
     rel = []
     for xv in xs:
         qv = abs(ctx.polyval(q, xv))
