@@ -548,23 +548,38 @@ def _x_mp(ctx, y, M) -> list:
 
 
 def _newton_mp(ctx, x, y, M, digits: int, iters: int = 60):
+    """Newton on (11a)-(11b) from (x, y) to ``digits`` digits, in Arb
+    midpoint arithmetic at the context's precision (FLINT precision under the
+    lock). Returns mpf (x, y, residual max |grad z|) and whether it converged."""
+    import flint
+
     k = kernels("mpctx")
-    tol = ctx.mpf(10) ** (-digits)
+    A = flint.arb
     ok = False
-    for _ in range(iters):
-        gx, gy = k.grad(x, y, M)
-        hxx, hxy, hyy = k.hess(x, y, M)
-        det = hxx * hyy - hxy * hxy
-        if det == 0:
-            break
-        dx = (-gx * hyy + gy * hxy) / det
-        dy = (gx * hxy - gy * hxx) / det
-        x, y = x + dx, y + dy
-        if abs(dx) <= tol * (1 + abs(x)) and abs(dy) <= tol * (1 + abs(y)):
-            ok = True
-            break
-    gx, gy = k.grad(x, y, M)
-    return x, y, max(abs(gx), abs(gy)), ok
+    with certify._FLINT_LOCK:
+        old = flint.ctx.prec
+        try:
+            flint.ctx.prec = ctx.prec
+            X, Y = A(certify.to_fmpq(x)), A(certify.to_fmpq(y))
+            Ma = [A(certify.to_fmpq(m)) for m in M]
+            tol = (A(10) ** (-digits)).mid()
+            for _ in range(iters):
+                gx, gy = (v.mid() for v in k.grad(X, Y, Ma))
+                hxx, hxy, hyy = (v.mid() for v in k.hess(X, Y, Ma))
+                det = (hxx * hyy - hxy * hxy).mid()
+                if det == 0:
+                    break
+                dx = ((-gx * hyy + gy * hxy) / det).mid()
+                dy = ((gx * hxy - gy * hxx) / det).mid()
+                X, Y = (X + dx).mid(), (Y + dy).mid()
+                if abs(dx) <= tol * (1 + abs(X)) and abs(dy) <= tol * (1 + abs(Y)):
+                    ok = True
+                    break
+            gx, gy = (v.mid() for v in k.grad(X, Y, Ma))
+            res = max(abs(gx), abs(gy))
+            return _to_mpf(ctx, X), _to_mpf(ctx, Y), _to_mpf(ctx, res), ok
+        finally:
+            flint.ctx.prec = old
 
 
 def _solve_mp_once(rho, lo, hi, n, digits, work):
