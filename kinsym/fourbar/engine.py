@@ -114,6 +114,13 @@ class Solution:
 
 
 def _cols(vals, shape) -> np.ndarray:
+    """Kernel outputs (arrays of ``shape`` or constants) stacked: (k, *shape)."""
+    try:
+        a = np.array(vals, dtype=float)
+        if a.shape == (len(vals), *shape):
+            return a
+    except ValueError:  # a constant among the arrays
+        pass
     return np.array([np.broadcast_to(np.asarray(v, dtype=float), shape)
                      for v in vals])
 
@@ -215,8 +222,9 @@ def newton(x: np.ndarray, y: np.ndarray, Mk: list) -> tuple:
         idx = np.flatnonzero(act)
         if idx.size == 0:
             break
-        Mi = [m[idx] for m in Mk]
-        xi, yi = x[idx], y[idx]
+        full = idx.size == x.size  # every point still moving: no gathers
+        Mi = Mk if full else [m[idx] for m in Mk]
+        xi, yi = (x, y) if full else (x[idx], y[idx])
         gx, gy, hxx, hxy, hyy = _cols(k.newton(xi, yi, Mi), xi.shape)
         det = hxx * hyy - hxy * hxy
         sing = ~(det != 0) | ~np.isfinite(det)
@@ -386,6 +394,89 @@ def _phi_mp(ctx, rho, lo, hi, n):
     return p1, [k.phi2(v, r) for v in p1]
 
 
+def _to_mpf(ctx, a):
+    m, e = a.mid().man_exp()
+    return ctx.mpf((int(m), int(e)))
+
+
+def _data_moments_hp(ctx, rho, lo, hi, n) -> tuple[list, list]:
+    """A..D (4 lists of n) and the ten moments at the context's precision,
+    from the decimals, in Arb ball arithmetic (FLINT precision set under the
+    lock, restored after). Per point one cos/sin of phi1/2; phi2 of (3a) is
+    atan2(v, u), with u > 0 on the validated range (|phi2| < 90 deg), so its
+    half-angle cos and sin are algebraic in (u, v); the data kernel is eq.
+    (9b) in half angles. The moments are summed in a fixed order; the working
+    precision rises until every moment's ball radius is within 2^-prec of the
+    sum of its |terms|, so the midpoints are as accurate as the context's own
+    arithmetic would make them. Returns (A..D as Arb balls, mpf moments)."""
+    import flint
+
+    k = kernels("mpctx")
+    A = flint.arb
+    extra = 32
+    with certify._FLINT_LOCK:
+        old = flint.ctx.prec
+        try:
+            for _ in range(6):
+                flint.ctx.prec = ctx.prec + extra
+                lo_, hi_, r = A(repr(lo)), A(repr(hi)), A(repr(rho))
+                step = (hi_ - lo_) / (n - 1)
+                to_half = A.pi() / 360
+                rows = []
+                for i in range(n):
+                    s1, c1 = ((lo_ + i * step) * to_half).sin_cos()
+                    v, u = k.phi2_dir(c1 * c1 - s1 * s1, 2 * s1 * c1, r)
+                    if u > 0:
+                        h = (u * u + v * v).sqrt()
+                        c2 = ((1 + u / h) / 2).sqrt()
+                        s2 = v / (2 * h * c2)
+                    else:  # outside the validated range: the angle itself
+                        s2, c2 = (A.atan2(v, u) / 2).sin_cos()
+                    rows.append(k.data_half(c1, s1, c2, s2))
+                W = list(zip(*rows, strict=True))
+                M, size = [], []
+                for a in range(4):
+                    for b in range(a, 4):
+                        acc, mag = A(0), A(0)
+                        for p, q in zip(W[a], W[b], strict=True):
+                            t = p * q
+                            acc += t
+                            mag += abs(t)
+                        M.append(acc)
+                        size.append(mag.mid())
+                tol = A(2) ** (-ctx.prec)
+                if all(m.rad() <= tol * z for m, z in zip(M, size, strict=True)):
+                    break
+                extra *= 2
+            else:
+                raise NumericalError(
+                    f"the moments of rho={rho!r}, phi1 in [{lo!r}, {hi!r}] deg, "
+                    f"n={n} do not reach {ctx.dps} digits at {flint.ctx.prec} bits")
+            return W, [_to_mpf(ctx, m) for m in M]
+        finally:
+            flint.ctx.prec = old
+
+
+def _z_hp(ctx, W, c) -> object:
+    """z = 1/2 sum_i f_i^2 (eq. 10a) from the data W (Arb balls of A..D) with
+    f_i = sum_J c_J J_i (eq. 9), c the mpf coefficients at the point: Arb,
+    a fixed order, 32 guard bits (FLINT precision under the lock)."""
+    import flint
+
+    with certify._FLINT_LOCK:
+        old = flint.ctx.prec
+        try:
+            flint.ctx.prec = ctx.prec + 32
+            cA, cB, cC, cD = (flint.arb(certify.to_fmpq(v)) for v in c)
+            acc = flint.arb(0)
+            for a, b, cc, d in zip(*W, strict=True):
+                f = cA * a + cB * b + cC * cc + cD * d
+                acc += f * f
+            return _to_mpf(ctx, acc) / 2
+        finally:
+            flint.ctx.prec = old
+
+
 def _data_mp(p1, p2) -> list:
     k = kernels("mpctx")
     return list(zip(*[k.data(a, b) for a, b in zip(p1, p2, strict=True)],
@@ -394,35 +485,56 @@ def _data_mp(p1, p2) -> list:
 
 def _moments_mp(ctx, p1, p2, W=None) -> list:
     W = _data_mp(p1, p2) if W is None else W
-    return [ctx.fsum(u * v for u, v in zip(W[i], W[j], strict=True))
-            for i in range(4) for j in range(i, 4)]
+    return [ctx.fdot(W[i], W[j]) for i in range(4) for j in range(i, 4)]
+
+
+def _newton_real(prec: int, p: list, seeds: list[float]) -> list:
+    """Newton on the polynomial p (mpf, highest first) from each float seed, in
+    Arb midpoint arithmetic at ``prec`` bits (FLINT precision under the lock):
+    the converged roots (step <= 2^(8 - prec) (1 + |x|)) as exact balls."""
+    import flint
+
+    A = flint.arb
+    out = []
+    with certify._FLINT_LOCK:
+        old = flint.ctx.prec
+        try:
+            flint.ctx.prec = prec
+            P = [A(certify.to_fmpq(t)) for t in p]
+            tol = A(2) ** (8 - prec)
+            for seed in seeds:
+                xv = A(seed)
+                for _ in range(200):
+                    v, dv = P[0], A(0)
+                    for t in P[1:]:
+                        dv = dv * xv + v
+                        v = v * xv + t
+                    dv = dv.mid()
+                    if dv == 0:
+                        break
+                    step = (v.mid() / dv).mid()
+                    xv = (xv - step).mid()
+                    if abs(step) <= tol * (1 + abs(xv)):
+                        out.append(xv)
+                        break
+        finally:
+            flint.ctx.prec = old
+    return out
 
 
 def _x_mp(ctx, y, M) -> list:
     """Real roots x of the cubic (12) at y where (13) nearly vanishes: float
-    seeds refined by Newton on (12) in the context's precision."""
+    seeds refined by Newton on (12) at the context's precision (in Arb)."""
     c = kernels("mpctx").cubics(y, M)
     p, q = c[:4], c[4:]
     while p and p[0] == 0:
         p = p[1:]
     if len(p) < 2:
         return []
-    tol = ctx.mpf(2) ** (8 - ctx.prec)
-    xs = []
     big = max(abs(t) for t in p)
-    for z0 in np.roots([float(t / big) for t in p]):
-        if abs(z0.imag) > 1e-3 * (1 + abs(z0)):
-            continue  # a clear complex pair: no real x here
-        xv = ctx.mpf(float(z0.real))
-        for _ in range(200):
-            v, dv = ctx.polyval(p, xv, derivative=True)
-            if dv == 0:
-                break
-            step = v / dv
-            xv -= step
-            if abs(step) <= tol * (1 + abs(xv)):
-                xs.append(xv)
-                break
+    seeds = [float(z0.real) for z0 in np.roots([float(t / big) for t in p])
+             if abs(z0.imag) <= 1e-3 * (1 + abs(z0))]  # else a clear complex pair
+    xs = [_to_mpf(ctx, v) for v in _newton_real(ctx.prec, p, seeds)]
     rel = []
     for xv in xs:
         qv = abs(ctx.polyval(q, xv))
@@ -436,31 +548,44 @@ def _x_mp(ctx, y, M) -> list:
 
 
 def _newton_mp(ctx, x, y, M, digits: int, iters: int = 60):
+    """Newton on (11a)-(11b) from (x, y) to ``digits`` digits, in Arb
+    midpoint arithmetic at the context's precision (FLINT precision under the
+    lock). Returns mpf (x, y, residual max |grad z|) and whether it converged."""
+    import flint
+
     k = kernels("mpctx")
-    tol = ctx.mpf(10) ** (-digits)
+    A = flint.arb
     ok = False
-    for _ in range(iters):
-        gx, gy = k.grad(x, y, M)
-        hxx, hxy, hyy = k.hess(x, y, M)
-        det = hxx * hyy - hxy * hxy
-        if det == 0:
-            break
-        dx = (-gx * hyy + gy * hxy) / det
-        dy = (gx * hxy - gy * hxx) / det
-        x, y = x + dx, y + dy
-        if abs(dx) <= tol * (1 + abs(x)) and abs(dy) <= tol * (1 + abs(y)):
-            ok = True
-            break
-    gx, gy = k.grad(x, y, M)
-    return x, y, max(abs(gx), abs(gy)), ok
+    with certify._FLINT_LOCK:
+        old = flint.ctx.prec
+        try:
+            flint.ctx.prec = ctx.prec
+            X, Y = A(certify.to_fmpq(x)), A(certify.to_fmpq(y))
+            Ma = [A(certify.to_fmpq(m)) for m in M]
+            tol = (A(10) ** (-digits)).mid()
+            for _ in range(iters):
+                gx, gy = (v.mid() for v in k.grad(X, Y, Ma))
+                hxx, hxy, hyy = (v.mid() for v in k.hess(X, Y, Ma))
+                det = (hxx * hyy - hxy * hxy).mid()
+                if det == 0:
+                    break
+                dx = ((-gx * hyy + gy * hxy) / det).mid()
+                dy = ((gx * hxy - gy * hxx) / det).mid()
+                X, Y = (X + dx).mid(), (Y + dy).mid()
+                if abs(dx) <= tol * (1 + abs(X)) and abs(dy) <= tol * (1 + abs(Y)):
+                    ok = True
+                    break
+            gx, gy = (v.mid() for v in k.grad(X, Y, Ma))
+            res = max(abs(gx), abs(gy))
+            return _to_mpf(ctx, X), _to_mpf(ctx, Y), _to_mpf(ctx, res), ok
+        finally:
+            flint.ctx.prec = old
 
 
 def _solve_mp_once(rho, lo, hi, n, digits, work):
     k = kernels("mpctx")
     with mp_context(work + 10) as ctx:
-        p1, p2 = _phi_mp(ctx, rho, lo, hi, n)
-        W = _data_mp(p1, p2)
-        M = _moments_mp(ctx, p1, p2, W)
+        W, M = _data_moments_hp(ctx, rho, lo, hi, n)
         degree, roots, r0z = certify.isolate(M, int(3.4 * (work + 10)) + 32)
         cert = certify.certify_from_roots(degree, roots, r0z, M)
         pts, all_ok = [], True
@@ -487,9 +612,7 @@ def _solve_mp_once(rho, lo, hi, n, digits, work):
             hxx, hxy, hyy = k.hess(x, y, M)
             mid = (hxx + hyy) / 2
             rad = ctx.sqrt(((hxx - hyy) / 2) ** 2 + hxy ** 2)
-            cA, cB, cC, cD = k.fc(x, y)
-            z = ctx.fsum((cA * a + cB * b + cC * cc + cD * d) ** 2
-                         for a, b, cc, d in zip(*W, strict=True)) / 2
+            z = _z_hp(ctx, W, k.fc(x, y))
             out.append((x, y, float(res), float(z), float(mid - rad),
                         float(mid + rad), not ok, ctx.nstr(x, digits),
                         ctx.nstr(y, digits)))
