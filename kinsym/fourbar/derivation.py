@@ -116,7 +116,11 @@ class FourBarDerivation:
 
 
 def _rat(rng: random.Random, lo: int = -999, hi: int = 999) -> sp.Rational:
-    return sp.Rational(rng.randint(lo, hi), rng.randint(1, 999))
+    # never 0: a zero moment or coordinate would hide every term it multiplies
+    p = 0
+    while p == 0:
+        p = rng.randint(lo, hi)
+    return sp.Rational(p, rng.randint(1, 999))
 
 
 def _fail(what: str) -> None:
