@@ -34,6 +34,21 @@ def test_notebook_is_on_the_kinsym_kernel_and_checkable(path):
     assert _script().problems(path) == []
 
 
+# nbval compares every output type but image/png; a GIF is encoded
+# differently on another machine (seen on a fresh clone), so its cell must not
+# be compared.
+UNSTABLE = ("image/gif",)
+
+
+@pytest.mark.parametrize("path", ALL, ids=lambda p: p.name)
+def test_cells_with_machine_dependent_outputs_are_not_compared(path):
+    for cell in json.loads(path.read_text(encoding="utf-8"))["cells"]:
+        mimes = {k for o in cell.get("outputs", []) for k in o.get("data", {})}
+        if mimes & set(UNSTABLE):
+            lines = [ln.strip() for ln in "".join(cell["source"]).splitlines()]
+            assert "# NBVAL_IGNORE_OUTPUT" in lines, "".join(cell["source"])[:80]
+
+
 def test_sanitize_file_replaces_only_volatile_parts():
     from nbval.plugin import get_sanitize_patterns
 
