@@ -3,6 +3,7 @@ with the printed eqs. (19a), (20) (references only)."""
 
 import dataclasses
 
+import _derivation_paths as paths
 import pytest
 import sympy as sp
 
@@ -12,32 +13,11 @@ from kinsym.focal import derive_focal
 
 @pytest.fixture(scope="module")
 def fresh():
-    """The fresh path: KINSYM_NO_CACHE=1 derives and validates."""
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setenv("KINSYM_NO_CACHE", "1")
-        der.derivation.cache_clear()
-        try:
-            return der.derivation()
-        finally:
-            der.derivation.cache_clear()
+    return paths.fresh(der)
 
 
 def test_cached_path_validates_and_equals_fresh(fresh, tmp_path, monkeypatch):
-    monkeypatch.setenv("KINSYM_CACHE_DIR", str(tmp_path))
-    monkeypatch.delenv("KINSYM_NO_CACHE", raising=False)
-    monkeypatch.setattr(der, "_derive", lambda: fresh)
-    der.derivation.cache_clear()
-    try:
-        written = der.derivation()  # writes the cache, validates
-        assert len(list(tmp_path.glob("focal-*.json"))) == 1
-        der.derivation.cache_clear()
-        loaded = der.derivation()  # loads from disk, validates
-    finally:
-        der.derivation.cache_clear()
-    assert loaded is not fresh
-    loaded.validate()
-    for obj in (written, loaded):
-        assert obj.exprs() == fresh.exprs()
+    paths.check_cached_path(der, "focal", fresh, tmp_path, monkeypatch)
 
 
 def test_a_broken_identity_is_named(fresh):

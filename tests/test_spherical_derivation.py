@@ -3,6 +3,7 @@ with the printed eqs. (31), (32), (34) and mobility conditions (references)."""
 
 import dataclasses
 
+import _derivation_paths as paths
 import pytest
 import sympy as sp
 
@@ -13,32 +14,11 @@ from kinsym.symbols import a, b, phi1, rho
 
 @pytest.fixture(scope="module")
 def fresh():
-    """The fresh path: KINSYM_NO_CACHE=1 derives and validates."""
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setenv("KINSYM_NO_CACHE", "1")
-        d.derivation.cache_clear()
-        try:
-            return d.derivation()
-        finally:
-            d.derivation.cache_clear()
+    return paths.fresh(d)
 
 
 def test_cached_path_validates_and_equals_fresh(fresh, tmp_path, monkeypatch):
-    monkeypatch.setenv("KINSYM_CACHE_DIR", str(tmp_path))
-    monkeypatch.delenv("KINSYM_NO_CACHE", raising=False)
-    monkeypatch.setattr(d, "_derive", lambda: fresh)
-    d.derivation.cache_clear()
-    try:
-        written = d.derivation()  # writes the cache, validates
-        assert len(list(tmp_path.glob("spherical-*.json"))) == 1
-        d.derivation.cache_clear()
-        loaded = d.derivation()  # loads from disk, validates
-    finally:
-        d.derivation.cache_clear()
-    assert loaded is not fresh
-    loaded.validate()
-    for obj in (written, loaded):
-        assert obj.exprs() == fresh.exprs()
+    paths.check_cached_path(d, "spherical", fresh, tmp_path, monkeypatch)
 
 
 def test_a_broken_identity_is_named(fresh):
@@ -67,8 +47,9 @@ def test_planar_limit_is_freudenstein():
 
 def test_mobility_matches_printed_conditions_and_is_convex():
     m = d.mobility()
-    assert sp.expand(m["in_plus"] - m["printed_in_1"]) == 0
-    assert sp.expand(m["in_minus"] - m["printed_in_2"]) == 0
+    printed_in_1, printed_in_2 = derive_io.printed_mobility()
+    assert sp.expand(m["in_plus"] - printed_in_1) == 0
+    assert sp.expand(m["in_minus"] - printed_in_2) == 0
     assert sp.expand(m["lead_in"] - (d.k2**2 + 1 - d.k3**2)) == 0
     # with k3 = cos(alpha1) the leading coefficient is k2^2 + sin^2(alpha1) > 0
     lead = m["lead_in"].subs(d.k3, sp.cos(d.alpha1))
@@ -79,8 +60,8 @@ def test_vehicle_curvature_and_steering_condition():
     v = d.vehicle()
     assert sp.simplify(v["kappa"] * v["R"] - 1) == 0
     assert sp.simplify(derive_vehicle.printed_31() - v["R"]) == 0
-    assert sp.simplify(v["printed_32"] - v["R"]) == 0  # erratum E-S1
-    assert sp.simplify(v["printed_32"] - v["kappa"]) != 0
+    assert sp.simplify(derive_vehicle.printed_32() - v["R"]) == 0  # erratum E-S1
+    assert sp.simplify(derive_vehicle.printed_32() - v["kappa"]) != 0
     # (3a): cot(phi1) - cot(phi2) = rho
     assert sp.simplify(1 / sp.tan(phi1) - v["cot_phi2"] - b / a) == 0
     assert rho.is_positive

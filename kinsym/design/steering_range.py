@@ -11,8 +11,8 @@ from __future__ import annotations
 from functools import cache
 
 import numpy as np
-import sympy as sp
 
+from kinsym.derived import kernel
 from kinsym.design.derive import delta, range_ends
 from kinsym.symbols import rho as rho_sym
 
@@ -24,8 +24,7 @@ MAX_INNER_RANGE = (0.0, 89.0)  # deg, open: the inner wheel stays short of 90
 @cache
 def _hi_kernel():
     """hi(delta, rho) in rad; arguments rad and dimensionless, broadcast."""
-    return sp.lambdify((delta, rho_sym), range_ends()[1], modules="numpy",
-                       cse=True)
+    return kernel((delta, rho_sym), range_ends()[1])
 
 
 def range_for_max_inner(rho, max_inner_deg) -> tuple[np.ndarray, np.ndarray]:

@@ -37,7 +37,7 @@ from kinsym.spherical.derive_io import (
     printed_k,
     x_,
 )
-from kinsym.spherical.derive_vehicle import kappa, printed_31, printed_32
+from kinsym.spherical.derive_vehicle import kappa
 
 __all__ = [
     "alpha1", "alpha2", "alpha3", "alpha4", "k1", "k2", "k3", "k4", "Th", "Ga",
@@ -83,11 +83,11 @@ def derivation() -> SphericalDerivation:
 
 
 def vehicle() -> dict[str, sp.Expr]:
-    """Eqs. (31)-(32) as derived, with the printed forms as references."""
+    """Eqs. (31)-(32) as derived (the printed forms, references only, are
+    :func:`kinsym.spherical.derive_vehicle.printed_31` and ``printed_32``)."""
     v = derivation().vehicle
     return {"R": v.R, "kappa": v.kappa, "cot_phi2": v.cot_phi2,
-            "phi1_of_kappa": v.phi1_of_kappa, "printed_31": printed_31(),
-            "printed_32": printed_32(), "rho": symbols.rho}
+            "phi1_of_kappa": v.phi1_of_kappa, "rho": symbols.rho}
 
 
 def k_definitions() -> dict[str, sp.Expr]:
@@ -104,11 +104,10 @@ def planar_limit() -> dict[str, sp.Expr]:
 
 
 def mobility() -> dict[str, sp.Expr]:
-    """Crank conditions g(+-1) <= 0 as derived, and the printed ones."""
+    """Crank conditions g(+-1) <= 0 as derived (the printed ones, references
+    only: :func:`kinsym.spherical.derive_io.printed_mobility`)."""
     m = derivation().mobility
-    p1, p2 = derive_io.printed_mobility()
     return {"g_in": m.g_in, "g_out": m.g_out, "lead_in": m.lead_in,
             "lead_out": m.lead_out,
             **dict(zip(("in_plus", "in_minus", "out_plus", "out_minus"), m.ends,
-                       strict=True)),
-            "printed_in_1": p1, "printed_in_2": p2}
+                       strict=True))}

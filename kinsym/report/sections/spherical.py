@@ -11,7 +11,7 @@ import sympy as sp
 from kinsym.fourbar import paper
 from kinsym.report.records import Comparison, Erratum, Figure
 from kinsym.spherical import derivation as d
-from kinsym.spherical import quality
+from kinsym.spherical import derive_vehicle, quality
 from kinsym.spherical.offsets import linkage_at, optimize_offsets
 from kinsym.spherical.pairs import K_PAPER, io_pairs, transmission_ratio
 from kinsym.spherical.synthesis import (
@@ -200,7 +200,7 @@ def comparisons() -> list[Comparison]:
 def errata() -> list[Erratum]:
     pairs, t2, t3, p2, p3, atp, alts, slip = _results()
     v = d.vehicle()
-    r32 = sp.simplify(v["printed_32"] - v["R"])
+    r32 = sp.simplify(derive_vehicle.printed_32() - v["R"])
     m = p3.mobility
     a2, a3 = alts["t2"], alts["t3"]
     return [

@@ -1,0 +1,36 @@
+"""The fresh and cached paths of a section's derivation (Secs. 3 and 4), shared
+by their tests: ``module`` has ``derivation()`` (cached) and ``_derive()``."""
+
+from __future__ import annotations
+
+import pytest
+
+
+def fresh(module):
+    """The fresh path: KINSYM_NO_CACHE=1 derives and validates."""
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("KINSYM_NO_CACHE", "1")
+        module.derivation.cache_clear()
+        try:
+            return module.derivation()
+        finally:
+            module.derivation.cache_clear()
+
+
+def check_cached_path(module, name: str, fresh_obj, tmp_path, monkeypatch) -> None:
+    """Written, then loaded from disk: both validate and equal the fresh one."""
+    monkeypatch.setenv("KINSYM_CACHE_DIR", str(tmp_path))
+    monkeypatch.delenv("KINSYM_NO_CACHE", raising=False)
+    monkeypatch.setattr(module, "_derive", lambda: fresh_obj)
+    module.derivation.cache_clear()
+    try:
+        written = module.derivation()  # writes the cache, validates
+        assert len(list(tmp_path.glob(f"{name}-*.json"))) == 1
+        module.derivation.cache_clear()
+        loaded = module.derivation()  # loads from disk, validates
+    finally:
+        module.derivation.cache_clear()
+    assert loaded is not fresh_obj
+    loaded.validate()
+    for obj in (written, loaded):
+        assert obj.exprs() == fresh_obj.exprs()
