@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import matplotlib
 import nbformat
+import numpy as np
 import pytest
 
 from kinsym import cli
@@ -59,47 +63,142 @@ def test_flags_and_counts():
     assert build.admits_unexplained(a.comparisons[3])
 
 
+def _row(md: str, quantity: str) -> str:
+    """The comparison-table line whose quantity cell is ``quantity``."""
+    return next(L for L in md.splitlines() if L.startswith("| <a id=")
+                and f"| {quantity} |" in L)
+
+
+def _chapter(md: str, heading: str) -> str:
+    return md.split(f"\n## {heading}\n", 1)[1].split("\n## ", 1)[0]
+
+
 def test_notes_numbered_once_and_cited():
     secs = _sections()
     notes = build.number_notes(secs)
     assert notes == {ASSUMED: 1, LONG: 2}  # short notes stay in their rows
     md = build.render_markdown(secs)
     assert md.count(ASSUMED[1:]) == 1 and md.count(LONG[1:]) == 1
-    assert md.count("[N1](#note-1)") == 3  # two rows of two sections cite it
-    assert md.count("[N2](#note-2)") == 4  # two rows, twice each (table, list)
-    row = next(L for L in md.splitlines() if L.startswith("| z off, explained"))
-    assert "[E1](#erratum-e1)" in row
+    rows = [L for L in md.splitlines() if L.startswith("| <a id=")]
+    assert sum("[N1](#note-1)" in L for L in rows) == 2  # two rows, two sections
+    assert sum("[N2](#note-2)" in L for L in rows) == 2
+    assert "[E1](#erratum-e1)" in _row(md, "z off, explained")
 
 
 def test_verdict_rule_visible():
     md = build.render_markdown(_sections())
-    top = md.split("## Summary", 1)[0]
-    assert "How to read the verdicts" in top and "half a unit" in top
-    row = next(L for L in md.splitlines() if L.startswith("| x match"))
+    guide = _chapter(md, "How to read the verdicts")
+    assert "half a unit" in guide and "round-off" in guide
+    row = _row(md, "x match")
     assert '<span class="v-match">match</span>' in row and "&lt;= 5e-05" in row
-    row = next(L for L in md.splitlines() if L.startswith("| y off by 2 %"))
-    assert "2 % &gt; 0.5 %" in row
+    assert "2 % &gt; 0.5 %" in _row(md, "y off by 2 %")
     close = Comparison("2", "c", "r", 100.0, 100.3, 1)
     assert close.verdict == "close" and "0.3 % <= 0.5 %" in build._rule(close)
+
+
+def test_headline_and_contents_at_the_top(fake_sections):
+    md = build.render_markdown(_sections())
+    head = md.split("\n## Contents\n", 1)[0]
+    assert "## What reproduces" in head and "## Sec." not in head
+    assert ("Of the 8 numbers compared with the paper, 2 reproduce to the digits "
+            "the paper prints (match) and 0 within 0.5 % (close); 6 differ.") in head
+    assert ("Of the 6 rows that differ or are off by more than 0.5 %, 4 are "
+            "explained by an erratum or a note and 1 honestly noted as "
+            "unexplained; **1 carry no note at all**.") in head
+    assert "| [Sec. 2](#sec-2) | ok | 7 | 1 | 0 | 6 | 2 (**1 no note**) | 1 |" in head
+    assert "| [Extension A](#sec-ext-a) | error |" in head
+    assert "| [Sec. 3](#sec-3) | ok | 1 | 1 | 0 | 0 | 0 | 1 |" in head
+    assert "Every number of [Sec. 3](#sec-3) matches." in head
+    assert "| **total** |  | 8 | 2 | 0 | 6 | 2 | 2 |" in head
+    toc = _chapter(md, "Contents")
+    for s in _sections():
+        assert f"(#sec-{s.number})" in toc
+    # every internal link of the report has its anchor
+    targets = set(re.findall(r"\]\(#([\w-]+)\)", md))
+    anchors = set(re.findall(r'<a id="([\w-]+)"></a>', md))
+    assert targets and targets <= anchors, targets - anchors
+
+
+def test_integers_booleans_and_round_off_printed_as_such():
+    rows = [
+        Comparison("2", "roots", "p. 1", 4, 4, 0),
+        Comparison("2", "roots, one lost", "p. 1", 4, 3, 0),
+        Comparison("4", "is a crank", "p. 2", True, False, 0),
+        Comparison("4", "also a crank", "p. 2", True, np.bool_(True), 0),
+        Comparison("3", "angle", "p. 3", 30.0, 30.000000000000004, 0),
+        Comparison("3", "tiny close", "p. 4", 49.2807, 49.280543, 4),
+        Comparison("3", "negative zero", "p. 5", -0.0, -0.0, 2),
+        Comparison("3", "tiny match", "p. 6", 15.2971, 15.2970999999, 4),
+    ]
+    assert [c.kind for c in rows] == ["count", "count", "flag", "flag", "real",
+                                      "real", "real", "real"]
+    sec = build.Section("2", "fake", "Numbers", "Sec. 2", comparisons=rows)
+    md = build.render_markdown([sec])
+    assert "| roots | p. 1 | 4 | 4 | 0 |" in _row(md, "roots")
+    assert "| 4 | 3 | -1 (-25 %) |" in _row(md, "roots, one lost")
+    assert "| yes | no | opposite |" in _row(md, "is a crank")
+    assert "| yes | yes | same |" in _row(md, "also a crank")
+    assert "| 30 | 30.00 | 0 |" in _row(md, "angle")  # no 3.553e-15
+    assert "e-15" not in md and "e-16" not in md
+    assert "(-0.00032 %)" in _row(md, "tiny close")
+    assert "-0.000 %" not in md and "+0.000 %" not in md
+    assert "| 0.00 | 0.0000 | 0 |" in _row(md, "negative zero")
+    assert "-0.00" not in _row(md, "negative zero")
+    assert "| 15.2971 | 15.297100 | 0 |" in _row(md, "tiny match")
+    assert "4.00" not in md and "1.00" not in md
+
+
+def test_differences_link_rows_instead_of_copying_them():
+    md = build.render_markdown(_sections())
+    diffs = _chapter(md, "Differences and their explanations")
+    assert "6 rows differ or are off by more than 0.5 %: 4 explained, 1 noted as " \
+        "unexplained, 1 without a note" in diffs
+    assert "**UNEXPLAINED**: 1 row ([2](#c-2-2))" in diffs
+    assert "[E1](#erratum-e1): 1 row ([3](#c-2-3))" in diffs
+    assert "[N2](#note-2): 2 rows ([6](#c-2-6), [7](#c-2-7))" in diffs
+    for q in ("y off by 2 %", "z off, explained", "102.0"):
+        assert q not in diffs  # no row is repeated
+    assert '<a id="c-2-2"></a>2' in _row(md, "y off by 2 %")
+
+
+def test_table_writer():
+    from kinsym.report.tables import Raw, table
+
+    L = table(("a", "b|c"), [(1, "x*y"), (Raw("[l](#t)"), "<z>")], "lr")
+    assert L == ["| a | b\\|c |", "|---|---:|", "| 1 | x\\*y |",
+                 "| [l](#t) | &lt;z&gt; |"]
+    with pytest.raises(ValueError, match="2 cells"):
+        table(("a", "b", "c"), [(1, 2)])
+    with pytest.raises(ValueError, match="align"):
+        table(("a",), [], "x")
+
+
+def test_report_has_one_table_writer():
+    """Every Markdown table row of the report package comes from tables.py."""
+    import kinsym.report as pkg
+
+    root = Path(pkg.__file__).parent
+    for p in root.rglob("*.py"):
+        if p.name == "tables.py":
+            continue
+        text = p.read_text(encoding="utf-8")
+        assert not re.search(r"""["']\|-{3}""", text), p
+        assert not re.search(r"""f?["']\| \{""", text), p
 
 
 def test_report_markdown_and_html(tmp_path, fake_sections):
     res = build.write_report(tmp_path)
     md = res.markdown.read_text()
     assert [c.quantity for c in res.unexplained] == ["y off by 2 %"]
-    row = next(L for L in md.splitlines() if L.startswith("| y off by 2 %"))
+    row = _row(md, "y off by 2 %")
     assert row.rstrip().endswith("| **UNEXPLAINED** |")
     assert "| 100.0 | 102.000 |" in row  # paper as printed, kinsym 2 more digits
     # Errata chapter lists every erratum of every section, with anchors.
-    errata = md.split("## Errata", 1)[1].split("## Differences", 1)[0]
+    errata = _chapter(md, "Errata")
     for eid in ("E1", "E-F1"):
         assert f"### {eid}:" in errata
     assert "[E1](#erratum-e1)" in md  # the note links its erratum
     assert "**Section error**: comparisons(): ValueError: broken" in md
-    diffs = md.split("## Differences and their explanations", 1)[1]
-    assert "y off by 2 %" in diffs and "z off, explained" in diffs
-    assert "x match" not in diffs
-    assert "6 rows; 4 explained, 1 noted as unexplained, 1 without a note" in diffs
     assert "\\|q\\| \\| pipe" in md  # pipes escaped inside table cells
     assert (tmp_path / "figures" / "tiny_fig.png").is_file()
     assert (tmp_path / "figures" / "tiny_fig.svg").is_file()
@@ -110,6 +209,36 @@ def test_report_markdown_and_html(tmp_path, fake_sections):
     assert "<td>|q| | pipe</td>" in html
     assert '<span class="v-differs">differs</span>' in html and ".v-differs{" in html
     assert '<a href="#erratum-e1">E1</a>' in html
+    assert '<a href="#sec-2">Sec. 2</a>' in html and '<a id="c-2-2"></a>' in html
+
+
+def test_no_duplicate_figure_files(tmp_path, monkeypatch):
+    """A report figure byte-identical to one already in figures/ (a notebook's,
+    under another name) is not written twice; the report links the one file."""
+    import hashlib
+
+    import matplotlib.pyplot as plt
+
+    from kinsym.plotting.style import save
+
+    def draw():
+        fig, ax = plt.subplots()
+        ax.plot([0, 1], [1, 0])
+        return fig
+
+    with build.figure_env(tmp_path / "figures"):
+        save(draw(), "nb_same")  # what a notebook wrote
+    sec = build.Section("2", "fake", "Figures", "Sec. 2")
+    sec.figures = [Figure("report_same", draw(), "Same as the notebook's."),
+                   Figure("report_again", draw(), "Drawn twice by the report.")]
+    monkeypatch.setattr(build, "collect_sections", lambda: [sec])
+    res = build.write_report(tmp_path)
+    files = sorted((tmp_path / "figures").iterdir())
+    digests = [hashlib.sha256(p.read_bytes()).hexdigest() for p in files]
+    assert len(set(digests)) == len(digests), [p.name for p in files]
+    md = res.markdown.read_text()
+    assert "(figures/nb_same.png)" in md and "report_same.png" not in md
+    assert "report_again.png" not in md
 
 
 def test_collect_sections_reports_a_failing_section():
@@ -129,7 +258,8 @@ def test_collect_sections_reports_a_failing_section():
 
 
 def test_sections_are_the_paper_order():
-    assert [n for n, _, _ in build.SECTIONS] == ["2", "3", "4", "ext-a", "ext-b"]
+    assert [n for n, _, _ in build.SECTIONS] == ["2", "3", "4", "ext-a", "ext-b",
+                                                 "ext-c"]
     for _, _, mod in build.SECTIONS:
         for attr in ("TITLE", "comparisons", "errata", "assumptions", "figures"):
             assert hasattr(mod, attr), (mod.__name__, attr)

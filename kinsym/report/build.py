@@ -2,17 +2,21 @@
 
 The sections are the modules of :mod:`kinsym.report.sections`, in paper
 order. Each exposes ``TITLE``, ``comparisons()``, ``errata()``,
-``assumptions()`` and ``figures()``. This module only collects and formats
-their records; it computes nothing. A section whose records fail to build is
-reported as such, never skipped silently. Markdown is rendered to HTML by the
-``markdown`` package.
+``assumptions()`` and ``figures()`` (and optionally ``tables()``). This
+module only collects and formats their records; it computes nothing. A
+section whose records fail to build is reported as such, never skipped
+silently. Every table goes through :func:`kinsym.report.tables.table`;
+Markdown is rendered to HTML by the ``markdown`` package, imported only
+when HTML is written.
 """
 
 from __future__ import annotations
 
 import datetime as _dt
+import hashlib
 import html
 import json
+import math
 import os
 import platform
 import re
@@ -25,13 +29,21 @@ from importlib import metadata
 from pathlib import Path
 from types import ModuleType
 
-import markdown
-
-from kinsym.report.records import CLOSE_REL, Comparison, Erratum, Figure, half_unit
-from kinsym.report.sections import charts, focal, fourbar, refine, spherical
+from kinsym.report.figures import caption_problems
+from kinsym.report.records import (
+    CLOSE_REL,
+    Comparison,
+    Erratum,
+    Figure,
+    Table,
+    half_unit,
+)
+from kinsym.report.sections import charts, design, focal, fourbar, refine, spherical
+from kinsym.report.tables import Raw, cell, table
 
 __all__ = [
     "SECTIONS",
+    "NOISE_REL",
     "Section",
     "ReportResult",
     "collect_sections",
@@ -51,10 +63,15 @@ SECTIONS: tuple[tuple[str, str, ModuleType], ...] = (
     ("4", "Sec. 4", spherical),
     ("ext-a", "Extension A (beyond the paper)", refine),
     ("ext-b", "Extension B (beyond the paper)", charts),
+    ("ext-c", "Extension C (beyond the paper)", design),
 )
 
 _PACKAGES = ("sympy", "numpy", "mpmath", "scipy", "matplotlib", "python-flint",
              "nbclient", "ipykernel", "markdown")
+
+# A difference below this fraction of max(1, |paper|) is float round-off:
+# printed as 0, so that no printed digit depends on the last bits of a float.
+NOISE_REL = 1e-9
 
 
 @dataclass
@@ -71,13 +88,22 @@ class Section:
     errata: list[Erratum] = field(default_factory=list)
     assumptions: list[str] = field(default_factory=list)
     figures: list[Figure] = field(default_factory=list)
-    # kinsym-only results (no paper value): rows of quantity, value, unit, note
-    summary_table: list[dict] = field(default_factory=list)
+    tables: list[Table] = field(default_factory=list)  # kinsym-only results
     seconds: float = 0.0
 
     @property
+    def short(self) -> str:
+        return self.label or f"Sec. {self.number}"
+
+    @property
     def heading(self) -> str:
-        return f"{self.label or 'Sec. ' + self.number}: {self.title}"
+        return f"{self.short}: {self.title}"
+
+    @property
+    def tag(self) -> str:
+        """Figure numbers: 2.1 for Sec. 2, A.1 for Extension A."""
+        return self.number if self.number[:1].isdigit() else \
+            self.number[-1:].upper()
 
 
 @dataclass
@@ -105,16 +131,19 @@ def collect_sections(specs: Sequence[tuple[str, str, ModuleType]] = SECTIONS
     for number, label, mod in specs:
         sec = Section(number, mod.__name__, mod.TITLE, label)
         t0 = time.perf_counter()
-        for attr in ("comparisons", "errata", "assumptions", "figures",
-                     "summary_table"):
+        for attr in ("comparisons", "errata", "assumptions", "figures", "tables"):
             fn = getattr(mod, attr, None)
-            if fn is None and attr == "summary_table":
+            if fn is None and attr == "tables":
                 continue
             try:
                 setattr(sec, attr, list(fn()))
             except Exception as exc:  # report the broken section, build the rest
                 sec.status = "error"
                 sec.error += f"{attr}(): {type(exc).__name__}: {exc}; "
+        for f in sec.figures:  # a caption that contradicts its figure is an error
+            for p in caption_problems(f):
+                sec.status = "error"
+                sec.error += f"caption: {p}; "
         sec.error = sec.error.rstrip("; ")
         sec.seconds = time.perf_counter() - t0
         out.append(sec)
@@ -150,26 +179,21 @@ def is_unexplained(c: Comparison) -> bool:
     return needs_explanation(c) and not _explained_by(c)
 
 
-def _num(x: float, decimals: int | None) -> str:
-    if decimals is None:
-        return f"{x:.8g}"
-    if x != 0 and abs(x) < 10.0 ** (-decimals):
-        return f"{x:.3e}"  # would print as 0.000...; show its magnitude instead
-    return f"{x:.{decimals}f}"
-
-
-def _more(c: Comparison) -> int | None:
-    # kinsym is printed with at least two more decimals than the paper.
-    return None if c.digits is None else c.digits + 2
+def _noise(c: Comparison) -> bool:
+    return abs(c.difference) <= NOISE_REL * max(1.0, abs(c.paper))
 
 
 def _rule(c: Comparison) -> str:
     """Why the verdict is what it is, in the terms of the rule."""
+    if c.kind == "flag":
+        return "same answer" if c.verdict == "match" else "opposite answer"
+    if c.kind == "count":
+        return "equal" if c.verdict == "match" else "not equal"
     h = half_unit(c.digits)
     tol = f"{h:g}" if h is not None else "1e-12"
-    d = abs(c.difference)
+    d = "≈ 0" if _noise(c) else f"= {abs(c.difference):.2g}"
     if c.verdict == "match":
-        return f"|d| = {d:.2g} <= {tol}"
+        return f"|d| {d} <= {tol}"
     r = _rel(c)
     rel = "" if r is None else f"{100 * r:.3g} %"
     if c.verdict == "close":
@@ -177,18 +201,70 @@ def _rule(c: Comparison) -> str:
     return f"|d| > {tol}; {rel} > {100 * CLOSE_REL:g} %" if rel else f"|d| > {tol}"
 
 
-# ---------------------------------------------------------------- formatting
+# ---------------------------------------------------------------- numbers
 
 
-def _cell(text: str) -> str:
-    """Escape what would break a Markdown table cell or start emphasis."""
-    text = " ".join(str(text).split())
-    return (text.replace("\\", "\\\\").replace("|", "\\|").replace("*", "\\*")
-            .replace("<", "&lt;").replace(">", "&gt;"))
+def _num(x: float, decimals: int | None) -> str:
+    """``x`` at ``decimals`` (None: 8 significant digits); never "-0"."""
+    if decimals is None:
+        s = f"{x:.8g}"
+    elif x != 0 and abs(x) < 10.0 ** (-decimals):
+        s = f"{x:.2e}"  # would print as 0.000...; show its magnitude instead
+    else:
+        s = f"{x:.{decimals}f}"
+    return s[1:] if s.startswith("-") and float(s) == 0 else s
+
+
+def _more(c: Comparison) -> int | None:
+    # kinsym is printed with at least two more decimals than the paper.
+    return None if c.digits is None else c.digits + 2
+
+
+def _value(c: Comparison, x: float, decimals: int | None) -> str:
+    if c.kind == "flag":
+        return "yes" if x else "no"
+    if c.kind == "count":
+        return str(int(round(x)))
+    return _num(x, decimals)
+
+
+def _pct(r: float) -> str:
+    """A relative difference in %, at a precision that shows it (never -0)."""
+    if r == 0:
+        return "0 %"
+    if abs(r) >= 1e-3:
+        return f"{r:+.3f} %"
+    return f"{r:+.{1 - math.floor(math.log10(abs(r)))}f} %"  # 2 significant
+
+
+def _difference(c: Comparison) -> str:
+    if c.kind == "flag":
+        return "same" if c.verdict == "match" else "opposite"
+    if c.kind == "count":
+        k = int(round(c.difference))
+        return "0" if k == 0 else f"{k:+d}" + (
+            f" ({100 * k / abs(c.paper):+.0f} %)" if c.paper else "")
+    if _noise(c):
+        return "0"
+    d = _num(c.difference, _more(c))
+    if d[0] not in "+-":
+        d = "+" + d
+    return d if c.paper == 0 else f"{d} ({_pct(100 * c.difference / abs(c.paper))})"
+
+
+def _verdict(c: Comparison) -> Raw:
+    return Raw(f'<span class="v-{c.verdict}">{c.verdict}</span>')
+
+
+# ---------------------------------------------------------------- notes
 
 
 def _anchor(eid: str) -> str:
     return "erratum-" + re.sub(r"[^a-z0-9]+", "-", eid.lower()).strip("-")
+
+
+def _row_anchor(s: Section, k: int) -> str:
+    return f"c-{s.number}-{k}"
 
 
 def _link_errata(text: str, ids: Sequence[str]) -> str:
@@ -198,25 +274,13 @@ def _link_errata(text: str, ids: Sequence[str]) -> str:
     return text
 
 
-def _difference(c: Comparison) -> str:
-    d = _num(c.difference, _more(c))
-    if d[0] not in "+-":
-        d = "+" + d
-    r = _rel(c)
-    return d if r is None else f"{d} ({100 * c.difference / abs(c.paper):+.3f} %)"
-
-
-def _verdict(c: Comparison) -> str:
-    return f'<span class="v-{c.verdict}">{c.verdict}</span>'
-
-
 _SHORT = 60  # a row note this short is printed in its row
 
 
 def number_notes(sections: Sequence[Section]) -> dict[str, int]:
     """Every note the report states at length, numbered once in report order:
     each section's assumptions, the notes its rows cite, and any row note
-    longer than ``_SHORT`` characters (rows and the differences chapter then
+    longer than ``_SHORT`` characters (rows and the differences list then
     cite it by number instead of repeating it)."""
     seen: dict[str, int] = {}
     for s in sections:
@@ -228,29 +292,132 @@ def number_notes(sections: Sequence[Section]) -> dict[str, int]:
     return seen
 
 
-def _notes_of(s: Section, notes: dict[str, int], first: dict[str, str]) -> list[str]:
-    own = [t for t, k in notes.items() if first[t] == s.number]
-    return sorted(own, key=notes.__getitem__)
-
-
 def _note_link(k: int) -> str:
     return f"[N{k}](#note-{k})"
 
 
-def _row_note(c: Comparison, notes: dict[str, int], ids: Sequence[str]) -> str:
+def _row_note(c: Comparison, notes: dict[str, int], ids: Sequence[str]) -> Raw:
     if is_unexplained(c):
-        return "**UNEXPLAINED**"
+        return Raw("**UNEXPLAINED**")
     refs = [_note_link(notes[t]) for t in c.cites]
     inline = ""
     if c.note.strip():
         if c.note in notes:
             refs.append(_note_link(notes[c.note]))
         else:
-            inline = _link_errata(_cell(c.note), ids)
-    return "; ".join(p for p in (", ".join(refs), inline) if p)
+            inline = _link_errata(cell(c.note), ids)
+    return Raw("; ".join(p for p in (", ".join(refs), inline) if p))
 
 
-def _header(now: _dt.datetime) -> list[str]:
+# ---------------------------------------------------------------- chapters
+
+
+def _counts(cs: Sequence[Comparison]) -> dict[str, int]:
+    v = [c.verdict for c in cs]
+    return {"compared": len(v), "match": v.count("match"),
+            "close": v.count("close"), "differs": v.count("differs"),
+            "unexplained": sum(admits_unexplained(c) or is_unexplained(c)
+                               for c in cs),
+            "no note": sum(map(is_unexplained, cs))}
+
+
+def _link(s: Section) -> str:
+    return f"[{s.short}](#sec-{s.number})"
+
+
+def _headline(sections: Sequence[Section], notes: dict[str, int]) -> list[str]:
+    """What reproduces, in a few sentences and one small table."""
+    allc = [c for s in sections for c in s.comparisons]
+    t = _counts(allc)
+    n_err = sum(len(s.errata) for s in sections)
+    L = ['<a id="headline"></a>', "", "## What reproduces", ""]
+    pct = f"{100 * CLOSE_REL:g} %"
+    text = (f"Of the {t['compared']} numbers compared with the paper, "
+            f"{t['match']} reproduce to the digits the paper prints (match) and "
+            f"{t['close']} within {pct} (close); {t['differs']} differ. ")
+    need = sum(needs_explanation(c) for c in allc)
+    honest = t["unexplained"] - t["no note"]
+    text += (f"Of the {need} rows that differ or are off by more than {pct}, "
+             f"{need - t['unexplained']} are explained by an erratum or a note "
+             f"and {honest} honestly noted as unexplained")
+    text += (f"; **{t['no note']} carry no note at all**. " if t["no note"]
+             else ". ")
+    full = [s for s in sections if s.comparisons
+            and all(c.verdict == "match" for c in s.comparisons)]
+    if full:
+        text += ("Every number of " + ", ".join(_link(s) for s in full)
+                 + " matches. ")
+    cited: dict[str, int] = {}
+    for c in allc:
+        if c.verdict == "differs":
+            for n in c.cites:
+                cited[n] = cited.get(n, 0) + 1
+    if cited:
+        top, k = max(cited.items(), key=lambda kv: kv[1])
+        home = next(s for s in sections if top in s.assumptions or any(
+            top in c.cites for c in s.comparisons))
+        what = "an assumption" if top in home.assumptions else "a note"
+        text += (f"{k} of the {t['differs']} differing rows cite "
+                 f"{_note_link(notes[top])}, {what} of {_link(home)}. ")
+    text += (f"The paper's text contradicts kinsym's derivation or its own "
+             f"numbers in {n_err} places ([errata](#errata)).")
+    L += [text.strip(), ""]
+    rows = []
+    for s in sections:
+        k = _counts(s.comparisons)
+        unexpl = str(k["unexplained"]) + (f" (**{k['no note']} no note**)"
+                                          if k["no note"] else "")
+        rows.append((Raw(_link(s)), s.status, k["compared"], k["match"],
+                     k["close"], k["differs"], Raw(unexpl), len(s.errata)))
+    rows.append((Raw("**total**"), "", t["compared"], t["match"], t["close"],
+                 t["differs"], t["unexplained"], n_err))
+    L += table(("section", "status", "compared", "match", "close", "differ",
+                "unexplained", "errata"), rows, "llrrrrrr")
+    return L + [""]
+
+
+def _contents(sections: Sequence[Section]) -> list[str]:
+    L = ["## Contents", "", "- [What reproduces](#headline)",
+         "- [How to read the verdicts](#verdicts)"]
+    L += [f"- [{cell(s.heading)}](#sec-{s.number})" for s in sections]
+    L += ["- [Differences and their explanations](#differences)",
+          "- [Errata](#errata)", "- [Notebooks](#notebooks)",
+          "- [This run](#run)"]
+    return L + [""]
+
+
+def _verdict_word(v: str) -> str:
+    return f'<span class="v-{v}">**{v}**</span>'
+
+
+def _guide() -> list[str]:
+    pct = f"{100 * CLOSE_REL:g} %"
+    return [
+        '<a id="verdicts"></a>', "", "## How to read the verdicts", "",
+        "One rule decides every verdict; d = kinsym - paper.", "",
+        f"- {_verdict_word('match')}: kinsym's value, rounded to the decimals the "
+        "paper prints, is the printed value: |d| <= half a unit in the last printed "
+        "place (0.005 for a value printed as 0.17). Counts must be equal and "
+        "yes/no answers the same.",
+        f"- {_verdict_word('close')}: not a match, but |d| <= {pct} of the printed "
+        "value.",
+        f"- {_verdict_word('differs')}: otherwise.",
+        "",
+        "The width of a match therefore depends on how many digits the paper "
+        "prints: 0.0037 matches anything within 0.00005 (1.4 % of it), 49.2807 only "
+        "within 0.00005 (1e-6 of it). A -0.8 % row can be a match and a +0.5 % row "
+        "differ; the *rule* column of every table shows the test that decided it. "
+        "Paper values are shown with the digits the paper prints, kinsym's with "
+        "two more; a difference below "
+        f"{NOISE_REL:g} of the value is floating-point round-off and shown as 0. "
+        f"Every row that differs or is off by more than {pct} carries an "
+        "explanation: an erratum (E...), a numbered note (N...), or an honest "
+        "'unexplained'; a row without one would be flagged **UNEXPLAINED**.",
+        "",
+    ]
+
+
+def _run_info(now: _dt.datetime) -> list[str]:
     import kinsym
 
     def ver(p: str) -> str:
@@ -266,81 +433,27 @@ def _header(now: _dt.datetime) -> list[str]:
     except (OSError, subprocess.SubprocessError):
         git = ""
     pk = ", ".join(f"{p} {ver(p)}" for p in _PACKAGES)
-    pct = f"{100 * CLOSE_REL:g} %"
-    return [
-        "# kinsym reproduction report",
-        "",
-        "Yao & Angeles, *The Kinematic Synthesis of Steering Mechanisms*: every "
-        "number the paper prints, side by side with kinsym's derivation.",
-        "",
-        f"- kinsym {getattr(kinsym, '__version__', '?')}"
-        + (f" (git {git})" if git else ""),
-        f"- date: {now.isoformat(timespec='seconds')}",
-        f"- machine: {platform.node()}, {platform.platform()}, "
-        f"{platform.machine()}, {os.cpu_count()} CPUs",
-        f"- Python {platform.python_version()}; {pk}",
-        "",
-        "## How to read the verdicts",
-        "",
-        "One rule decides every verdict; d = kinsym - paper.",
-        "",
-        f"- {_verdict_word('match')}: kinsym's value, rounded to the decimals the "
-        "paper prints, is the printed value: |d| <= half a unit in the last printed "
-        "place (0.005 for a value printed as 0.17).",
-        f"- {_verdict_word('close')}: not a match, but |d| <= {pct} of the printed "
-        "value.",
-        f"- {_verdict_word('differs')}: otherwise.",
-        "",
-        "The width of a match therefore depends on how many digits the paper "
-        "prints: 0.0037 matches anything within 0.00005 (1.4 % of it), 49.2807 only "
-        "within 0.00005 (1e-6 of it). A -0.8 % row can be a match and a +0.5 % row "
-        "differ; the *rule* column of every table shows the test that decided it. "
-        "Paper values are shown with the digits the paper prints, kinsym's with "
-        f"two more. Every row that differs or is off by more than {pct} carries an "
-        "explanation: an erratum (E...), a numbered note (N...), or an honest "
-        "'unexplained'; a row without one would be flagged **UNEXPLAINED**.",
-        "",
-    ]
-
-
-def _verdict_word(v: str) -> str:
-    return f'<span class="v-{v}">**{v}**</span>'
-
-
-def _summary(sections: Sequence[Section]) -> list[str]:
-    L = ["## Summary", "",
-         "| section | status | comparisons | match | close | differs "
-         "| noted 'unexplained' | UNEXPLAINED (no note) | errata |",
-         "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
-    tot = [0] * 7
-    for s in sections:
-        v = [c.verdict for c in s.comparisons]
-        row = [len(v), v.count("match"), v.count("close"), v.count("differs"),
-               sum(map(admits_unexplained, s.comparisons)),
-               sum(map(is_unexplained, s.comparisons)), len(s.errata)]
-        tot = [a + b for a, b in zip(tot, row, strict=True)]
-        row_s = [str(x) for x in row]
-        if row[5]:
-            row_s[5] = f"**{row[5]}**"
-        L.append(f"| [{s.label or 'Sec. ' + s.number}](#sec-{s.number}) | "
-                 f"{s.status} | " + " | ".join(row_s) + " |")
-    L.append("| **total** | | " + " | ".join(str(x) for x in tot) + " |")
-    return L + [""]
+    return ['<a id="run"></a>', "", "## This run", "",
+            f"- kinsym {getattr(kinsym, '__version__', '?')}"
+            + (f" (git {git})" if git else ""),
+            f"- date: {now.isoformat(timespec='seconds')}",
+            f"- machine: {platform.node()}, {platform.platform()}, "
+            f"{platform.machine()}, {os.cpu_count()} CPUs",
+            f"- Python {platform.python_version()}; {pk}", ""]
 
 
 def _notebooks(runs) -> list[str]:
-    L = ["## Notebooks", ""]
+    L = ['<a id="notebooks"></a>', "", "## Notebooks", ""]
     if runs is None:
         return L + ["Not executed in this run (`--report-only`).", ""]
     if not runs:
         return L + ["No `NN-*.ipynb` notebooks were found.", ""]
-    L += ["| notebook | status | cells run | seconds | executed copy |",
-          "|---|---|---:|---:|---|"]
-    for r in runs:
-        status = "ok" if r.ok else f"**FAILED**: {_cell(r.error)}"
-        link = f"[{r.name}](notebooks/{r.name})" if r.written else "not written"
-        L.append(f"| {r.name} | {status} | {r.cells_run}/{r.code_cells} | "
-                 f"{r.seconds:.1f} | {link} |")
+    rows = [(r.name, Raw("ok") if r.ok else Raw(f"**FAILED**: {cell(r.error)}"),
+             f"{r.cells_run}/{r.code_cells}", f"{r.seconds:.1f}",
+             Raw(f"[{r.name}](notebooks/{r.name})") if r.written else "not written")
+            for r in runs]
+    L += table(("notebook", "status", "cells run", "seconds", "executed copy"),
+               rows, "llrrl")
     return L + [""]
 
 
@@ -349,10 +462,9 @@ def _figure_lines(s: Section, figs: dict[str, str]) -> list[str]:
     for k, f in enumerate(s.figures, 1):
         what = (f"reproduces the paper's {f.paper_figure}" if f.paper_figure
                 else "beyond the paper")
-        tag = s.number if s.number[:1].isdigit() else s.number[-1:].upper()
-        cap = f"Figure {tag}.{k} ({what}). {_cell(f.caption)}"
+        cap = f"Figure {s.tag}.{k} ({what}). {cell(f.caption)}"
         if f.name in figs:
-            L += [f"![{_cell(f.caption)}]({figs[f.name]})", "", f"*{cap}*", ""]
+            L += [f"![{cell(f.caption)}]({figs[f.name]})", "", f"*{cap}*", ""]
         else:
             L += [f"- {cap} (not saved)", ""]
     return L
@@ -360,49 +472,43 @@ def _figure_lines(s: Section, figs: dict[str, str]) -> list[str]:
 
 def _section(s: Section, ids: Sequence[str], figs: dict[str, str],
              notes: dict[str, int], first: dict[str, str]) -> list[str]:
-    L = [f'<a id="sec-{s.number}"></a>', "", f"## {_cell(s.heading)}", "",
+    L = [f'<a id="sec-{s.number}"></a>', "", f"## {cell(s.heading)}", "",
          f"Source: `{s.module}`" + (f" ({s.seconds:.1f} s)" if s.seconds else ""), ""]
     if s.error:
-        L += [f"**Section error**: {_cell(s.error)}", ""]
+        L += [f"**Section error**: {cell(s.error)}", ""]
     L += ["### Assumptions and notes", ""]
-    own = _notes_of(s, notes, first)
+    own = sorted((t for t, k in notes.items() if first[t] == s.number),
+                 key=notes.__getitem__)
     for t in own:
         k = notes[t]
-        text = _link_errata(_cell(t[:1].upper() + t[1:]), ids)
+        text = _link_errata(cell(t[:1].upper() + t[1:]), ids)
         L += [f'- <a id="note-{k}"></a>**N{k}.** {text}']
     if not own:
         L.append("(none stated by the section)")
     L += ["", "### Comparisons", ""]
     if s.comparisons:
-        L += ["| quantity | reference | paper | kinsym | difference | verdict | rule "
-              "| explanation |",
-              "|---|---|---:|---:|---:|---|---|---|"]
-        for c in s.comparisons:
-            q = _cell(c.quantity) + (f" ({_cell(c.unit)})" if c.unit else "")
-            L.append(f"| {q} | {_cell(c.ref)} | {_num(c.paper, c.digits)} | "
-                     f"{_num(c.kinsym, _more(c))} | {_difference(c)} | "
-                     f"{_verdict(c)} | {_cell(_rule(c))} | "
-                     f"{_row_note(c, notes, ids)} |")
+        rows = [(Raw(f'<a id="{_row_anchor(s, k)}"></a>{k}'),
+                 c.quantity + (f" ({c.unit})" if c.unit else ""), c.ref,
+                 _value(c, c.paper, c.digits), _value(c, c.kinsym, _more(c)),
+                 _difference(c), _verdict(c), _rule(c), _row_note(c, notes, ids))
+                for k, c in enumerate(s.comparisons, 1)]
+        L += table(("#", "quantity", "reference", "paper", "kinsym", "difference",
+                    "verdict", "rule", "explanation"), rows, "rllrrrlll")
     else:
         L.append("(no comparisons: the paper prints no number here)")
     L.append("")
-    if s.summary_table:
-        L += ["### Results (kinsym only: the paper prints no value)", "",
-              "| quantity | value | unit | note |", "|---|---:|---|---|"]
-        for row in s.summary_table:
-            v = row.get("value", "")
-            v = f"{v:.6g}" if isinstance(v, float) else str(v)
-            L.append(f"| {_cell(str(row.get('quantity', '')))} | {_cell(v)} | "
-                     f"{_cell(str(row.get('unit', '')))} | "
-                     f"{_cell(str(row.get('note', '')))} |")
-        L.append("")
+    for t in s.tables:
+        L += [f"### {cell(t.title)}", ""]
+        if t.note:
+            L += [cell(t.note), ""]
+        L += table(t.header, t.rows, t.align) + [""]
     if s.figures:
         L += _figure_lines(s, figs)
     return L
 
 
 def _errata(sections: Sequence[Section], ids: Sequence[str]) -> list[str]:
-    L = ["## Errata", ""]
+    L = ['<a id="errata"></a>', "", "## Errata", ""]
     E = [(s, e) for s in sections for e in s.errata]
     if not E:
         return L + ["(none recorded)", ""]
@@ -411,33 +517,43 @@ def _errata(sections: Sequence[Section], ids: Sequence[str]) -> list[str]:
     for s, e in E:
         where = e.section if re.fullmatch(r"\d+(\.\d+)*", e.section) else s.number
         L += [f'<a id="{_anchor(e.id)}"></a>', "",
-              f"### {_cell(e.id)}: {_cell(e.where)} (Sec. {where})",
+              f"### {cell(e.id)}: {cell(e.where)} (Sec. {where})",
               "",
-              f"- **printed**: {_cell(e.printed)}",
-              f"- **derived**: {_cell(e.derived)}",
-              f"- **evidence**: {_link_errata(_cell(e.evidence), ids)}",
+              f"- **printed**: {cell(e.printed)}",
+              f"- **derived**: {cell(e.derived)}",
+              f"- **evidence**: {_link_errata(cell(e.evidence), ids)}",
               ""]
     return L
 
 
 def _differences(sections: Sequence[Section], ids: Sequence[str],
                  notes: dict[str, int]) -> list[str]:
+    """The rows that need an explanation, grouped by it: links, not a copy."""
     pct = f"{100 * CLOSE_REL:g} %"
-    L = ["## Differences and their explanations", "",
-         f"Every comparison that differs or is off by more than {pct}, with the "
-         "erratum or note that explains it.", ""]
-    rows = [(s, c) for s in sections for c in s.comparisons if needs_explanation(c)]
+    L = ['<a id="differences"></a>', "", "## Differences and their explanations",
+         ""]
+    rows = [(s, k, c) for s in sections for k, c in enumerate(s.comparisons, 1)
+            if needs_explanation(c)]
     if not rows:
         return L + [f"None: every comparison agrees within {pct}.", ""]
-    n_un = sum(is_unexplained(c) for _, c in rows)
-    n_hon = sum(admits_unexplained(c) for _, c in rows)
-    L += [f"{len(rows)} rows; {len(rows) - n_un - n_hon} explained, {n_hon} noted "
-          f"as unexplained, {n_un} without a note.", ""]
-    for s, c in rows:
-        why = _row_note(c, notes, ids)
-        L.append(f"- {s.label or 'Sec. ' + s.number}, {_cell(c.quantity)} "
-                 f"({_cell(c.ref)}): paper {_num(c.paper, c.digits)}, kinsym "
-                 f"{_num(c.kinsym, _more(c))}, {_verdict(c)}: {why}")
+    n_un = sum(is_unexplained(c) for *_, c in rows)
+    n_hon = sum(admits_unexplained(c) for *_, c in rows)
+    L += [f"{len(rows)} rows differ or are off by more than {pct}: "
+          f"{len(rows) - n_un - n_hon} explained, {n_hon} noted as unexplained, "
+          f"{n_un} without a note. Each line names one explanation and links "
+          "the rows (by their number in the section's table) that it "
+          "explains.", ""]
+    for s in sections:
+        groups: dict[str, list[int]] = {}
+        for s2, k, c in rows:
+            if s2 is s:
+                groups.setdefault(_row_note(c, notes, ids), []).append(k)
+        if not groups:
+            continue
+        L.append(f"- {_link(s)}:")
+        for why, ks in groups.items():
+            links = ", ".join(f"[{k}](#{_row_anchor(s, k)})" for k in ks)
+            L.append(f"  - {why}: {len(ks)} row{'s' * (len(ks) > 1)} ({links})")
     return L + [""]
 
 
@@ -453,10 +569,14 @@ def render_markdown(sections: Sequence[Section], *, runs=None,
         for t in [*s.assumptions, *(t for c in s.comparisons for t in c.cites),
                   *(c.note for c in s.comparisons)]:
             first.setdefault(t, s.number)
-    L = _header(now) + _summary(sections) + _notebooks(runs)
+    L = ["# kinsym reproduction report", "",
+         "Yao & Angeles, *The Kinematic Synthesis of Steering Mechanisms*: every "
+         "number the paper prints, side by side with kinsym's derivation.", ""]
+    L += _headline(sections, notes) + _contents(sections) + _guide()
     for s in sections:
         L += _section(s, ids, figures or {}, notes, first)
-    L += _errata(sections, ids) + _differences(sections, ids, notes)
+    L += _differences(sections, ids, notes) + _errata(sections, ids)
+    L += _notebooks(runs) + _run_info(now)
     return "\n".join(L) + "\n"
 
 
@@ -466,7 +586,7 @@ _CSS = """body{font-family:system-ui,sans-serif;max-width:76rem;margin:2rem auto
 padding:0 1rem;line-height:1.45;color:#222}
 table{border-collapse:collapse;margin:1rem 0;font-size:.88rem}
 th,td{border:1px solid #ccc;padding:.25rem .5rem;vertical-align:top}
-th{background:#f3f3f3}td:nth-child(n+3){font-variant-numeric:tabular-nums}
+th{background:#f3f3f3}td{font-variant-numeric:tabular-nums}
 img{max-width:100%;border:1px solid #eee}code{background:#f6f6f6;padding:0 .2rem}
 h2{border-bottom:1px solid #ddd;margin-top:2.5rem}
 .v-match{color:#0a6b2d;font-weight:600}.v-close{color:#9a6700;font-weight:600}
@@ -475,6 +595,8 @@ h2{border-bottom:1px solid #ddd;margin-top:2.5rem}
 
 def markdown_to_html(md: str, *, title: str = "kinsym reproduction report") -> str:
     """Standalone HTML page rendered by the ``markdown`` package (tables)."""
+    import markdown
+
     body = markdown.markdown(md, extensions=["tables"], output_format="html")
     return (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
             f"<title>{html.escape(title)}</title><style>{_CSS}</style></head>"
@@ -501,6 +623,30 @@ def figure_env(fig_dir: Path) -> Iterator[None]:
                 os.environ[k] = v
 
 
+def _digest(p: Path) -> str:
+    return hashlib.sha256(p.read_bytes()).hexdigest()
+
+
+def _drop_duplicates(fig_dir: Path, written: list[Path]) -> dict[Path, Path]:
+    """Remove each file just written that is byte-identical to another file of
+    ``fig_dir`` (e.g. the same figure saved by a notebook under its name);
+    return written -> kept."""
+    written_set = {p.resolve() for p in written}
+    others = {}
+    for p in sorted(fig_dir.iterdir()):
+        if p.is_file() and p.resolve() not in written_set:
+            others.setdefault(_digest(p), p)
+    kept: dict[Path, Path] = {}
+    for p in written:
+        h = _digest(p)
+        if h in others:
+            p.unlink()
+            kept[p] = others[h]
+        else:
+            others[h] = p
+    return kept
+
+
 def _save_figures(sections: Sequence[Section], fig_dir: Path) -> tuple[dict, list]:
     import matplotlib.pyplot as plt
 
@@ -518,11 +664,15 @@ def _save_figures(sections: Sequence[Section], fig_dir: Path) -> tuple[dict, lis
                     continue
                 finally:
                     plt.close(f.figure)
-                paths += got
-                png = [p for p in got if p.suffix == ".png"]
-                if png:
-                    links[f.name] = f"figures/{png[0].name}"
-    return links, paths
+                paths += [(f.name, p) for p in got]
+    same = _drop_duplicates(fig_dir, [p for _, p in paths]) if paths else {}
+    out = []
+    for name, p in paths:
+        p = same.get(p, p)
+        out.append(p)
+        if p.suffix == ".png":
+            links[name] = f"figures/{p.name}"
+    return links, out
 
 
 def write_report(out_dir: str | os.PathLike = "build",

@@ -25,9 +25,22 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass, field
 
-__all__ = ["CLOSE_REL", "Comparison", "Erratum", "Figure", "half_unit", "verdict"]
+import numpy as np
+
+__all__ = ["CLOSE_REL", "KINDS", "Comparison", "Erratum", "Figure", "Table",
+           "half_unit", "verdict"]
 
 CLOSE_REL = 5e-3  # "close": within 0.5 % of the printed value
+KINDS = ("real", "count", "flag")
+
+
+def _kind(*values) -> str:
+    if all(isinstance(v, (bool, np.bool_)) for v in values):
+        return "flag"
+    if all(isinstance(v, (int, np.integer)) and not isinstance(v, (bool, np.bool_))
+           for v in values):
+        return "count"
+    return "real"
 
 
 def half_unit(digits: int | None) -> float | None:
@@ -56,10 +69,12 @@ class Comparison:
     """One reproduced quantity.
 
     ``digits`` is the number of decimals the paper prints, so that 'match'
-    means agreement to the printed precision. ``note`` explains this row's
-    difference (an erratum id, or 'unexplained'); ``cites`` are shared notes
-    (assumptions, explanations common to many rows), each stated once in the
-    report and cited by number.
+    means agreement to the printed precision. ``kind`` says how the values
+    are printed: "count" (integers, e.g. a number of roots) and "flag"
+    (yes/no, e.g. "is a crank") are inferred from int and bool values.
+    ``note`` explains this row's difference (an erratum id, or
+    'unexplained'); ``cites`` are shared notes (assumptions, explanations
+    common to many rows), each stated once in the report and cited by number.
     """
 
     section: str
@@ -71,9 +86,14 @@ class Comparison:
     unit: str = ""
     note: str = ""
     cites: tuple[str, ...] = ()
+    kind: str = ""  # "real", "count" or "flag"; "" infers it from the values
     verdict: str = field(init=False)
 
     def __post_init__(self) -> None:
+        if not self.kind:
+            self.kind = _kind(self.paper, self.kinsym)
+        if self.kind not in KINDS:
+            raise ValueError(f"kind={self.kind!r}; allowed: {', '.join(KINDS)}")
         self.paper = float(self.paper)
         self.kinsym = float(self.kinsym)
         self.cites = tuple(self.cites)
@@ -107,9 +127,30 @@ class Erratum:
 @dataclass
 class Figure:
     """A report figure: file stem, matplotlib figure, caption and the paper
-    figure it reproduces ("Fig. 4"), or "" for a figure beyond the paper."""
+    figure it reproduces ("Fig. 4"), or "" for a figure beyond the paper.
+
+    ``legend`` and ``quantity`` are what the caption says the figure draws,
+    taken from the same variables as the drawing: one key per legend entry
+    (e.g. "#1", "ϑ = 10.0°") and the plotted quantity as the y axis names it
+    (e.g. "|θ2 - σ2|"). The report checks them against the figure itself
+    (:func:`kinsym.report.figures.caption_problems`).
+    """
 
     name: str
     figure: object
     caption: str
     paper_figure: str = ""
+    legend: tuple[str, ...] = ()
+    quantity: str = ""
+
+
+@dataclass
+class Table:
+    """A kinsym-only table (the paper prints no value): a title, the column
+    names, rows of cells and the alignment (l, r, c per column)."""
+
+    title: str
+    header: tuple[str, ...]
+    rows: list[tuple]
+    align: str = ""
+    note: str = ""

@@ -20,6 +20,7 @@ __all__ = ["TITLE", "assumptions", "comparisons", "errata", "figures", "q_max"]
 
 TITLE = "Replacement of the Four-Bar Linkage with Its Focal Six-Bar Equivalent"
 SEC = "3"
+DEVIATION = "|θ2 - σ2|"  # the quantity plot_io_deviation draws
 
 
 @cache
@@ -146,6 +147,8 @@ def figures() -> list[Figure]:
                "Transmission quality Q_l, Q_r of eq. (30) against the pivot "
                "position s; the maximum is near s = 0.5 m.", "Fig. 11"),
         Figure("focal_io_deviation", F.plot_io_deviation(io_check(sb), name=None)[0],
-               "|phi2(six-bar) - phi2(four-bar)| over the steering range: the "
-               "focal six-bar reproduces the four-bar to floating-point noise.", ""),
+               f"{DEVIATION}, the angle θ2 of the six-bar's DQ against the angle "
+               "σ2 of the four-bar's DC, over the rotation γ of SF across the "
+               "steering range: the focal six-bar reproduces the four-bar to "
+               "floating-point round-off.", "", quantity=DEVIATION),
     ]

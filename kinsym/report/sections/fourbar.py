@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from functools import cache
 
 import numpy as np
@@ -174,9 +175,7 @@ def _rows() -> tuple[tuple[Comparison, ...], str]:
                            f"{_D['phi1_deg'][1] - a['hi_for_rho']:.1e} deg"))
     rows += _fahey_huston_rows(a)
     data = _assume_data(_spread(rows))
-    out = tuple(Comparison(c.section, c.quantity, c.ref, c.paper, c.kinsym, c.digits,
-                           c.unit, c.note, tuple(data if t == DATA else t
-                                                 for t in c.cites))
+    out = tuple(replace(c, cites=tuple(data if t == DATA else t for t in c.cites))
                 for c in rows)
     return out, data
 
@@ -370,20 +369,31 @@ def figures() -> list[Figure]:
 
     a = analysis()
     res, fh = a["res"], a["fh"]
+    # Table 1's linkages 1-3 (paper order, by y) are these critical points
     idx = [res.critical_points.index(c) for c in a["cps"][:3]]
+    keys = tuple(f"#{i}" for i in idx)
     f1, _ = plot_structural_errors(res, indices=idx)
-    f2, _ = plot_structural_errors(fh, indices=[fh.global_minimum])
+    g = fh.global_minimum
+    f2, _ = plot_structural_errors(fh, indices=[g])
     f3, _ = plot_design_error(res)
+    pairs = ", ".join(f"linkage {k + 1} = {key}" for k, key in enumerate(keys))
+    kinds = ", ".join(f"#{i} {c.kind}" for i, c in enumerate(res.critical_points))
+    lo, hi = _D["phi1_deg"]
+    fl, fhi = paper.FAHEY_HUSTON["phi1_deg"]
     return [
-        Figure("sec2_fig4_error_curves", f1,
-               "Structural error phi2(linkage) - phi2(steering condition) of "
-               "linkages 1-3 of Table 1 (kinsym's roots, Dudita's data) over the "
-               "design range of phi1.", "Fig. 4"),
-        Figure("sec2_fig6_fahey_huston", f2,
-               "Structural error of the global optimum for Fahey & Huston's data "
-               "(rho = 0.6) over the design range of phi1.", "Fig. 6"),
-        Figure("sec2_design_error_landscape", f3,
-               "The design error z of eq. (10a) over (x, y) with the four real "
-               "critical points of Dudita's example: minima and saddles in one "
-               "curved valley (E9)."),
+        Figure("fig04_error_curves", f1,
+               "The structural error φ2(linkage) - φ2(steering condition) of Table "
+               f"1's linkages 1-3, kinsym's critical points ({pairs}; kinsym's "
+               f"roots of Dudita's data), over φ1 in [{lo:g}, {hi:g}] deg.",
+               "Fig. 4", legend=keys, quantity="structural error"),
+        Figure("fig06_fahey_huston", f2,
+               f"The structural error of the global optimum #{g} for Fahey & "
+               f"Huston's data (ρ = {paper.FAHEY_HUSTON['rho']:g}) over φ1 in "
+               f"[{fl:g}, {fhi:g}] deg.", "Fig. 6", legend=(f"#{g}",),
+               quantity="structural error"),
+        Figure("fig02_design_error_landscape", f3,
+               "The design error z of eq. (10a) over (x, y) with the "
+               f"{len(res.critical_points)} real critical points of Dudita's "
+               f"example ({kinds}): minima and saddles in one curved valley (E9).",
+               quantity="y"),
     ]

@@ -1,7 +1,7 @@
 """Report section beyond the paper: structural optima, convergence, minimax.
 
 The paper prints no numbers for these extensions, so ``comparisons()`` is
-empty; the numbers are in ``summary_table()``. The one quantitative claim it
+empty; the numbers are in ``tables()``. The one quantitative claim it
 cites, ref. [15] (Hayes, Parsa & Angeles 1999: a large data set makes the
 design-error optimum minimize the structural error), is checked there.
 """
@@ -15,10 +15,9 @@ from kinsym.refine.study import (
     dudita_refined,
     dudita_synthesis,
 )
-from kinsym.report.records import Comparison, Erratum, Figure
+from kinsym.report.records import Comparison, Erratum, Figure, Table
 
-__all__ = ["TITLE", "comparisons", "errata", "summary_table", "figures",
-           "assumptions"]
+__all__ = ["TITLE", "comparisons", "errata", "tables", "figures", "assumptions"]
 
 TITLE = "Structural-error optima, convergence with n, minimax"
 
@@ -31,8 +30,8 @@ def errata() -> list[Erratum]:
     return []
 
 
-def summary_table() -> list[dict]:
-    """kinsym-only rows: quantity, value, unit, note."""
+def tables() -> list[Table]:
+    """kinsym-only results: quantity, value, unit, note."""
     res = dudita_synthesis()
     g = res.global_minimum
     cp = res.critical_points[g]
@@ -41,7 +40,7 @@ def summary_table() -> list[dict]:
     conv = dudita_convergence()
     rows = [
         ("certified real roots of the octic (Dudita, n = 40)",
-         res.certificate.n_real, "", "flint exact isolation"),
+         res.certificate.n_real, "", "real-root count proven (python-flint)"),
         ("global z minimum: x, y", f"{cp.x:.6f}, {cp.y:.6f}", "", "eq. (8)"),
         ("rms structural optimum from it: x, y", f"{opt.x:.6f}, {opt.y:.6f}", "",
          "least squares on 1001 points"),
@@ -72,7 +71,8 @@ def summary_table() -> list[dict]:
     ]
     rows += [(f"distance at n = {r.n}", f"{r.distance_xy:.3e}", "",
               f"dbeta = {r.dbeta_deg:.4f} deg") for r in conv.rows]
-    return [{"quantity": q, "value": v, "unit": u, "note": n} for q, v, u, n in rows]
+    return [Table("Results (kinsym only: the paper prints no value)",
+                  ("quantity", "value", "unit", "note"), rows, "lrll")]
 
 
 def figures() -> list[Figure]:
@@ -82,18 +82,21 @@ def figures() -> list[Figure]:
     g = res.global_minimum
     cp, opt, mm = res.critical_points[g], dudita_refined()[g], dudita_minimax()
     f1, _ = plot_convergence(dudita_convergence(), name=None)
-    f2, _ = plot_refined_errors(DUDITA["rho"], DUDITA["phi1_deg"], [
-        ("design optimum (z)", cp.x, cp.y), ("rms structural optimum", opt.x, opt.y),
-        ("minimax", mm.x, mm.y)], name=None)
+    lines = (("design optimum (z)", cp.x, cp.y),
+             ("rms structural optimum", opt.x, opt.y), ("minimax", mm.x, mm.y))
+    f2, _ = plot_refined_errors(DUDITA["rho"], DUDITA["phi1_deg"], lines,
+                                name=None)
+    names = tuple(n for n, *_ in lines)
     return [
         Figure("refine_convergence", f1,
                "Distance in (x, y) between the design-error optimum at n points "
                "and the continuum rms structural optimum, against n (the claim of "
-               "ref. [15]).", ""),
+               "ref. [15]).", "", quantity="distance in (x, y)"),
         Figure("refine_errors", f2,
-               "Structural error over the steering range of the design optimum, "
-               "the rms structural optimum and the minimax linkage (Dudita's "
-               "data).", ""),
+               "Structural error over the steering range of the "
+               + ", the ".join(names) + " linkage (Dudita's data; the design "
+               "optimum is the global minimum of z).", "", legend=names,
+               quantity="structural error"),
     ]
 
 

@@ -189,12 +189,16 @@ def comparisons() -> list[Comparison]:
                           p3.max_error_deg, t3.max_error_deg, None, "deg",
                           "paper column: the printed linkage simulated by kinsym",
                           (ASSUME_PAIRS, t3_note)))
-    out.append(Comparison(SEC, "input is a crank (1 = yes)", "Sec. 4.3 (Table 2)",
-                          1.0, float(t2.mobility.input_is_crank), 0))
-    out.append(Comparison(SEC, "output is a crank (1 = yes)", "Sec. 4.3 (Table 3)",
-                          1.0, float(t3.mobility.output_is_crank), 0,
+    out.append(Comparison(SEC, "input is a crank", "Sec. 4.3 (Table 2)",
+                          True, bool(t2.mobility.input_is_crank), 0))
+    out.append(Comparison(SEC, "output is a crank", "Sec. 4.3 (Table 3)",
+                          True, bool(t3.mobility.output_is_crank), 0,
                           note="erratum E-S2"))
     return out
+
+
+def _yes(flag) -> str:
+    return "yes" if flag else "no"
 
 
 def errata() -> list[Erratum]:
@@ -212,10 +216,10 @@ def errata() -> list[Erratum]:
                 "the output link of the second linkage is a crank as well",
                 "the output of the Table 3 linkage is not a crank",
                 f"printed k's: (k1-k4)^2-(k2+k3)^2 = {m.out_plus:.4f} > 0; a full "
-                "turn of the output fails to assemble (full-rotation simulation: "
-                f"{p3.output_full_turn}); kinsym's optimum likewise "
-                f"({t3.output_full_turn}). The input is a crank "
-                f"({p3.input_full_turn})", SEC),
+                "turn of the output fails to assemble (full-rotation simulation "
+                f"assembles: {_yes(p3.output_full_turn)}); kinsym's optimum likewise "
+                f"({_yes(t3.output_full_turn)}). The input is a crank (full turn "
+                f"assembles: {_yes(p3.input_full_turn)})", SEC),
         Erratum("E-S3", "caption of Fig. 15", "Error plot of the linkage of Table 3",
                 "Fig. 15 is the error of the Table 2 linkage",
                 "text: Table 2 -> 'the error ... being plotted in Fig. 15'; "
@@ -261,25 +265,39 @@ def figures() -> list[Figure]:
         plot_io,
         plot_linkage_3d,
     )
+    from kinsym.plotting.style import fit_title
 
     pairs, t2, t3, *_ = _results()
     L = t2.linkage
+    f12 = plot_curvature(name=None)[0]
+    # phi1 is the left wheel's angle (the inner wheel only in a left turn)
+    fit_title(f12.axes[0], r"left-wheel angle $\varphi_1$ against path curvature "
+              r"$\kappa$")
+    thetas = np.degrees(L.theta0) + np.array([-40.0, 0.0, 40.0])  # total input
+    keys = tuple(f"ϑ = {t:.1f}°" for t in thetas)
     return [
-        Figure("fig12_phi1_vs_kappa", plot_curvature(name=None)[0],
-               "Steering angle phi1 against the curvature kappa of the vehicle's "
-               "path, eq. (32) as derived (E-S1), b = 1 m.", "Fig. 12"),
+        Figure("fig12_phi1_vs_kappa", f12,
+               "The left-wheel angle φ1 against the curvature κ of the vehicle's "
+               "path, eq. (32) as derived (E-S1), b = 1 m.", "Fig. 12",
+               quantity="φ1"),
         Figure("fig14_gamma_vs_theta", plot_io(pairs, name=None)[0],
-               "The input-output pairs: rotation gamma of the six-bar's SF against "
-               "the steering-wheel angle theta (eq. 33), close to 2:1.", "Fig. 14"),
+               "The input-output pairs: rotation γ of the six-bar's SF against "
+               "the steering-wheel angle ϑ (eq. 33), close to 2:1.", "Fig. 14",
+               quantity="γ"),
         Figure("fig15_error_table2", plot_error(t2, name=None)[0],
-               "Structural error gamma_des - gamma_gen of kinsym's Table 2 linkage "
-               "(offsets 50 deg, -80 deg).", "Fig. 15"),
+               "Structural error γ_des - γ_gen of kinsym's Table 2 linkage "
+               f"(offsets ϑ0 = {np.degrees(L.theta0):g}°, γ0 = "
+               f"{np.degrees(L.gamma0):g}°).", "Fig. 15", quantity="γdes - γgen"),
         Figure("fig16_error_table3", plot_error(t3, name=None)[0],
-               "Structural error of kinsym's Table 3 linkage (offsets optimised): "
-               "an order of magnitude below Fig. 15.", "Fig. 16"),
-        Figure("spherical_3d", plot_linkage_3d(
-            L, L.theta0 + np.radians([-40.0, 0.0, 40.0]), name=None)[0],
-            "The Table 2 drive on the unit sphere in three configurations "
-            "(input -40, 0, +40 deg about straight ahead); cf. the sketch of "
-            "Fig. 13.", "Fig. 13"),
+               "Structural error γ_des - γ_gen of kinsym's Table 3 linkage (offsets "
+               f"optimised: ϑ0 = {np.degrees(t3.linkage.theta0):.2f}°, γ0 = "
+               f"{np.degrees(t3.linkage.gamma0):.2f}°), max "
+               f"{t3.max_error_deg:.3g}° against Fig. 15's "
+               f"{t2.max_error_deg:.3g}°.", "Fig. 16", quantity="γdes - γgen"),
+        Figure("spherical_3d", plot_linkage_3d(L, np.radians(thetas), name=None)[0],
+               "The Table 2 drive on the unit sphere: the ground link T-W and "
+               "three configurations, " + ", ".join(keys) + " (the input offset "
+               f"ϑ0 = {np.degrees(L.theta0):.1f}° and ±40° about it); cf. the "
+               "sketch of Fig. 13.", "Fig. 13",
+               legend=("ground link T-W", *keys)),
     ]
