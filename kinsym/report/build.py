@@ -127,27 +127,37 @@ class ReportResult:
 def collect_sections(specs: Sequence[tuple[str, str, ModuleType]] = SECTIONS
                      ) -> list[Section]:
     """Gather every section's records; a failing call marks the section."""
-    out = []
-    for number, label, mod in specs:
-        sec = Section(number, mod.__name__, mod.TITLE, label)
-        t0 = time.perf_counter()
-        for attr in ("comparisons", "errata", "assumptions", "figures", "tables"):
-            fn = getattr(mod, attr, None)
-            if fn is None and attr == "tables":
-                continue
-            try:
-                setattr(sec, attr, list(fn()))
-            except Exception as exc:  # report the broken section, build the rest
-                sec.status = "error"
-                sec.error += f"{attr}(): {type(exc).__name__}: {exc}; "
-        for f in sec.figures:  # a caption that contradicts its figure is an error
-            for p in caption_problems(f):
-                sec.status = "error"
-                sec.error += f"caption: {p}; "
-        sec.error = sec.error.rstrip("; ")
-        sec.seconds = time.perf_counter() - t0
-        out.append(sec)
-    return out
+    import matplotlib as mpl
+
+    # the figures stay open until they are saved; only this key is restored
+    # (an rc_context would also undo the house style set while plotting)
+    old = mpl.rcParams["figure.max_open_warning"]
+    mpl.rcParams["figure.max_open_warning"] = 0
+    try:
+        return [_collect(number, label, mod) for number, label, mod in specs]
+    finally:
+        mpl.rcParams["figure.max_open_warning"] = old
+
+
+def _collect(number: str, label: str, mod: ModuleType) -> Section:
+    sec = Section(number, mod.__name__, mod.TITLE, label)
+    t0 = time.perf_counter()
+    for attr in ("comparisons", "errata", "assumptions", "figures", "tables"):
+        fn = getattr(mod, attr, None)
+        if fn is None and attr == "tables":
+            continue
+        try:
+            setattr(sec, attr, list(fn()))
+        except Exception as exc:  # report the broken section, build the rest
+            sec.status = "error"
+            sec.error += f"{attr}(): {type(exc).__name__}: {exc}; "
+    for f in sec.figures:  # a caption that contradicts its figure is an error
+        for p in caption_problems(f):
+            sec.status = "error"
+            sec.error += f"caption: {p}; "
+    sec.error = sec.error.rstrip("; ")
+    sec.seconds = time.perf_counter() - t0
+    return sec
 
 
 # ---------------------------------------------------------------- verdicts

@@ -14,17 +14,21 @@ __all__ = ["plain", "legend_labels", "y_quantity", "caption_problems"]
 
 _TEX = {r"\vartheta": "ϑ", r"\varphi": "φ", r"\theta": "θ", r"\sigma": "σ",
         r"\gamma": "γ", r"\beta": "β", r"\kappa": "κ", r"\rho": "ρ",
-        r"\lambda": "λ", r"\mu": "μ", r"\times": "×", r"\,": " "}
+        r"\lambda": "λ", r"\mu": "μ", r"\times": "×", r"\log": "log ",
+        r"\,": " "}
 
 
 def plain(text: str) -> str:
     """matplotlib mathtext as plain Unicode: ``$\\varphi_1$`` -> φ1."""
     def math(m: re.Match) -> str:
-        s = m.group(1)
+        s = re.sub(r"\\math(?:rm|it)\{(\w+)\}", r"\1", m.group(1))
         for k in sorted(_TEX, key=len, reverse=True):
             s = s.replace(k, _TEX[k])
         s = re.sub(r"\\[a-zA-Z]+", "", s)
-        return re.sub(r"[_^{}]", "", s).replace("'", "′")
+        s = re.sub(r"_\{(\w\w+)\}", r"_\1", s)  # gamma_{des} -> γ_des
+        s = re.sub(r"_\{(\w)\}|_(\w)(?!\w)",  # varphi_1 -> φ1
+                   lambda g: g.group(1) or g.group(2), s)
+        return re.sub(r"[\^{}]", "", s).replace("'", "′")
     return " ".join(re.sub(r"\$([^$]*)\$", math, text).split())
 
 
@@ -78,6 +82,6 @@ def caption_problems(f) -> list[str]:
         y = y_quantity(f.figure)
         if y != f.quantity:
             out.append(f"{f.name}: quantity {f.quantity!r}, y axis {y!r}")
-        if f.quantity not in cap:
+        if f.quantity.lower() not in cap.lower():
             out.append(f"{f.name}: the caption does not name {f.quantity!r}")
     return out

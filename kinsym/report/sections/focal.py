@@ -3,10 +3,8 @@
 from __future__ import annotations
 
 import math
-from functools import cache
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from kinsym.focal.general import equilateral_example, general_io_check
 from kinsym.focal.position import io_check
@@ -14,6 +12,7 @@ from kinsym.focal.synthesis import STEERING_RANGE_DEG, paper_example, synthesize
 from kinsym.focal.transmission import general_quality, quality, quality_curve
 from kinsym.fourbar.paper import SEC3 as P
 from kinsym.fourbar.paper import TABLE1
+from kinsym.paper.sec3 import q_max  # re-exported for notebook 04
 from kinsym.report.records import Comparison, Erratum, Figure
 
 __all__ = ["TITLE", "assumptions", "comparisons", "errata", "figures", "q_max"]
@@ -21,15 +20,6 @@ __all__ = ["TITLE", "assumptions", "comparisons", "errata", "figures", "q_max"]
 TITLE = "Replacement of the Four-Bar Linkage with Its Focal Six-Bar Equivalent"
 SEC = "3"
 DEVIATION = "|θ2 - σ2|"  # the quantity plot_io_deviation draws
-
-
-@cache
-def q_max() -> tuple[float, float]:
-    """(s*, Q_l(s*)): maximum of the transmission quality over s (Fig. 11)."""
-    fb = paper_example().fourbar
-    res = minimize_scalar(lambda s: -quality(synthesize(fb, s))[0], bounds=(0.3, 0.7),
-                          method="bounded", options={"xatol": 1e-8})
-    return float(res.x), float(-res.fun)
 
 
 def assumptions() -> list[str]:

@@ -9,6 +9,7 @@ from functools import cache
 import numpy as np
 
 from kinsym.fourbar import paper
+from kinsym.paper.sec2 import Sec2Audit, audit
 from kinsym.report.records import Comparison, Erratum, Figure, verdict
 
 __all__ = ["TITLE", "assumptions", "comparisons", "errata", "figures", "analysis",
@@ -55,42 +56,10 @@ def _assume_data(spread: dict) -> str:
         f"in the roots and link lengths of linkages 1-3 ({spread['which']}).")
 
 
-@cache
 def analysis() -> dict:
-    """Every kinsym number that Sec. 2.4 is compared against (cached)."""
-    d = paper.DUDITA
-    res = paper.dudita(digits=50)
-    corr = paper.printed_coefficients(corrected=True)
-    M_corr, resid_corr = paper.implied_moments(corr)
-    M_print, resid_print = paper.implied_moments()
-    pts_corr = paper.points_from_moments(M_corr)
-    fh = paper.fahey_huston(digits=50)
-    fh_lo, fh_hi = paper.FAHEY_HUSTON["max_err_range"]
-    fh_max = [paper.max_error_over(c.x, c.y, 0.6, fh_lo, fh_hi)
-              for c in fh.critical_points]
-    cps = sorted(res.critical_points, key=lambda c: -c.y)  # paper orders by y
-    erms = [paper.erms_definitions(c.x, c.y, d["rho"], *d["phi1_deg"], d["n"])
-            if c.assemblable else None for c in cps]
-    erms_paper_xy = [paper.erms_definitions(x, y, d["rho"], *d["phi1_deg"], d["n"])
-                     for x, y in zip(paper.PRINTED_X[:3], paper.PRINTED_Y[:3],
-                                     strict=True)]
-    # kinsym's normality coefficients for its data set, keyed like PRINTED
-    forms = paper.coefficient_forms()
-    own = {k: sum(w * res.moments[paper.MOMENT_NAMES.index(m)]
-                  for m, w in f.items()) for k, f in forms.items()}
-    t1 = paper.TABLE1[:3]
-    return {"res": res, "cps": cps, "M_corr": M_corr, "resid_corr": resid_corr,
-            "M_print": M_print, "resid_print": resid_print, "pts_corr": pts_corr,
-            "fh": fh, "fh_max": fh_max, "erms": erms, "erms_paper_xy": erms_paper_xy,
-            "erms_candidate_printed": [paper.erms_sum_of_squares(t) for t in t1],
-            "erms_candidate_range": [paper.erms_rounding_range(t) for t in t1],
-            "fh_readings": paper.fahey_huston_readings(),
-            "own_coeffs": own,
-            "hi_for_rho": paper.range_end_for_rho(d["rho"]),
-            "rho_for_3089": paper.rho_for_range_end(d["printed_hi_sec241"]),
-            "printed_octic_roots": paper.printed_octic_real_roots(),
-            "gram_print": paper.gram_eigenvalues(M_print),
-            "gram_corr": paper.gram_eigenvalues(M_corr)}
+    """:func:`kinsym.paper.sec2.audit` keyed by field name, for the notebooks
+    that read it as a dict; the report uses the audit object itself."""
+    return audit().as_dict()
 
 
 def _spread(rows: list[Comparison]) -> dict:
@@ -109,11 +78,11 @@ def _spread(rows: list[Comparison]) -> dict:
 
 @cache
 def _rows() -> tuple[tuple[Comparison, ...], str]:
-    a = analysis()
-    cps, rows = a["cps"], []
+    a = audit()
+    cps, rows = a.cps, []
     S = "2.4.1"
     DATA = "\x00data"  # replaced by the data note once its spread is known
-    own, p1_own = a["own_coeffs"], a["own_coeffs"][("p", 3, 0)]
+    own, p1_own = a.own_coeffs, a.own_coeffs[("p", 3, 0)]
     p1_print = paper.PRINTED[("p", 3, 0)]
     rows.append(Comparison(S, "p1 (x^3 coefficient of (12)), absolute", "eq. (12)",
                            p1_print, p1_own, digits=6, note=NOTE_SCALE))
@@ -127,9 +96,9 @@ def _rows() -> tuple[tuple[Comparison, ...], str]:
             own[key] / p1_own, digits=3,
             note="misprint, erratum E2" if key in paper.CORRECTIONS else "",
             cites=(DATA,)))
-    ours = np.array(a["res"].octic)
+    ours = np.array(a.res.octic)
     s = _fit_scale(ours, paper.PRINTED_OCTIC)
-    corr_oct = np.array(a["pts_corr"][0]["octic"])
+    corr_oct = np.array(a.pts_corr[0]["octic"])
     sc = _fit_scale(corr_oct, paper.PRINTED_OCTIC)
     for j, pv in enumerate(paper.PRINTED_OCTIC):
         rows.append(Comparison(S, f"octic r{8 - j} (scaled), kinsym data", "eq. (16)",
@@ -141,7 +110,7 @@ def _rows() -> tuple[tuple[Comparison, ...], str]:
     rows.append(Comparison(S, "number of real roots of the octic", "Sec. 2.4.1",
                            4, len(cps), digits=0))
     for i in range(4):
-        c, pc = cps[i], a["pts_corr"][i]
+        c, pc = cps[i], a.pts_corr[i]
         t = paper.TABLE1[i]
         for q, pv, kv, kc, dg in (
             ("y", paper.PRINTED_Y[i], c.y, pc["y"], 4),
@@ -166,13 +135,13 @@ def _rows() -> tuple[tuple[Comparison, ...], str]:
     rows += _erms_rows(a, cps, DATA)
     rows.append(Comparison(S, "upper end of phi1 range consistent with rho = "
                            f"{_D['rho']}", "Sec. 2.4.1", _D["printed_hi_sec241"],
-                           a["hi_for_rho"], digits=2, note="erratum E8"))
+                           a.hi_for_rho, digits=2, note="erratum E8"))
     rows.append(Comparison(S, "upper end of phi1 range consistent with rho = "
                            f"{_D['rho']}", "Sec. 4.1", _D["phi1_deg"][1],
-                           a["hi_for_rho"], digits=4,
+                           a.hi_for_rho, digits=4,
                            note=f"{_D['phi1_deg'][1]} rounds -phi2(-40 deg) = "
-                           f"{a['hi_for_rho']:.5f} up by "
-                           f"{_D['phi1_deg'][1] - a['hi_for_rho']:.1e} deg"))
+                           f"{a.hi_for_rho:.5f} up by "
+                           f"{_D['phi1_deg'][1] - a.hi_for_rho:.1e} deg"))
     rows += _fahey_huston_rows(a)
     data = _assume_data(_spread(rows))
     out = tuple(replace(c, cites=tuple(data if t == DATA else t for t in c.cites))
@@ -180,11 +149,11 @@ def _rows() -> tuple[tuple[Comparison, ...], str]:
     return out, data
 
 
-def _erms_rows(a: dict, cps, DATA: str) -> list[Comparison]:
+def _erms_rows(a: Sec2Audit, cps, DATA: str) -> list[Comparison]:
     rows, S = [], "2.4.1"
     for i in range(3):
         c, t = cps[i], paper.TABLE1[i]
-        lo, hi = a["erms_candidate_range"][i]
+        lo, hi = a.erms_candidate_range[i]
         tag = f"linkage {i + 1}: e_rms"
         rows.append(Comparison(
             S, f"{tag}, kinsym's rms structural error", "Table 1", t["erms"],
@@ -199,42 +168,42 @@ def _erms_rows(a: dict, cps, DATA: str) -> list[Comparison]:
         within = lo <= t["erms"] <= hi
         rows.append(Comparison(
             S, f"{tag} candidate: sum of e_i^2, Table 1 dimensions as printed",
-            "Table 1", t["erms"], a["erms_candidate_printed"][i], digits=2,
+            "Table 1", t["erms"], a.erms_candidate_printed[i], digits=2,
             unit="deg^2",
             note=(f"rounding of the printed row (beta +-{0.5 * 10 ** -2:g} deg, "
                   f"a2, a3 +-5e-5) moves the sum over [{lo:.4f}, {hi:.4f}], "
                   + ("which contains" if within else "which excludes")
                   + f" {t['erms']}"
                   + ("; within rounding, not a reproduction" if within and verdict(
-                      t["erms"], a["erms_candidate_printed"][i], digits=2)
+                      t["erms"], a.erms_candidate_printed[i], digits=2)
                       != "match" else "")),
             cites=(ASSUME_ERMS,)))
         rows.append(Comparison(
             S, f"{tag} candidate: sum of e_i^2, kinsym's roots", "Table 1",
-            t["erms"], a["erms"][i][paper.ERMS_CANDIDATE], digits=2, unit="deg^2",
+            t["erms"], a.erms[i][paper.ERMS_CANDIDATE], digits=2, unit="deg^2",
             note="kinsym's roots are those of its own data set, not the printed "
             "linkage", cites=(ASSUME_ERMS, DATA)))
     return rows
 
 
-def _fahey_huston_rows(a: dict) -> list[Comparison]:
-    fh, S = a["fh"], "2.4.2"
+def _fahey_huston_rows(a: Sec2Audit) -> list[Comparison]:
+    fh, S = a.fh, "2.4.2"
     g = fh.global_minimum
-    R = [r for r in a["fh_readings"] if r["data"] == "n = 40"]
+    R = [r for r in a.fh_readings if r["data"] == "n = 40"]
     glob = next(r for r in R if r["global"])
     second = next(r for r in R if r["kind"] == "minimum" and not r["global"])
     saddle = min((r for r in R if r["kind"] == "saddle"),
                  key=lambda r: abs(r["max_full"] - paper.FAHEY_HUSTON["paper_max_err"]))
-    var = {r["data"]: r for r in a["fh_readings"] if r["kind"] == "saddle"
+    var = {r["data"]: r for r in a.fh_readings if r["kind"] == "saddle"
            and r["data"] != "n = 40"
            and abs(r["beta_deg"] - saddle["beta_deg"]) < 3}
     rows = [Comparison(S, "number of real solutions", "Sec. 2.4.2", 4,
                        len(fh.critical_points), digits=0, cites=(ASSUME_FH,))]
     rows.append(Comparison(
         S, "max |structural error| of the global optimum over [-60, 0] deg",
-        "Sec. 2.4.2", paper.FAHEY_HUSTON["paper_max_err"], a["fh_max"][g], digits=1,
+        "Sec. 2.4.2", paper.FAHEY_HUSTON["paper_max_err"], a.fh_max[g], digits=1,
         unit="deg", note=f"erratum E11: kinsym's global optimum is "
-        f"{paper.FAHEY_HUSTON['paper_max_err'] / a['fh_max'][g]:.0f}x more accurate "
+        f"{paper.FAHEY_HUSTON['paper_max_err'] / a.fh_max[g]:.0f}x more accurate "
         f"({glob['max_full']:.3f} deg over the whole range); the second minimum "
         f"gives {second['max_sub']:.3f} deg", cites=(ASSUME_FH,)))
     rows.append(Comparison(
@@ -248,7 +217,7 @@ def _fahey_huston_rows(a: dict) -> list[Comparison]:
     rows.append(Comparison(
         S, "Fahey & Huston's own max structural error vs kinsym's global optimum "
         "over [-60, 0] deg", "Sec. 2.4.2 (from [2])",
-        paper.FAHEY_HUSTON["fh_max_err"], a["fh_max"][g], digits=2, unit="deg",
+        paper.FAHEY_HUSTON["fh_max_err"], a.fh_max[g], digits=2, unit="deg",
         note="a different linkage (Fahey & Huston's, whose dimensions the paper "
         "does not give); it confirms only that the global optimum is much better",
         cites=(ASSUME_FH,)))
@@ -281,8 +250,8 @@ def comparisons() -> list[Comparison]:
 
 
 def errata() -> list[Erratum]:
-    a = analysis()
-    audit = [c for c in paper.identity_audit() if not c.holds]
+    a = audit()
+    failing = [c for c in paper.identity_audit() if not c.holds]
     x4, y4 = paper.PRINTED_X[3], paper.PRINTED_Y[3]
     sec = "2"
     return [
@@ -300,12 +269,12 @@ def errata() -> list[Erratum]:
                 "-8.964945; 86.60599; -104.692789",
                 "The derived coefficient forms require coef(q, x^2 y) = coef(p, x y^2) "
                 f"(printed 81.60599 vs 86.606) and coef(q, x^2) = coef(p, x y)/2 "
-                f"(printed -104.691 vs -104.692789): {len(audit)} identities fail as "
+                f"(printed -104.691 vs -104.692789): {len(failing)} identities fail as "
                 "printed, all hold after correction. As printed, the implied moment "
                 "(Gram) matrix has eigenvalue "
-                f"{a['gram_print'][0]:.3f} < 0, so no data set can produce it; with "
+                f"{a.gram_print[0]:.3f} < 0, so no data set can produce it; with "
                 "p2's constant negated it is positive definite (smallest eigenvalue "
-                f"{a['gram_corr'][0]:.2e}). The corrected system reproduces Table 1 "
+                f"{a.gram_corr[0]:.2e}). The corrected system reproduces Table 1 "
                 "to 3-4 digits.", sec),
         Erratum("E3", "eq. (14), row 5", "0 0 q1 p2 p3 p4", "0 0 p1 p2 p3 p4",
                 "Row 5 is (12) times 1; kinsym builds (14) and checks every row "
@@ -321,7 +290,7 @@ def errata() -> list[Erratum]:
                 f"{math.degrees(math.atan2(x4, y4)):.2f} deg",
                 f"atan(x4 / y4) with the paper's own x4 = {x4}, y4 = {y4}; the "
                 "corrected printed system gives "
-                f"{a['pts_corr'][3]['beta_deg']:.2f} deg.", sec),
+                f"{a.pts_corr[3]['beta_deg']:.2f} deg.", sec),
         Erratum("E7", "Sec. 2.1, text after (8)",
                 "y = 0: parallelogram; x = 0: structure with all joints aligned",
                 "y = 0 (beta = 90 deg): joints aligned (structure); x = 0 "
@@ -330,31 +299,31 @@ def errata() -> list[Erratum]:
                 "AB parallel to DC with a3 = a1.", sec),
         Erratum("E8", "Sec. 2.4.1, range",
                 f"phi1 from {_D['phi1_deg'][0]:g} to {_D['printed_hi_sec241']} deg",
-                f"{_D['phi1_deg'][0]:g} to {a['hi_for_rho']:.4f} deg "
+                f"{_D['phi1_deg'][0]:g} to {a.hi_for_rho:.4f} deg "
                 f"(phi2({_D['phi1_deg'][0]:g}) at rho = {_D['rho']})",
                 f"(3a): cot(phi2) = cot(phi1) - rho. {_D['printed_hi_sec241']} deg "
-                f"fits rho = {a['rho_for_3089']:.4f}, not {_D['rho']}; Sec. 4.1 uses "
+                f"fits rho = {a.rho_for_3089:.4f}, not {_D['rho']}; Sec. 4.1 uses "
                 f"{_D['phi1_deg'][1]}.", sec),
         Erratum("E9", "Sec. 2.4.1, 'four possible linkages ... locally-minimum error'",
                 "all four real roots are local minima",
-                "; ".join(f"linkage {i + 1}: {c.kind}" for i, c in enumerate(a["cps"])),
+                "; ".join(f"linkage {i + 1}: {c.kind}" for i, c in enumerate(a.cps)),
                 "Eigenvalues of the Hessian of z at each polished point, at 50 "
                 "digits; for the corrected printed system: "
-                + ", ".join(p["kind"] for p in a["pts_corr"]) + ". The "
+                + ", ".join(p["kind"] for p in a.pts_corr) + ". The "
                 "minima sit in one curved valley of z with a saddle between them "
                 "(notebook 02).", sec),
         Erratum("E10", "Sec. 2.4.1, printed octic",
                 "the four-decimal octic, 'four real roots'",
                 "the printed octic has only "
-                f"{len(a['printed_octic_roots'])} real roots "
-                f"({', '.join(f'{v:.3f}' for v in a['printed_octic_roots'])})",
+                f"{len(a.printed_octic_roots)} real roots "
+                f"({', '.join(f'{v:.3f}' for v in a.printed_octic_roots)})",
                 "Roots of the printed coefficients; four decimals of an "
                 "ill-conditioned octic cannot carry its roots. Eq. (16) is also "
                 "printed monic while r8 depends on the data (it is -0.0008 in the "
                 "example).", sec),
         Erratum("E11", "Sec. 2.4.2, global optimum's maximum error",
                 "0.7 deg over [-60, 0] deg",
-                f"{a['fh_max'][a['fh'].global_minimum]:.3f} deg for the lowest-z "
+                f"{a.fh_max[a.fh.global_minimum]:.3f} deg for the lowest-z "
                 "minimum (n = 40)",
                 "kinsym's structural error from exact loop closure, every critical "
                 "point certified; no minimum gives 0.7 deg under any tried data "
@@ -367,10 +336,10 @@ def errata() -> list[Erratum]:
 def figures() -> list[Figure]:
     from kinsym.plotting.fourbar import plot_design_error, plot_structural_errors
 
-    a = analysis()
-    res, fh = a["res"], a["fh"]
+    a = audit()
+    res, fh = a.res, a.fh
     # Table 1's linkages 1-3 (paper order, by y) are these critical points
-    idx = [res.critical_points.index(c) for c in a["cps"][:3]]
+    idx = [res.critical_points.index(c) for c in a.cps[:3]]
     keys = tuple(f"#{i}" for i in idx)
     f1, _ = plot_structural_errors(res, indices=idx)
     g = fh.global_minimum

@@ -93,7 +93,7 @@ def figures() -> list[Figure]:
                "and the continuum rms structural optimum, against n (the claim of "
                "ref. [15]).", "", quantity="distance in (x, y)"),
         Figure("refine_errors", f2,
-               "Structural error over the steering range of the "
+               "The structural error over the steering range of the "
                + ", the ".join(names) + " linkage (Dudita's data; the design "
                "optimum is the global minimum of z).", "", legend=names,
                quantity="structural error"),

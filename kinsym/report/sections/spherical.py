@@ -9,17 +9,15 @@ import numpy as np
 import sympy as sp
 
 from kinsym.fourbar import paper
+from kinsym.paper.sec4 import (  # paper_linkage: re-exported for notebook 05
+    alternative_quality,
+    audit,
+    paper_linkage,
+)
 from kinsym.report.records import Comparison, Erratum, Figure
 from kinsym.spherical import derivation as d
-from kinsym.spherical import derive_vehicle, quality
-from kinsym.spherical.offsets import linkage_at, optimize_offsets
-from kinsym.spherical.pairs import K_PAPER, io_pairs, transmission_ratio
-from kinsym.spherical.synthesis import (
-    SphericalLinkage,
-    evaluate,
-    synthesize,
-    transmission_quality,
-)
+from kinsym.spherical import derive_vehicle
+from kinsym.spherical.pairs import K_PAPER, transmission_ratio
 
 __all__ = ["TITLE", "assumptions", "comparisons", "errata", "figures",
            "PAPER_TABLE2", "PAPER_TABLE3", "paper_linkage", "alternative_quality",
@@ -74,56 +72,10 @@ def _assume_t3(t3, atp, ratio: float) -> str:
         "measures the distance from alpha4 = 90 deg, not an error.")
 
 
-def paper_linkage(table: dict) -> SphericalLinkage:
-    r = math.radians
-    return SphericalLinkage(r(45.0), r(table["alpha2"]), r(table["alpha3"]),
-                            r(table["alpha4"]), r(table["theta0"]), r(table["gamma0"]))
-
-
-def alternative_quality(result) -> float:
-    """The quality with the input angle replaced by pi - Th (the sign slip)."""
-    return quality.alternatives(result)["pi_minus_theta_dtheta"]
-
-
-@cache
-def _results():
-    pairs = io_pairs()
-    t2 = synthesize(50.0, -80.0, 45.0, pairs)
-    t3 = optimize_offsets(pairs)[0]
-    p2 = evaluate(paper_linkage(PAPER_TABLE2), pairs)
-    p3 = evaluate(paper_linkage(PAPER_TABLE3), pairs)
-    at_paper = evaluate(linkage_at(pairs, math.radians(PAPER_TABLE3["theta0"]),
-                                   math.radians(PAPER_TABLE3["gamma0"]),
-                                   math.radians(45)), pairs)
-    alts = {name: quality.alternatives(r)
-            for name, r in (("t2", t2), ("t3", t3), ("p2", p2), ("p3", p3))}
-    slip = {name: quality.slip_evidence(r) for name, r in (("t2", t2), ("t3", t3))}
-    slip["window"] = _common_window(t2, t3)
-    return pairs, t2, t3, p2, p3, at_paper, alts, slip
-
-
-def _common_window(t2, t3) -> tuple[float, float, float]:
-    """(shift deg, Q2, Q3): the one shift of both input windows that comes
-    closest to both printed qualities (grid of 0.05 deg over a full turn)."""
-    def window(r):
-        Th = r.pairs.total_input(r.linkage.theta0)
-        return float(Th.min()), float(Th.max())
-
-    (a2, b2), (a3, b3) = window(t2), window(t3)
-    best = (math.inf, 0.0, 0.0, 0.0)
-    for sd in np.arange(-180.0, 180.0, 0.05):
-        sh = math.radians(sd)
-        q2 = transmission_quality(t2.linkage, a2 + sh, b2 + sh)
-        q3 = transmission_quality(t3.linkage, a3 + sh, b3 + sh)
-        e = abs(q2 - PAPER_TABLE2["quality"]) + abs(q3 - PAPER_TABLE3["quality"])
-        best = min(best, (e, float(sd), q2, q3))
-    return best[1:]
-
-
 @cache
 def _assume_t3_text() -> str:
-    pairs, t2, t3, p2, p3, atp, *_ = _results()
-    return _assume_t3(t3, atp, float(np.sum(atp.error**2) / np.sum(t3.error**2)))
+    a = audit()
+    return _assume_t3(a.t3, a.at_paper, a.at_paper_ratio)
 
 
 def assumptions() -> list[str]:
@@ -164,7 +116,9 @@ def _quality_rows(tab: dict, res, printed_res, alts: dict, alts_p: dict,
 
 
 def comparisons() -> list[Comparison]:
-    pairs, t2, t3, p2, p3, atp, alts, _ = _results()
+    a = audit()
+    pairs, t2, t3, p2, p3, atp, alts = (a.pairs, a.t2, a.t3, a.p2, a.p3,
+                                        a.at_paper, a.alts)
     t3_note = _assume_t3_text()
     out = []
     ratio = (pairs.theta[-1] - pairs.theta[0]) / (pairs.gamma[-1] - pairs.gamma[0])
@@ -202,7 +156,8 @@ def _yes(flag) -> str:
 
 
 def errata() -> list[Erratum]:
-    pairs, t2, t3, p2, p3, atp, alts, slip = _results()
+    a = audit()
+    t2, t3, p2, p3, alts, slip = a.t2, a.t3, a.p2, a.p3, a.alts, a.slip
     v = d.vehicle()
     r32 = sp.simplify(derive_vehicle.printed_32() - v["R"])
     m = p3.mobility
@@ -267,7 +222,8 @@ def figures() -> list[Figure]:
     )
     from kinsym.plotting.style import fit_title
 
-    pairs, t2, t3, *_ = _results()
+    a = audit()
+    pairs, t2, t3 = a.pairs, a.t2, a.t3
     L = t2.linkage
     f12 = plot_curvature(name=None)[0]
     # phi1 is the left wheel's angle (the inner wheel only in a left turn)
@@ -287,13 +243,13 @@ def figures() -> list[Figure]:
         Figure("fig15_error_table2", plot_error(t2, name=None)[0],
                "Structural error γ_des - γ_gen of kinsym's Table 2 linkage "
                f"(offsets ϑ0 = {np.degrees(L.theta0):g}°, γ0 = "
-               f"{np.degrees(L.gamma0):g}°).", "Fig. 15", quantity="γdes - γgen"),
+               f"{np.degrees(L.gamma0):g}°).", "Fig. 15", quantity="γ_des - γ_gen"),
         Figure("fig16_error_table3", plot_error(t3, name=None)[0],
                "Structural error γ_des - γ_gen of kinsym's Table 3 linkage (offsets "
                f"optimised: ϑ0 = {np.degrees(t3.linkage.theta0):.2f}°, γ0 = "
                f"{np.degrees(t3.linkage.gamma0):.2f}°), max "
                f"{t3.max_error_deg:.3g}° against Fig. 15's "
-               f"{t2.max_error_deg:.3g}°.", "Fig. 16", quantity="γdes - γgen"),
+               f"{t2.max_error_deg:.3g}°.", "Fig. 16", quantity="γ_des - γ_gen"),
         Figure("spherical_3d", plot_linkage_3d(L, np.radians(thetas), name=None)[0],
                "The Table 2 drive on the unit sphere: the ground link T-W and "
                "three configurations, " + ", ".join(keys) + " (the input offset "
