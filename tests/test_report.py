@@ -129,9 +129,10 @@ def test_integers_booleans_and_round_off_printed_as_such():
         Comparison("3", "tiny close", "p. 4", 49.2807, 49.280543, 4),
         Comparison("3", "negative zero", "p. 5", -0.0, -0.0, 2),
         Comparison("3", "tiny match", "p. 6", 15.2971, 15.2970999999, 4),
+        Comparison("3", "round-off", "p. 7", 0.0, 2.04e-13, 10),
     ]
     assert [c.kind for c in rows] == ["count", "count", "flag", "flag", "real",
-                                      "real", "real", "real"]
+                                      "real", "real", "real", "real"]
     sec = build.Section("2", "fake", "Numbers", "Sec. 2", comparisons=rows)
     md = build.render_markdown([sec])
     assert "| roots | p. 1 | 4 | 4 | 0 |" in _row(md, "roots")
@@ -145,7 +146,8 @@ def test_integers_booleans_and_round_off_printed_as_such():
     assert "| 0.00 | 0.0000 | 0 |" in _row(md, "negative zero")
     assert "-0.00" not in _row(md, "negative zero")
     assert "| 15.2971 | 15.297100 | 0 |" in _row(md, "tiny match")
-    assert "4.00" not in md and "1.00" not in md
+    assert "| 0.0000000000 | 0.000000000000 | 0 |" in _row(md, "round-off")
+    assert "4.00" not in md and "1.00" not in md and "e-13" not in md
 
 
 def test_differences_link_rows_instead_of_copying_them():
@@ -328,3 +330,33 @@ def test_refuses_to_write_into_notebooks(tmp_path):
     nbs.mkdir()
     with pytest.raises(rp.InputError, match="committed"):
         rp.reproduce(tmp_path, nbs, progress=lambda *a, **k: None)
+
+
+def test_caption_problems_catch_a_caption_that_contradicts_its_figure():
+    import matplotlib.pyplot as plt
+
+    from kinsym.report.figures import caption_problems, plain
+
+    fig, ax = plt.subplots()
+    ax.plot([0, 1], label=r"#1 minimum, $\beta$ = 32.59°")
+    ax.plot([1, 0], label=r"#0 saddle, $\beta$ = 70.92°")
+    ax.set_ylabel(r"$|\theta_2 - \sigma_2|$ [deg]")
+    ax.legend()
+    try:
+        ok = Figure("f", fig, "Critical points #1 and #0: |θ2 - σ2|.",
+                    legend=("#1", "#0"), quantity="|θ2 - σ2|")
+        assert caption_problems(ok) == []
+        wrong_ids = Figure("f", fig, "Linkages #1, #2: |θ2 - σ2|.",
+                           legend=("#1", "#2"), quantity="|θ2 - σ2|")
+        got = " ".join(caption_problems(wrong_ids))
+        assert "'#2' is in 0 drawn entries" in got and "holds 0 of the keys" in got
+        assert "names ['#1', '#2']" not in got  # keys and caption agree here
+        stale = Figure("f", fig, "Points #1, #0, #3 of |phi2(six-bar) - "
+                       "phi2(four-bar)|.", legend=("#1", "#0"),
+                       quantity="|phi2(six-bar) - phi2(four-bar)|")
+        got = " ".join(caption_problems(stale))
+        assert "the caption names ['#0', '#1', '#3']" in got
+        assert "y axis '|θ2 - σ2|'" in got
+        assert plain(r"$\gamma_{\mathrm{des}}$ and $\varphi_1$") == "γ_des and φ1"
+    finally:
+        plt.close(fig)

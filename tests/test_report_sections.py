@@ -163,7 +163,7 @@ def test_spherical_rows_and_erratum():
 
 # ------------------------------------------------------------------ layering
 
-DOMAIN = ("fourbar", "focal", "spherical")
+DOMAIN = ("fourbar", "focal", "spherical", "paper")
 GROUND = ("symbols.py", "cache.py", "errors.py")
 
 
@@ -206,3 +206,154 @@ def test_alternatives_without_a_full_motion(table2):
     alt = quality.alternatives(broken)
     assert set(alt) == {"mu_V_dtheta", "pi_minus_theta_dtheta"}
     assert all(math.isfinite(v) for v in alt.values())
+
+
+def test_audits_are_domain_not_report():
+    """The audits live in kinsym.paper (below plotting and the report); the
+    report package computes no search of its own."""
+    files = list((ROOT / "paper").glob("*.py"))
+    assert files
+    for p in files:
+        assert not {m for m in _imports(p) if m.startswith(
+            ("kinsym.report", "kinsym.plotting"))}, p
+    for p in (ROOT / "report").rglob("*.py"):
+        mods = _imports(p)
+        assert not {m for m in mods if m.startswith("scipy")}, p
+        text = p.read_text(encoding="utf-8")
+        for word in ("np.arange(", "minimize_scalar(", "optimize_offsets(", "dudita(",
+                     "fahey_huston("):
+            assert word not in text, (p, word)
+
+
+def test_notebook_import_paths_still_work():
+    """What notebooks 03-05 import from kinsym.report.sections."""
+    from kinsym.paper import sec2, sec3, sec4
+    from kinsym.report.sections import focal, spherical
+    from kinsym.report.sections.fourbar import analysis, comparisons, errata
+
+    assert callable(comparisons) and callable(errata)
+    assert focal.q_max is sec3.q_max and spherical.paper_linkage is sec4.paper_linkage
+    A = analysis()
+    used = {"res", "cps", "hi_for_rho", "rho_for_3089", "gram_print", "gram_corr",
+            "resid_corr", "pts_corr", "printed_octic_roots", "erms", "erms_paper_xy",
+            "erms_candidate_range", "erms_candidate_printed", "fh", "fh_max",
+            "fh_readings"}
+    assert used <= set(A)
+    assert A["cps"] is sec2.audit().cps
+
+
+# ------------------------------------------------------- the report as built
+
+
+@pytest.fixture(scope="module")
+def built():
+    import matplotlib.pyplot as plt
+
+    from kinsym.report import build
+
+    secs = build.collect_sections()
+    yield secs, build.render_markdown(secs)
+    plt.close("all")
+
+
+def _fig(secs, name):
+    return next(f for s in secs for f in s.figures if f.name == name)
+
+
+def _row(md: str, quantity: str) -> str:
+    return next(L for L in md.splitlines() if L.startswith("| <a id=")
+                and f"| {quantity} |" in L)
+
+
+@pytest.mark.slow
+def test_every_section_builds_and_every_caption_fits_its_figure(built):
+    from kinsym.report.figures import caption_problems
+
+    secs, _ = built
+    assert {s.number: s.error for s in secs if s.status != "ok"} == {}
+    assert [p for s in secs for f in s.figures for p in caption_problems(f)] == []
+    names = [f.name for s in secs for f in s.figures]
+    assert len(names) == len(set(names))
+
+
+@pytest.mark.slow
+def test_captions_name_exactly_what_is_drawn(built):
+    from kinsym.report.figures import legend_labels, plain, y_quantity
+
+    secs, _ = built
+    f = _fig(secs, "fig04_error_curves")  # Table 1's linkages 1-3
+    drawn = {re.match(r"#\d+", t).group(0) for t in legend_labels(f.figure)}
+    assert set(re.findall(r"#\d+", f.caption)) == drawn and len(drawn) == 3
+    assert all(f"linkage {k} = #" in f.caption for k in (1, 2, 3))
+    f = _fig(secs, "spherical_3d")  # the three inputs drawn
+    thetas = [t for t in legend_labels(f.figure) if t.startswith("ϑ = ")]
+    assert len(thetas) == 3 and all(t in f.caption for t in thetas)
+    assert set(re.findall(r"ϑ = [-\d.]+°", f.caption)) == set(thetas)
+    f = _fig(secs, "focal_io_deviation")
+    assert y_quantity(f.figure) == "|θ2 - σ2|" and "|θ2 - σ2|" in f.caption
+    assert "phi2" not in f.caption
+    f = _fig(secs, "fig12_phi1_vs_kappa")  # phi1 is the left wheel
+    title = plain(f.figure.axes[0].get_title())
+    assert "left-wheel angle φ1" in title and "left-wheel angle φ1" in f.caption
+    assert "inner" not in title + f.caption
+
+
+@pytest.mark.slow
+def test_built_report_prints_counts_flags_and_no_negative_zero(built):
+    _, md = built
+    assert "| 4 | 4 | 0 |" in _row(md, "number of real roots of the octic")
+    assert "| yes | yes | same |" in _row(md, "input is a crank")
+    assert "| yes | no | opposite |" in _row(md, "output is a crank")
+    assert "(-0.00031 %)" in _row(md, "lambda (chosen root)")
+    assert "| 30 | 30.00 | 0 |" in _row(md, "varphi1 of equilateral general form "
+                                          "(deg)")
+    for bad in ("-0.000 %", "+0.000 %", "4.00 |", "1.00 |", "| -0.00 |", "True",
+                "False"):
+        assert bad not in md, bad
+    # round-off is printed as 0 or as a bound (E1 quotes 1e-15 in words)
+    assert not re.search(r"\de-1[3-9]", md.replace("vanishes to 1e-15", ""))
+    assert "| 0.0000000000 | 0.000000000000 | 0 |" in _row(
+        md, "six-bar vs four-bar IO deviation (deg)")
+
+
+@pytest.mark.slow
+def test_built_report_headline_contents_and_links(built):
+    secs, md = built
+    head, rest = md.split("\n## Contents\n", 1)
+    n = sum(len(s.comparisons) for s in secs)
+    v = [c.verdict for s in secs for c in s.comparisons]
+    assert (f"Of the {n} numbers compared with the paper, {v.count('match')} "
+            "reproduce") in head
+    assert f"| **total** |  | {n} | {v.count('match')} | {v.count('close')} | " \
+        f"{v.count('differs')} |" in head
+    assert "Every number of [Sec. 3](#sec-3) matches." in head
+    for s in secs:
+        assert f"(#sec-{s.number})" in rest.split("\n## ", 1)[0]
+    targets = set(re.findall(r"\]\(#([\w-]+)\)", md))
+    anchors = set(re.findall(r'<a id="([\w-]+)"></a>', md))
+    assert targets <= anchors, targets - anchors
+    diffs = md.split("\n## Differences and their explanations\n", 1)[1].split(
+        "\n## ", 1)[0]
+    assert "| " not in diffs and len(diffs.splitlines()) < 40  # links, no copy
+
+
+@pytest.mark.slow
+def test_design_section_states_its_vehicle(built):
+    from kinsym.report.sections import design
+
+    secs, md = built
+    sec = next(s for s in secs if s.module.endswith(".design"))
+    assert design.VEHICLE == {"wheelbase": 2.6, "track": 1.2, "max_inner": 45.0}
+    text = md.split('<a id="sec-ext-c"></a>', 1)[1].split('<a id="differences"', 1)[0]
+    assert "wheelbase 2.6 m, kingpin track 1.2 m, maximum inner-wheel angle 45 " \
+        "deg" in text
+    assert "`kinsym design --wheelbase 2.6 --track 1.2 --max-inner 45`" in text
+    titles = [t.title for t in sec.tables]
+    assert any("links" in t for t in titles) and any("Transmission-angle" in t
+                                                     for t in titles)
+    assert "| length (mm) |" in text and "| AD (track) | 1200.0 |" in text
+    for q in ("turning-circle diameter at the outer kingpin",
+              "Ackermann error, outer wheel, built - ideal: max over both turns"):
+        assert f"| {q} |" in text
+    assert "- Figure C.1 (beyond the paper). The design for wheelbase 2.6 m" in text
+    assert "design_example" in [f.name for f in sec.figures]

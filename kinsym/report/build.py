@@ -235,6 +235,9 @@ def _value(c: Comparison, x: float, decimals: int | None) -> str:
         return "yes" if x else "no"
     if c.kind == "count":
         return str(int(round(x)))
+    if _noise(c) and decimals is not None:  # no magnitude of round-off
+        s = f"{x:.{decimals}f}"
+        return s[1:] if s.startswith("-") and float(s) == 0 else s
     return _num(x, decimals)
 
 

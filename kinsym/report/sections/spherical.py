@@ -151,6 +151,11 @@ def comparisons() -> list[Comparison]:
     return out
 
 
+def _small(r: float, floor: float = 1e-12) -> str:
+    """A residual; below ``floor`` only the bound (its digits are round-off)."""
+    return f"< {floor:g}" if r < floor else f"{r:.0e}"
+
+
 def _yes(flag) -> str:
     return "yes" if flag else "no"
 
@@ -188,7 +193,8 @@ def errata() -> list[Erratum]:
                 "The derived value is the same on two paths: the closed form of "
                 "derivation Step 6 and the angle between the great arcs at V from "
                 "the joint axes of the motion that satisfies (34) (closure "
-                f"residual {max(slip['t2']['closure'], slip['t3']['closure']):.0e}). "
+                f"residual {_small(max(slip['t2']['closure'], slip['t3']['closure']))})"
+                ". "
                 "The nearest reading, the input angle pi - theta in the diagonal "
                 f"U-W, gives {a2['pi_minus_theta_dtheta']:.4f} and "
                 f"{a3['pi_minus_theta_dtheta']:.4f} ({a2['pi_minus_theta_dgamma']:.4f}"
