@@ -360,3 +360,32 @@ def test_caption_problems_catch_a_caption_that_contradicts_its_figure():
         assert plain(r"$\gamma_{\mathrm{des}}$ and $\varphi_1$") == "γ_des and φ1"
     finally:
         plt.close(fig)
+
+
+def test_run_notebook_in_place_is_the_make_notebooks_route(tmp_path, monkeypatch):
+    """The one runner also executes in place (``make notebooks``): its own
+    environment for the kernel, an edit before writing, and a failing
+    notebook left as it was."""
+    monkeypatch.delenv("KINSYM_RUNNER_CHECK", raising=False)
+    ok = tmp_path / "01-ok.ipynb"
+    _notebook(ok, "import os\nprint(os.environ.get('KINSYM_RUNNER_CHECK'))")
+    bad = tmp_path / "02-bad.ipynb"
+    before = _notebook(bad, "raise ValueError('stop')")
+    with pytest.raises(rp.InputError, match="in_place"):
+        rp.run_notebook(ok, ok, progress=lambda *a, **k: None)
+
+    def mark(nb):
+        nb.metadata["checked"] = True
+
+    r = rp.run_notebook(ok, ok, in_place=True, env={"KINSYM_RUNNER_CHECK": "on"},
+                        record_timing=False, before_write=mark,
+                        progress=lambda *a, **k: None)
+    assert r.ok and r.written
+    nb = nbformat.read(ok, as_version=4)
+    assert nb.metadata["checked"] and nb.cells[1].outputs[0]["text"] == "on\n"
+    assert "execution" not in nb.cells[1].metadata  # no timing recorded
+    import os
+
+    assert "KINSYM_RUNNER_CHECK" not in os.environ  # restored
+    r = rp.run_notebook(bad, bad, in_place=True, progress=lambda *a, **k: None)
+    assert not r.ok and not r.written and bad.read_bytes() == before

@@ -1,5 +1,8 @@
 """``make reproduce``: execute every notebook, then build the report.
 
+:func:`run_notebook` is kinsym's one notebook runner: it executes into a
+copy for the report, or in place for ``make notebooks``.
+
 The committed notebooks are read, never written: executed copies go to
 ``out_dir``/notebooks and figures (KINSYM_SAVE_FIGS=1) to ``out_dir``/figures.
 A failing cell fails the run with one line naming notebook and cell; the
@@ -92,20 +95,47 @@ def _one_line(text: str, limit: int = 200) -> str:
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
-def run_notebook(src: Path, dst: Path, fig_dir: Path, *,
-                 progress: Callable = print, timeout: int = CELL_TIMEOUT
-                 ) -> NotebookRun:
+def _kernel_env(fig_dir: Path | None) -> dict[str, str | None]:
+    """What the kernel inherits for a report run: figure files into
+    ``fig_dir`` (none if None), and no batch MPLBACKEND=Agg, so the executed
+    copies keep their inline figures. None unsets a variable."""
+    if fig_dir is None:
+        return {"KINSYM_SAVE_FIGS": None, "MPLBACKEND": None}
+    return {"KINSYM_SAVE_FIGS": "1", "KINSYM_FIG_DIR": str(Path(fig_dir).resolve()),
+            "MPLBACKEND": None}
+
+
+def run_notebook(src: Path, dst: Path, fig_dir: Path | None = None, *,
+                 progress: Callable = print, timeout: int = CELL_TIMEOUT,
+                 kernel: str = KERNEL, env: dict[str, str | None] | None = None,
+                 in_place: bool = False, record_timing: bool = True,
+                 before_write: Callable | None = None,
+                 write: Callable | None = None) -> NotebookRun:
     """Execute ``src`` (kernel cwd = its folder) and write the result to ``dst``.
 
-    ``progress`` is print-like: it receives ``end=""``/``flush=True`` for dots.
+    The one notebook runner: ``make reproduce`` calls it with the defaults;
+    ``make notebooks`` (execute in place) can call it as
+    ``run_notebook(p, p, in_place=True, kernel="kinsym", env={...},
+    record_timing=False, before_write=..., write=...)``.
+
+    - ``env``: variables the kernel inherits for this run (None unsets one);
+      default :func:`_kernel_env` of ``fig_dir``. os.environ is restored.
+    - ``in_place``: allow ``dst`` == ``src`` (refused otherwise, so a report
+      run never overwrites a committed notebook).
+    - ``before_write(nb)``: edits the executed notebook before it is written
+      (e.g. kernelspec, image size); ``write(nb, path)`` replaces
+      ``nbformat.write``.
+    - ``progress`` is print-like: it receives ``end=""``/``flush=True`` for dots.
+
+    Never raises on a failing cell: see ``NotebookRun.ok`` and ``.error``.
     """
     import nbformat
     from nbclient import NotebookClient
     from nbclient.exceptions import CellExecutionError
 
-    if dst.resolve() == src.resolve():  # never overwrite a committed notebook
+    if dst.resolve() == src.resolve() and not in_place:
         raise InputError(f"dst={str(dst)!r} is the source notebook; allowed: "
-                         "any other path")
+                         "any other path (or in_place=True)")
     run = NotebookRun(src.name, src, dst)
     nb = nbformat.read(src, as_version=4)
     run.code_cells = sum(c.cell_type == "code" and bool(c.source.strip())
@@ -121,19 +151,21 @@ def run_notebook(src: Path, dst: Path, fig_dir: Path, *,
         progress("E" if failed else ".", end="", flush=True)
 
     client = NotebookClient(
-        nb, kernel_name=KERNEL, timeout=timeout, startup_timeout=120,
+        nb, kernel_name=kernel, timeout=timeout, startup_timeout=120,
+        record_timing=record_timing,
         # silence the kernel app's start-up chatter (e.g. the TCP warning);
         # cell output, warnings and tracebacks are unaffected
         extra_arguments=["--IPKernelApp.log_level=ERROR"],
         resources={"metadata": {"path": str(src.parent.resolve())}},
         on_cell_start=on_start, on_cell_executed=on_executed)
     t0 = time.perf_counter()
-    env = {"KINSYM_SAVE_FIGS": "1", "KINSYM_FIG_DIR": str(fig_dir.resolve())}
-    # The kernel inherits os.environ; drop a batch MPLBACKEND=Agg so the
-    # executed copies keep their inline figures.
-    saved = {k: os.environ.get(k) for k in (*env, "MPLBACKEND")}
-    os.environ.update(env)
-    os.environ.pop("MPLBACKEND", None)
+    env = _kernel_env(fig_dir) if env is None else env
+    saved = {k: os.environ.get(k) for k in env}
+    for k, v in env.items():
+        if v is None:
+            os.environ.pop(k, None)
+        else:
+            os.environ[k] = v
     try:
         client.execute()
         run.ok = True
@@ -153,8 +185,12 @@ def run_notebook(src: Path, dst: Path, fig_dir: Path, *,
             else:
                 os.environ[k] = v
         run.seconds = time.perf_counter() - t0
+    if in_place and not run.ok:
+        return run  # a failed run leaves the committed notebook as it was
+    if before_write is not None:
+        before_write(nb)
     dst.parent.mkdir(parents=True, exist_ok=True)
-    nbformat.write(nb, dst)
+    (write or nbformat.write)(nb, dst)
     run.written = True
     return run
 
