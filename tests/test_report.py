@@ -303,7 +303,10 @@ def test_reproduce_executes_into_out_dir(tmp_path, fake_sections):
     (nbs / "scratch.ipynb").write_bytes(ok)  # not NN-*: ignored
     lines = []
     out = tmp_path / "out"
+    (out / "figures").mkdir(parents=True)
+    (out / "figures" / "old_name.png").write_bytes(b"a previous run's figure")
     res = rp.reproduce(out, nbs, progress=lambda *a, **k: lines.append(a))
+    assert not (out / "figures" / "old_name.png").exists()
     assert [r.name for r in res.notebooks] == ["01-tiny.ipynb", "02-broken.ipynb"]
     first, second = res.notebooks
     assert first.ok and first.cells_run == 2

@@ -24,7 +24,7 @@ from kinsym.errors import InputError
 from kinsym.report import build
 
 __all__ = ["NotebookRun", "ReproduceResult", "find_notebooks", "run_notebook",
-           "reproduce", "main", "add_arguments"]
+           "clear_figures", "reproduce", "main", "add_arguments"]
 
 CELL_TIMEOUT = 600  # s per cell; each notebook is meant to run in < 60 s
 KERNEL = "python3"  # jupyter_client maps its "python" argv to sys.executable
@@ -195,12 +195,22 @@ def run_notebook(src: Path, dst: Path, fig_dir: Path | None = None, *,
     return run
 
 
+def clear_figures(fig_dir: Path) -> None:
+    """Remove the PNG and SVG files of ``fig_dir`` (a previous run's), so the
+    run's figures are exactly what its notebooks and report draw."""
+    if fig_dir.is_dir():
+        for p in fig_dir.iterdir():
+            if p.is_file() and p.suffix in (".png", ".svg"):
+                p.unlink()
+
+
 def reproduce(out_dir: str | os.PathLike = "build",
               notebooks_dir: str | os.PathLike = "notebooks",
               progress: Callable = print, *, report_only: bool = False,
               timeout: int = CELL_TIMEOUT) -> ReproduceResult:
-    """Execute notebooks/NN-*.ipynb in order into ``out_dir``, then write the
-    report (``out_dir``/REPORT.md, REPORT.html). Never raises on a failing cell:
+    """Execute notebooks/NN-*.ipynb in order into ``out_dir`` (after clearing
+    the figures of a previous run), then write the report (``out_dir``/
+    REPORT.md, REPORT.html). Never raises on a failing cell:
     inspect ``result.ok`` / ``result.failures``."""
     t0 = time.perf_counter()
     out = Path(out_dir).resolve()
@@ -213,6 +223,7 @@ def reproduce(out_dir: str | os.PathLike = "build",
             raise InputError(f"out={str(out_dir)!r} would write into the committed "
                              f"notebooks {str(notebooks_dir)!r}; allowed: any folder "
                              "whose notebooks/ is not that one")
+        clear_figures(out / "figures")
         runs = res.notebooks
         for k, src in enumerate(nbs, 1):
             progress(f"[{k}/{len(nbs)}] {src.name} ...")
