@@ -13,11 +13,19 @@ from kinsym.errors import InputError
 from kinsym.explorer.state import ExplorerState, explore
 from kinsym.fourbar import phi1_upper_limit_deg
 
-__all__ = ["Explorer", "make_widgets", "DEFAULTS"]
+__all__ = ["Explorer", "make_widgets", "DEFAULTS", "RANGES", "hi_top"]
 
 # the paper's example (Sec. 2.4.1 with Sec. 4.1's range end)
 DEFAULTS = {"rho": 0.46, "lo": -40.0, "hi": 31.1918, "n": 40}
 _HI_MARGIN = 0.01  # deg below acot(rho): the open end of the hi range
+# slider name -> (description, lower end, upper end); hi's upper end follows rho
+RANGES = {"rho": ("rho = b/a", 0.05, 2.0), "lo": ("lo (deg)", -85.0, -1.0),
+          "hi": ("hi (deg)", 1.0, None), "n": ("n", 3, 400)}
+
+
+def hi_top(rho: float) -> float:
+    """The upper end of the hi slider: just below acot(rho) (deg)."""
+    return phi1_upper_limit_deg(rho) - _HI_MARGIN
 
 
 @dataclass
@@ -39,22 +47,23 @@ def make_widgets(rho: float = DEFAULTS["rho"], lo: float = DEFAULTS["lo"],
     import matplotlib.pyplot as plt
     from IPython.display import display
 
-    top = phi1_upper_limit_deg(rho) - _HI_MARGIN
+    top = hi_top(rho)
+    R = RANGES
     sliders = {
-        "rho": w.FloatSlider(value=rho, min=0.05, max=2.0, step=0.01,
-                             description="rho = b/a", readout_format=".2f",
-                             continuous_update=False),
-        "lo": w.FloatSlider(value=lo, min=-85.0, max=-1.0, step=0.1,
-                            description="lo (deg)", continuous_update=False),
-        "hi": w.FloatSlider(value=min(hi, top), min=1.0, max=top, step=0.1,
-                            description="hi (deg)", readout_format=".4f",
-                            continuous_update=False),
-        "n": w.IntSlider(value=n, min=3, max=400, step=1, description="n",
-                         continuous_update=False),
+        "rho": w.FloatSlider(value=rho, min=R["rho"][1], max=R["rho"][2],
+                             step=0.01, description=R["rho"][0],
+                             readout_format=".2f", continuous_update=False),
+        "lo": w.FloatSlider(value=lo, min=R["lo"][1], max=R["lo"][2], step=0.1,
+                            description=R["lo"][0], continuous_update=False),
+        "hi": w.FloatSlider(value=min(hi, top), min=R["hi"][1], max=top,
+                            step=0.1, description=R["hi"][0],
+                            readout_format=".4f", continuous_update=False),
+        "n": w.IntSlider(value=n, min=R["n"][1], max=R["n"][2], step=1,
+                         description=R["n"][0], continuous_update=False),
     }
 
     def follow_rho(change) -> None:  # keep hi inside (0, acot(rho))
-        sliders["hi"].max = phi1_upper_limit_deg(change["new"]) - _HI_MARGIN
+        sliders["hi"].max = hi_top(change["new"])
 
     sliders["rho"].observe(follow_rho, names="value")
     ex = Explorer(box=None, sliders=sliders, output=None)

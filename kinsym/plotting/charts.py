@@ -23,31 +23,70 @@ def _edges(v: np.ndarray) -> np.ndarray:
     return np.concatenate([[2 * v[0] - mid[0]], mid, [2 * v[-1] - mid[-1]]])
 
 
+def _norm(values):
+    """A colour scale that shows a wide range: logarithmic when the valid values
+    are positive and span more than ``_LOG_SPAN`` (an error over a wide grid
+    spans decades), else linear between the 2nd and 98th percentiles (an outlier
+    cell does not flatten the rest; the colour bar marks clipped ends)."""
+    from matplotlib.colors import LogNorm, Normalize
+
+    v = np.ma.compressed(values)
+    if v.size == 0:
+        return Normalize(0.0, 1.0), "neither"
+    lo, hi = float(v.min()), float(v.max())
+    if lo > 0 and hi / lo > _LOG_SPAN:
+        return LogNorm(lo, hi), "neither"
+    plo, phi = (float(p) for p in np.percentile(v, [2, 98]))
+    if not phi > plo:
+        plo, phi = lo, hi if hi > lo else lo + 1.0
+    extend = {(False, False): "neither", (True, False): "min",
+              (False, True): "max", (True, True): "both"}[(lo < plo, hi > phi)]
+    return Normalize(plo, phi), extend
+
+
+_LOG_SPAN = 30.0
+
+
 def plot_design_chart(data, quantity: str, ax=None, name: str | None = None,
-                      levels: int = 10):
+                      levels: int = 6):
     """Heat map + contours of ``quantity`` ('beta', 'a2', 'max_err',
     'rms_err'; see kinsym.charts.QUANTITIES) against rho (x axis) and the
-    maximum inner-wheel angle in degrees (y axis)."""
+    maximum inner-wheel angle in degrees (y axis). The colour scale is
+    logarithmic for a quantity spanning decades, else robust (2nd-98th
+    percentile); at most ``levels`` contour lines, labelled inline in two
+    significant digits, with labels dropped where they would crowd."""
+    from matplotlib.colors import LogNorm
+    from matplotlib.ticker import LogLocator, MaxNLocator
+
     from kinsym.charts.chart import QUANTITIES
 
     values = data.quantity(quantity)  # raises InputError for unknown names
     qlabel = QUANTITIES[quantity][1]
     fig, ax = new_axes(ax)
     X, Y = _edges(data.rho), _edges(data.max_inner_deg)
-    mesh = ax.pcolormesh(X, Y, values.T, cmap="viridis", shading="flat")
-    fig.colorbar(mesh, ax=ax, label=qlabel)
+    norm, extend = _norm(values)
+    mesh = ax.pcolormesh(X, Y, values.T, cmap="viridis", norm=norm,
+                         shading="flat")
+    fig.colorbar(mesh, ax=ax, label=qlabel, extend=extend)
     handles = []
     if (~data.valid).any():
         grey = np.ma.MaskedArray(np.ones(data.shape), mask=data.valid)
         ax.pcolormesh(X, Y, grey.T, cmap="Greys", vmin=0, vmax=2.5, shading="flat")
         handles.append(Patch(color="0.6", label=f"no valid optimum "
                              f"({int((~data.valid).sum())} cells, see reason)"))
-    if min(data.shape) >= 2 and data.valid.sum() >= 4:
-        vmin, vmax = float(values.min()), float(values.max())
+    if min(data.shape) >= 3 and data.valid.sum() >= 9:
+        vmin, vmax = norm.vmin, norm.vmax
         if vmax > vmin:
-            cs = ax.contour(data.rho, data.max_inner_deg, values.T, levels=levels,
-                            colors="w", linewidths=0.8)
-            ax.clabel(cs, fontsize=7, fmt="%.3g")
+            if isinstance(norm, LogNorm):
+                lev = LogLocator(numticks=levels + 1).tick_values(vmin, vmax)
+            else:
+                lev = MaxNLocator(levels).tick_values(vmin, vmax)
+            lev = [v for v in lev if vmin < v < vmax]
+            if lev:
+                cs = ax.contour(data.rho, data.max_inner_deg, values.T,
+                                levels=lev, colors="w", linewidths=0.8,
+                                norm=norm)
+                _label_contours(ax, cs)
     if handles:
         ax.legend(handles=handles, loc="best", fontsize=8)
     ax.set_xlabel(label("rho", "-") + " = track / wheelbase (eq. 3b)")
@@ -55,3 +94,19 @@ def plot_design_chart(data, quantity: str, ax=None, name: str | None = None,
     ax.set_title(f"{qlabel}, n = {data.n}")
     ax.grid(False)
     return finish(fig, ax, name)
+
+
+def _label_contours(ax, cs) -> None:
+    """Inline labels in two significant digits; a label whose box overlaps an
+    earlier one is removed (dense contours would pile them up)."""
+    texts = ax.clabel(cs, fontsize=7, inline=True, inline_spacing=3,
+                      fmt=lambda v: f"{v:.2g}")
+    r = ax.figure.canvas.get_renderer()
+    kept = []
+    for t in texts:
+        bb = t.get_window_extent(r).expanded(1.15, 1.3)
+        if any(bb.overlaps(k) for k in kept):
+            t.remove()
+            cs.labelTexts.remove(t)
+        else:
+            kept.append(bb)

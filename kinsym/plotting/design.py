@@ -15,11 +15,15 @@ from kinsym.design.built import (
     joint_states,
     linkage_states,
 )
+from kinsym.fmt import fixed
 from kinsym.fourbar.structural import structural_error
+from kinsym.plotting.animation import Animation
+from kinsym.plotting.manifest import figure_manifest
 from kinsym.plotting.style import COLORS, finish, house_style, label, new_axes
 
 __all__ = ["plot_design", "plot_candidate_errors", "plot_ackermann",
-           "plot_drawing", "animate_design", "animate_linkage"]
+           "plot_drawing", "animate_design", "animate_linkage",
+           "linkage_animation", "design_animation", "design_animation_manifest"]
 
 _SIX = (("A", "P"), ("P", "F"), ("S", "F"), ("D", "Q"), ("Q", "F"))
 _FOUR = (("A", "B"), ("B", "C"), ("D", "C"))
@@ -195,14 +199,8 @@ def _cycle(lo: float, hi: float, frames: int) -> np.ndarray:
                              lo + (t - 0.75) * 4 * (-lo)))
 
 
-def animate_linkage(sixbar, phi1_deg, path, *, frames: int = 24, fps: int = 8,
-                    dpi: int = 60, title: str = ""):
-    """Write a GIF (matplotlib's Pillow writer) of a four-bar (theoretical)
-    and its focal six-bar (built) moving through the steering range
-    ``phi1_deg`` = (lo, hi) in deg, with the wheels at A and D. Returns the
-    path."""
-    from matplotlib.animation import FuncAnimation, PillowWriter
-
+def _animation(sixbar, phi1_deg, frames: int, title: str):
+    """The animation's figure and its frame-drawing function ``draw(i)``."""
     house_style()
     js = linkage_states(sixbar, _cycle(*phi1_deg, frames))
     track = sixbar.d * 1e3
@@ -244,21 +242,64 @@ def animate_linkage(sixbar, phi1_deg, path, *, frames: int = 24, fps: int = 8,
                                    color="0.3", lw=2)
             out += lines + wheels
         sup.set_text(f"{title}{'; ' if title else ''}left wheel phi1 = "
-                       f"{js['phi1_deg'][i]:6.2f} deg, right wheel phi2 = "
-                       f"{js['phi2_deg'][i]:6.2f} deg")
+                     f"{fixed(js['phi1_deg'][i], 2, 6)} deg, right wheel phi2 = "
+                     f"{fixed(js['phi2_deg'][i], 2, 6)} deg")
         return out
 
+    return fig, draw
+
+
+def linkage_animation(sixbar, phi1_deg, path, *, frames: int = 24, fps: int = 8,
+                      dpi: int = 60, title: str = "") -> Animation:
+    """Write a GIF (matplotlib's Pillow writer) of a four-bar (theoretical)
+    and its focal six-bar (built) moving through the steering range
+    ``phi1_deg`` = (lo, hi) in deg, with the wheels at A and D. Returns an
+    :class:`~kinsym.plotting.animation.Animation`: in a notebook it shows as
+    an inline ``<img>``, and it carries the manifest of the first frame."""
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    fig, draw = _animation(sixbar, phi1_deg, frames, title)
+    draw(0)
+    manifest = figure_manifest(fig)
     anim = FuncAnimation(fig, draw, frames=frames, blit=False)
     anim.save(str(path), writer=PillowWriter(fps=fps), dpi=dpi)
     plt.close(fig)
-    return path
+    return Animation(path, manifest, frames=frames)
+
+
+def animate_linkage(sixbar, phi1_deg, path, *, frames: int = 24, fps: int = 8,
+                    dpi: int = 60, title: str = ""):
+    """:func:`linkage_animation`, returning the GIF's path."""
+    return linkage_animation(sixbar, phi1_deg, path, frames=frames, fps=fps,
+                             dpi=dpi, title=title).path
+
+
+def design_animation(design, path, *, frames: int = 24, fps: int = 8,
+                     dpi: int = 60) -> Animation:
+    """:func:`linkage_animation` of a vehicle design's six-bar over its
+    steering range."""
+    return linkage_animation(design.sixbar, design.phi1_deg, path, frames=frames,
+                             fps=fps, dpi=dpi, title=_design_title(design))
+
+
+def design_animation_manifest(design) -> dict:
+    """The manifest of :func:`design_animation`'s first frame, without writing
+    the GIF."""
+    fig, draw = _animation(design.sixbar, design.phi1_deg, 2,
+                           _design_title(design))
+    draw(0)
+    try:
+        return figure_manifest(fig)
+    finally:
+        plt.close(fig)
+
+
+def _design_title(design) -> str:
+    return f"wheelbase {design.wheelbase:g} m, track {design.track:g} m"
 
 
 def animate_design(design, path, *, frames: int = 24, fps: int = 8,
                    dpi: int = 60):
     """:func:`animate_linkage` of a vehicle design's six-bar over its
     steering range. Returns the path."""
-    return animate_linkage(design.sixbar, design.phi1_deg, path, frames=frames,
-                           fps=fps, dpi=dpi,
-                           title=f"wheelbase {design.wheelbase:g} m, track "
-                           f"{design.track:g} m")
+    return design_animation(design, path, frames=frames, fps=fps, dpi=dpi).path

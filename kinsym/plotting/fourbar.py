@@ -7,6 +7,7 @@ from __future__ import annotations
 import matplotlib as mpl
 import numpy as np
 
+from kinsym.fmt import fixed
 from kinsym.fourbar.kernels import kernels
 from kinsym.fourbar.structural import output_angle, structural_error
 from kinsym.plotting.style import COLORS, cp_color, finish, fit_title, new_axes
@@ -51,7 +52,8 @@ def plot_steering_geometry(rho: float, phi1_deg: float, b: float = 1.0,
         ax.annotate("I", I, textcoords="offset points", xytext=(4, -12))
         ax.plot([-b / 2, xi], [-a, -a], color="0.6", lw=1)
     fit_title(ax, rf"steering condition (3a): $\rho$ = {rho:g}, "
-              rf"$\varphi_1$ = {phi1_deg:.2f}°, $\varphi_2$ = {np.degrees(p2):.2f}°")
+              rf"$\varphi_1$ = {fixed(phi1_deg, 2)}°, $\varphi_2$ = "
+              rf"{fixed(np.degrees(p2), 2)}°")
     ax.set_xlabel(_L("lateral position", "b"))
     ax.set_ylabel(_L("longitudinal position", "b"))
     return finish(fig, ax, name)
@@ -79,8 +81,8 @@ def plot_fourbar(x: float, y: float, phi1_deg: float = 0.0, a1: float = 1.0,
     ax.plot([A[0], D[0]], [0, 0], color="0.3", lw=3)
     for P, n in zip(pts, "ABCD", strict=True):
         ax.annotate(n, P, textcoords="offset points", xytext=(5, 5))
-    fit_title(ax, rf"four-bar at $\varphi_1$ = {phi1_deg:.1f}°, $\varphi_2$ = "
-              rf"{np.degrees(p2):.2f}°, $\beta$ = {np.degrees(beta):.2f}°, "
+    fit_title(ax, rf"four-bar at $\varphi_1$ = {fixed(phi1_deg, 1)}°, $\varphi_2$ = "
+              rf"{fixed(np.degrees(p2), 2)}°, $\beta$ = {np.degrees(beta):.2f}°, "
               rf"$a_2 = a_4$ = {a1 * a2n:.4f}")
     ax.margins(0.12)  # room for the joint letters inside the axes
     unit = length_unit or ("a1" if a1 == 1.0 else "m")

@@ -68,8 +68,12 @@ _RC = {
 
 
 def house_style() -> None:
-    """Apply the house style globally (idempotent)."""
+    """Apply the house style globally (idempotent); in IPython, also attach
+    each displayed figure's manifest (:mod:`kinsym.plotting.manifest`)."""
+    from kinsym.plotting.manifest import register_ipython
+
     mpl.rcParams.update(_RC)
+    register_ipython()
 
 
 def cp_color(index: int) -> str:
