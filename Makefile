@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
 
-.PHONY: setup test test-steps notebooks reproduce lab bench lint clean
+.PHONY: setup test test-steps figures notebooks reproduce lab bench lint clean
 
 # nbval, non-lax: every committed output of an executed cell must be what the
 # current code prints (volatile parts sanitized); unexecuted cells only run.
@@ -20,7 +20,6 @@ $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -c constraints.txt -e ".[test,notebooks,dev,dask]"
-	$(PY) -m ipykernel install --sys-prefix --name kinsym --display-name "kinsym (.venv)" >/dev/null
 	touch $(STAMP)
 
 test: $(STAMP)
@@ -34,16 +33,23 @@ test-steps:
 	    "deliberate change, 'make notebooks' regenerates the outputs)" >&2; \
 	    exit 1; }
 
-# execute every notebook in place on the kinsym kernel (outputs committed so a
-# code host shows them); make test then fails when one goes stale
-notebooks: $(STAMP)
+# every committed picture, from the current code: the README's (docs/*.png,
+# docs/design.gif and their manifests docs/figures.json) and every notebook's
+# outputs, executed in place in this environment (kernelspec python3, the one
+# every Jupyter has). make test fails when either no longer matches the code.
+figures: $(STAMP)
+	$(PY) scripts/docs_figures.py docs
 	$(PY) scripts/notebooks.py
+
+notebooks: figures
 
 reproduce: $(STAMP)
 	$(PY) scripts/timed.py reproduce -- $(PY) scripts/reproduce.py
 
+# the notebooks' python3 kernel is this environment's (Jupyter in a venv
+# prefers the venv's kernelspecs)
 lab: $(STAMP)
-	$(VENV)/bin/jupyter lab notebooks $$([ "$$(id -u)" = 0 ] && echo --allow-root)
+	JUPYTER_PREFER_ENV_PATH=1 $(VENV)/bin/jupyter lab notebooks $$([ "$$(id -u)" = 0 ] && echo --allow-root)
 
 bench: $(STAMP)
 	$(PY) benchmarks/run.py

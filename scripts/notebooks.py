@@ -1,10 +1,13 @@
-"""``make notebooks``: execute the notebooks in place on the kinsym kernel.
+"""``make notebooks``: execute the notebooks in place, in this environment.
 
 Every ``notebooks/NN-*.ipynb`` is run top to bottom (kernel cwd = its folder)
-and written back with its outputs, so a code host shows the tables and the
-figures. The kernelspec of each notebook is set to the kinsym kernel that
-``make setup`` installs. Figures are inline PNGs at the house style's modest
-size (``figure.dpi`` 100); a notebook over ``--max-kb`` fails the run.
+on an IPython kernel of the Python running this script (as nbval's
+``--nbval-current-env`` does) and written back with its outputs, so a code
+host shows the tables and the figures. Each notebook names the kernel every
+Jupyter has, ``python3`` ("Python 3"); opened from this environment's Jupyter
+(``make lab``) that is this environment. Figures are inline PNGs at the house
+style's modest size (``figure.dpi`` 100), each with its manifest
+(:mod:`kinsym.plotting.manifest`); a notebook over ``--max-kb`` fails the run.
 
     python scripts/notebooks.py                 # execute all, in place
     python scripts/notebooks.py notebooks/02-*.ipynb
@@ -27,13 +30,13 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 NOTEBOOKS = REPO / "notebooks"
-KERNEL = "kinsym"
-KERNELSPEC = {"display_name": "kinsym (.venv)", "language": "python",
-              "name": KERNEL}
+KERNEL = "python3"
+KERNELSPEC = {"display_name": "Python 3", "language": "python", "name": KERNEL}
 INLINE = "module://matplotlib_inline.backend_inline"
 MAX_KB = 400  # per notebook, outputs included
 CELL_TIMEOUT = 600  # s
 _NAME = re.compile(r"^\d\d-.*\.ipynb$")
+_MARKER = re.compile(r"^#\s*(?:NBVAL|PYTEST_VALIDATE)_[A-Z_]+$")
 
 
 def find(paths: list[str]) -> list[Path]:
@@ -68,34 +71,40 @@ def write(nb, path: Path) -> None:
 
 
 def set_kernelspec(nb) -> bool:
-    """Point ``nb`` at the kinsym kernel; True if anything changed."""
+    """Point ``nb`` at the python3 kernel; True if anything changed."""
     before = dict(nb.metadata.get("kernelspec", {}))
     nb.metadata["kernelspec"] = dict(KERNELSPEC)
     nb.metadata.setdefault("language_info", {"name": "python"})
     return before != KERNELSPEC
 
 
-def check_kernel() -> None:
-    """The kinsym kernelspec must be installed (``make setup`` does it)."""
-    from jupyter_client.kernelspec import KernelSpecManager, NoSuchKernel
+def _current_env_kernel():
+    """A kernel manager for an IPython kernel of this very interpreter."""
+    from jupyter_client.kernelspec import KernelSpec, KernelSpecManager
+    from jupyter_client.manager import KernelManager
 
-    try:
-        KernelSpecManager().get_kernel_spec(KERNEL)
-    except NoSuchKernel:
-        raise SystemExit(f"notebooks.py: kernel={KERNEL!r} is not installed; run "
-                         "'make setup' (it installs the kinsym kernel)") from None
+    class CurrentEnv(KernelSpecManager):
+        def get_kernel_spec(self, kernel_name):
+            return KernelSpec(argv=[sys.executable, "-m", "ipykernel_launcher",
+                                    "-f", "{connection_file}"],
+                              display_name=KERNELSPEC["display_name"],
+                              language="python", resource_dir=str(REPO))
+
+    return KernelManager(kernel_name=KERNEL, kernel_spec_manager=CurrentEnv())
 
 
 def execute(path: Path, *, timeout: int = CELL_TIMEOUT) -> None:
-    """Run ``path`` on the kinsym kernel and write it back with outputs."""
+    """Run ``path`` on a kernel of this environment and write it back with
+    outputs."""
     from nbclient import NotebookClient
 
     nb = read(path)
     set_kernelspec(nb)
-    client = NotebookClient(nb, kernel_name=KERNEL, timeout=timeout,
+    client = NotebookClient(nb, km=_current_env_kernel(), timeout=timeout,
                             resources={"metadata": {"path": str(path.parent)}},
                             record_timing=False)
     client.execute()
+    set_kernelspec(nb)  # nbclient writes the kernel's own spec back
     _drop_widget_views(nb)
     _shrink_images(nb)
     write(nb, path)
@@ -110,6 +119,7 @@ def shrink_png(raw: bytes) -> bytes:
 
     with Image.open(io.BytesIO(raw)) as im:
         im.load()
+        dpi = im.info.get("dpi")
         if im.mode == "RGBA" and im.getchannel("A").getextrema()[0] < 255:
             pal = im.quantize(colors=256, method=Image.Quantize.FASTOCTREE,
                               dither=Image.Dither.NONE)
@@ -117,7 +127,7 @@ def shrink_png(raw: bytes) -> bytes:
             pal = im.convert("RGB").quantize(colors=256, dither=Image.Dither.NONE,
                                              method=Image.Quantize.MEDIANCUT)
         buf = io.BytesIO()
-        pal.save(buf, "PNG", optimize=True)
+        pal.save(buf, "PNG", optimize=True, **({"dpi": dpi} if dpi else {}))
     return buf.getvalue() if buf.tell() < len(raw) else raw
 
 
@@ -152,6 +162,17 @@ def problems(path: Path, max_kb: float = MAX_KB) -> list[str]:
         out.append(f"{path.name}: kernelspec is not {KERNEL!r} (fix: python "
                    "scripts/notebooks.py --kernelspec-only)")
     code = [c for c in nb.cells if c.cell_type == "code"]
+    for i, c in enumerate(code):
+        marks = [ln.strip() for ln in c.source.splitlines()
+                 if _MARKER.match(ln.strip())]
+        if marks:
+            out.append(f"{path.name}: code cell {i} shows the test marker "
+                       f"{marks[0]!r} to the reader (use the cell tag "
+                       f"{marks[0].lstrip('# ').lower().replace('_', '-')!r})")
+        if any("image/gif" in o.get("data", {}) for o in c.get("outputs", [])):
+            out.append(f"{path.name}: code cell {i} has an image/gif output, "
+                       "which nbconvert and code hosts do not render (display "
+                       "kinsym.plotting.animation.Animation instead)")
     for i, c in enumerate(code):
         if c.outputs and c.execution_count is None:
             out.append(f"{path.name}: code cell {i} has outputs but no "
@@ -197,7 +218,6 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{p.name}: kernelspec -> {KERNEL}")
         return 0
     if not args.check:
-        check_kernel()
         # the kernel inherits this process's environment: inline figures, a fixed
         # hash seed, and no figure files written into the repository
         os.environ["MPLBACKEND"] = INLINE

@@ -97,3 +97,29 @@ def test_widget_callback_reports_input_error():
         ex2.sliders["hi"].value = 80.0  # beyond acot(0.46) = 65.3 deg
     assert ex2.last_error is not None and "hi" in ex2.last_error
     assert "input error:" in out.getvalue()
+
+
+@pytest.mark.parametrize("rho, lo, hi", [(0.46, -40.0, 31.1918),
+                                         (0.1, -85.0, 79.3809722)])
+def test_static_panel_draws_what_the_widgets_show(rho, lo, hi):
+    """The explorer's panel as one picture (for a code host): sliders at the
+    state's values, the table, the linkage, the errors and the octic."""
+    from kinsym.explorer.panel import plot_explorer
+    from kinsym.plotting.manifest import figure_manifest
+    from kinsym.plotting.style import figure_problems
+
+    s = explore(rho, lo, hi, 40, draw=False)
+    fig, axes = plot_explorer(s)
+    try:
+        assert len(axes) == 4 and figure_problems(fig) == []
+        m = figure_manifest(fig)
+        texts = [t for a in m["axes"] for t in a["texts"]]
+        assert any(t.startswith("steering four-bar: rho=") for t in texts)
+        assert f"{hi:.4f}" in texts and "rho = b/a" in texts
+        if s.optimum is None:
+            assert any("no assemblable minimum" in t for t in texts)
+        else:
+            assert axes[0].get_title().startswith("four-bar at")
+        assert axes[3].get_title().startswith("octic (16)")
+    finally:
+        plt.close(fig)

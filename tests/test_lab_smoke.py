@@ -1,5 +1,6 @@
 """``make lab`` smoke test: JupyterLab starts headless on loopback, lists the
-notebooks and the kinsym kernel, and that kernel imports kinsym from this repo.
+notebooks and the kernel they name (python3, which every Jupyter has), and that
+kernel is this environment's and imports kinsym from this repo.
 
 Runs ``.venv/bin/jupyter lab`` (what ``make lab`` runs) with a random token on
 a free 127.0.0.1 port, with runtime/config/workspace dirs in tmp_path. Every
@@ -173,6 +174,7 @@ def test_lab_serves_notebooks_and_kinsym_kernel(tmp_path):
            "JUPYTERLAB_WORKSPACES_DIR": str(tmp_path / "workspaces"),
            "JUPYTERLAB_SETTINGS_DIR": str(tmp_path / "settings")}
     log = tmp_path / "jupyter.log"
+    env["JUPYTER_PREFER_ENV_PATH"] = "1"  # as make lab runs it
     cmd = [str(JUPYTER), "lab", "--no-browser", "--ServerApp.ip=127.0.0.1",
            f"--ServerApp.port={port}", "--ServerApp.port_retries=0",
            f"--ServerApp.token={token}", f"--ServerApp.root_dir={NOTEBOOKS}"]
@@ -192,7 +194,10 @@ def test_lab_serves_notebooks_and_kinsym_kernel(tmp_path):
         on_disk = {p.name for p in NOTEBOOKS.glob("*.ipynb")}
         assert served and served == on_disk
         _status, specs = api.call("GET", "/api/kernelspecs")
-        name = "kinsym" if "kinsym" in specs["kernelspecs"] else "python3"
+        named = {json.loads((NOTEBOOKS / n).read_text())["metadata"]["kernelspec"]
+                 ["name"] for n in on_disk}
+        assert named == {"python3"}
+        name = "python3"
         assert name in specs["kernelspecs"], sorted(specs["kernelspecs"])
         _check_argv(specs["kernelspecs"][name])
         try:

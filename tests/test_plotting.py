@@ -227,3 +227,49 @@ def test_save_is_off_unless_asked(tmp_path, monkeypatch):
     assert style.save(fig, "probe") == []
     plt.close(fig)
     assert not list(tmp_path.iterdir())
+
+
+@pytest.fixture(scope="module")
+def charts():
+    from kinsym.charts import design_chart
+
+    narrow = design_chart(np.linspace(0.3, 0.8, 11), np.linspace(30.0, 50.0, 11))
+    wide = design_chart(np.linspace(0.1, 2.0, 20), np.linspace(20.0, 60.0, 21))
+    return narrow, wide
+
+
+@pytest.mark.parametrize("which", [0, 1])
+@pytest.mark.parametrize("quantity", ["max_err", "beta", "a2", "rms_err"])
+def test_design_chart_is_readable(charts, which, quantity):
+    """Labelled, no contour label piled on another, a colour scale that does
+    not saturate: log for a quantity spanning decades, else 2-98 percentile."""
+    from matplotlib.colors import LogNorm
+
+    from kinsym.plotting.charts import plot_design_chart
+
+    chart = charts[which]
+    fig, ax = plot_design_chart(chart, quantity)
+    try:
+        assert style.figure_problems(fig) == []
+        mesh = ax.collections[0]
+        v = np.ma.compressed(chart.quantity(quantity))
+        if v.min() > 0 and v.max() / v.min() > 30:
+            assert isinstance(mesh.norm, LogNorm)
+        else:
+            lo, hi = np.percentile(v, [2, 98])
+            assert mesh.norm.vmin == pytest.approx(lo) and \
+                mesh.norm.vmax == pytest.approx(hi)
+        labels = [t for t in ax.texts if t.get_visible()]
+        assert 1 <= len(labels) <= 20
+    finally:
+        plt.close(fig)
+
+
+def test_wide_error_chart_is_logarithmic(charts):
+    from matplotlib.colors import LogNorm
+
+    from kinsym.plotting.charts import plot_design_chart
+
+    fig, ax = plot_design_chart(charts[1], "max_err")
+    assert isinstance(ax.collections[0].norm, LogNorm)
+    plt.close(fig)

@@ -253,11 +253,16 @@ def linkage_animation(sixbar, phi1_deg, path, *, frames: int = 24, fps: int = 8,
                       dpi: int = 60, title: str = "") -> Animation:
     """Write a GIF (matplotlib's Pillow writer) of a four-bar (theoretical)
     and its focal six-bar (built) moving through the steering range
-    ``phi1_deg`` = (lo, hi) in deg, with the wheels at A and D. Returns an
+    ``phi1_deg`` = (lo, hi) in deg, with the wheels at A and D (the folder of
+    ``path`` is created if missing). Returns an
     :class:`~kinsym.plotting.animation.Animation`: in a notebook it shows as
     an inline ``<img>``, and it carries the manifest of the first frame."""
     from matplotlib.animation import FuncAnimation, PillowWriter
 
+    from pathlib import Path
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
     fig, draw = _animation(sixbar, phi1_deg, frames, title)
     draw(0)
     manifest = figure_manifest(fig)

@@ -36,7 +36,8 @@ DIGITS = 3  # significant digits of an array's span
 
 def _quantise(values, points: int = POINTS, digits: int = DIGITS) -> dict:
     """Up to ``points`` evenly spaced samples of ``values`` as integer multiples
-    of ``step`` = 10^(floor(log10(max|v|)) - digits + 1); NaN/masked -> None."""
+    of ``step`` = 10^(floor(log10(max|v|)) - digits + 1), written as one
+    string of integers ("nan" for NaN/masked: compact in a notebook's JSON)."""
     v = np.ma.filled(np.ma.masked_invalid(np.ma.asarray(values, dtype=float)
                                           .ravel()), np.nan)
     n = int(v.size)
@@ -47,7 +48,12 @@ def _quantise(values, points: int = POINTS, digits: int = DIGITS) -> dict:
     big = float(np.max(np.abs(finite))) if finite.size else 0.0
     step = 10.0 ** (math.floor(math.log10(big)) - digits + 1) if big > 0 else 1.0
     return {"n": n, "step": step,
-            "q": [None if not np.isfinite(x) else int(round(x / step)) for x in s]}
+            "q": " ".join("nan" if not np.isfinite(x) else str(int(round(x / step)))
+                          for x in s)}
+
+
+def _ints(q: str) -> list[int | None]:
+    return [None if t == "nan" else int(t) for t in q.split()]
 
 
 def _texts(ax, skip: set[int]) -> list[str]:
@@ -112,11 +118,12 @@ def figure_manifest(fig) -> dict:
 
 def _compare(path: str, a, b, out: list[str]) -> None:
     if isinstance(a, dict) and "q" in a and isinstance(b, dict) and "q" in b:
-        if a["n"] != b["n"] or len(a["q"]) != len(b["q"]):
+        qa, qb = _ints(a["q"]), _ints(b["q"])
+        if a["n"] != b["n"] or len(qa) != len(qb):
             out.append(f"{path}: {a['n']} points -> {b['n']}")
             return
         tol = 1.01 * max(a["step"], b["step"])
-        for i, (x, y) in enumerate(zip(a["q"], b["q"], strict=True)):
+        for i, (x, y) in enumerate(zip(qa, qb, strict=True)):
             if (x is None) != (y is None) or (
                     x is not None and abs(x * a["step"] - y * b["step"]) > tol):
                 out.append(f"{path}[{i}]: {x} x {a['step']:g} -> "
