@@ -257,9 +257,9 @@ def linkage_animation(sixbar, phi1_deg, path, *, frames: int = 24, fps: int = 8,
     ``path`` is created if missing). Returns an
     :class:`~kinsym.plotting.animation.Animation`: in a notebook it shows as
     an inline ``<img>``, and it carries the manifest of the first frame."""
-    from matplotlib.animation import FuncAnimation, PillowWriter
-
     from pathlib import Path
+
+    from matplotlib.animation import FuncAnimation, PillowWriter
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
