@@ -91,7 +91,7 @@ def test_nbconvert_html_shows_the_animation(name):
 
     nb = nbformat.read(NOTEBOOKS / name, as_version=4)
     html, _ = HTMLExporter(template_name="classic").from_notebook_node(nb)
-    assert '<img src="data:image/gif;base64,' in html
+    assert re.search(r'<img [^>]*src="data:image/gif;base64,[A-Za-z0-9+/]', html)
     assert "IPython.core.display.Image object" not in html
     assert "NBVAL" not in html
 
