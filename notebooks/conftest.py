@@ -27,7 +27,7 @@ from __future__ import annotations
 from nbval.kernel import RunningKernel
 from nbval.plugin import IPyNbCell
 
-from kinsym.fmt import agree
+from kinsym.fmt import agree, disagreements
 from kinsym.plotting.manifest import KIND, manifest_problems
 
 
@@ -77,3 +77,24 @@ def _compared(self, s):
 
 
 IPyNbCell.sanitize = _compared
+
+
+_format = IPyNbCell.format_output_compare
+
+
+def _explained(self, key, left, right):
+    """A differing manifest is reported as its differences, not as two dicts;
+    a differing text also says why it does not agree."""
+    if isinstance(left, Manifest):
+        self.comparison_traceback.append(
+            f" mismatch '{key}' (the figure no longer matches what the code "
+            "draws):\n  " + "\n  ".join(manifest_problems(dict(left),
+                                                         dict(right))[:20]))
+        return
+    _format(self, key, left, right)
+    if isinstance(left, Printed) and isinstance(right, str):
+        self.comparison_traceback.append(
+            "  beyond the tolerance: " + "; ".join(disagreements(left, right)[:5]))
+
+
+IPyNbCell.format_output_compare = _explained

@@ -19,6 +19,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from kinsym.plotting.manifest import MIME
+
 REPO = Path(__file__).resolve().parents[1]
 NOTEBOOKS = REPO / "notebooks"
 SANITIZE = NOTEBOOKS / "nbval_sanitize.cfg"
@@ -179,7 +181,9 @@ def test_staleness_check_passes_fresh_outputs_and_fails_a_changed_number(tmp_pat
             "roots = np.roots([1.0, -3.0, 1.0])\n"
             "for r in sorted(roots):\n"
             "    print(f'root y = {r:.6f}')"),
-        nbformat.v4.new_code_cell("fig, ax = plt.subplots()\nax.plot([0, 1]);"),
+        nbformat.v4.new_code_cell(
+            "from kinsym.plotting.fourbar import plot_fourbar\n"
+            "plot_fourbar(1.2293, 1.9231, 0.0);"),
         nbformat.v4.new_code_cell("object()"),
         nbformat.v4.new_code_cell("print(f'{np.finfo(float).eps * 0.3:.2e}')"),
     ]
@@ -193,7 +197,8 @@ def test_staleness_check_passes_fresh_outputs_and_fails_a_changed_number(tmp_pat
         "display_name": "Python 3", "language": "python", "name": "python3"}
     cells = data["cells"]
     assert all(c["execution_count"] for c in cells)
-    assert any("image/png" in o.get("data", {}) for o in cells[2]["outputs"])
+    assert any("image/png" in o.get("data", {}) and MIME in o["data"]
+               for o in cells[2]["outputs"])
     assert all("text/plain" not in o.get("data", {}) or
                "Line2D" not in "".join(o["data"]["text/plain"])
                for o in cells[2]["outputs"])  # ';' silenced the value
@@ -220,6 +225,16 @@ def test_staleness_check_passes_fresh_outputs_and_fails_a_changed_number(tmp_pat
         bad = check(stale)
         assert bad.returncode != 0
         assert "Cell outputs differ" in re.sub(r"\x1b\[[0-9;]*m", "", bad.stdout)
+    cells[1]["outputs"][0]["text"] = text
+
+    # a committed picture whose label is no longer what the code draws
+    (fig_out,) = [o for o in cells[2]["outputs"] if MIME in o.get("data", {})]
+    axes = fig_out["data"][MIME]["axes"]
+    axes[0]["xlabel"] = axes[0]["xlabel"].replace("[", "(")
+    path.write_text(json.dumps(data, indent=1) + "\n")
+    bad = _nbval(path)
+    assert bad.returncode != 0
+    assert "no longer matches what the code draws" in bad.stdout
 
 
 # one ulp on every numpy and math sin/cos result: what moving to a CPU with

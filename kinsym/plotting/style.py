@@ -107,6 +107,7 @@ def new_axes(ax=None, *, figsize=None, equal: bool = False, projection=None):
         fig = ax.figure
     if equal and projection is None:
         ax.set_aspect("equal", adjustable="datalim")
+    house_style()  # again: the first figure may have started the inline backend
     return fig, ax
 
 
@@ -171,7 +172,12 @@ def save(fig, name: str) -> list[Path]:
 
 
 def finish(fig, ax, name: str | None = None):
-    """Common last step of every plot helper: save if asked, return (fig, ax)."""
+    """Common last step of every plot helper: save if asked, return (fig, ax).
+    In IPython it (re)attaches the manifest formatter: the inline backend
+    drops every Figure formatter when it starts with the first figure."""
+    from kinsym.plotting.manifest import register_ipython
+
+    register_ipython()
     if name:
         save(fig, name)
     return fig, ax
