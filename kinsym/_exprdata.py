@@ -25,6 +25,7 @@ from collections.abc import Mapping
 
 import sympy as sp
 from sympy.core.assumptions import _assume_defined
+from sympy.core.parameters import evaluate
 from sympy.functions.elementary.piecewise import ExprCondPair
 
 __all__ = ["FormatError", "dump", "load", "CONSTRUCTORS"]
@@ -33,13 +34,15 @@ MAX_NODES = 2_000_000
 MAX_DIGITS = 4000  # below Python's int/str conversion limit
 MAX_ARGS = 1_000_000
 MAX_EXPONENT = 1000
+MAX_TREE = 1_000_000  # nodes of one expression written out as a tree
+MAX_DEGREE = 2000  # total degree in the symbols (Mul adds, Pow multiplies)
 _MAX_BITS = int(MAX_DIGITS * 3.33) + 1
 
 _CLASSES = (
     sp.Add, sp.Mul, sp.Pow, sp.Tuple,
     sp.sin, sp.cos, sp.tan, sp.cot, sp.sec, sp.csc,
     sp.asin, sp.acos, sp.atan, sp.acot, sp.atan2,
-    sp.sinh, sp.cosh, sp.tanh, sp.exp, sp.log,
+    sp.sinh, sp.cosh, sp.tanh, sp.exp,  # no log: exp(n log x) evaluates to x**n
     sp.Abs, sp.sign, sp.re, sp.im, sp.conjugate, sp.floor, sp.ceiling,
     sp.Min, sp.Max, sp.Heaviside, sp.ImmutableDenseMatrix,
     sp.Piecewise, ExprCondPair, sp.Eq, sp.Ne, sp.Lt, sp.Le, sp.Gt, sp.Ge,
@@ -189,7 +192,7 @@ def _leaf(kind: str, node: list) -> sp.Basic:
             raise FormatError("Float mantissa is not a hex string")
         man = int(node[2], 16)
         exp = _small_int(node[3], "Float exponent", -(10**6), 10**6)
-        prec = _small_int(node[4], "Float precision", 1, 10**5)
+        prec = _small_int(node[4], "Float precision", 1, _MAX_BITS)
         return sp.Float((sign, node[2], exp, man.bit_length()), precision=prec)
     if kind == "Const" and len(node) == 2:
         if not isinstance(node[1], str) or node[1] not in _CONSTS:
@@ -206,7 +209,7 @@ def _leaf(kind: str, node: list) -> sp.Basic:
     raise FormatError(f"malformed {kind} node")
 
 
-def _poly(node: list, built: list) -> sp.Expr:
+def _poly(node: list, built: list, bounds: _Bounds) -> sp.Expr:
     if len(node) < 3 or not isinstance(node[1], list):
         raise FormatError("malformed Poly node")
     gens = [_ref(g, built) for g in node[1]]
@@ -222,6 +225,7 @@ def _poly(node: list, built: list) -> sp.Expr:
         if q == 0:
             raise FormatError("coefficient with a zero denominator")
         terms.append((exps, sp.Rational(_str_int(t[1], "coefficient"), q)))
+    bounds.poly(len(gens), terms)
     return _rebuild_poly(gens, terms)
 
 
@@ -257,10 +261,80 @@ def _check_size(e: sp.Basic) -> None:
             raise FormatError(f"a number of more than {MAX_DIGITS} digits")
 
 
+class _Bounds:
+    """Per node, with sharing (each node counted once, from its arguments'
+    counts): the size of the *expanded* tree, a bound on the digits of any
+    number that evaluating the node can produce, and a bound on its degree in
+    the symbols. A DAG is small on disk yet may be a huge tree to any walk
+    that does not share (xreplace, lambdify, printing); substituting numbers
+    for symbols multiplies digits by the degree. All three are checked
+    *before* a node is built, so neither building nor a later substitution
+    of small rationals can be asked for an unbounded amount of work."""
+
+    def __init__(self) -> None:
+        self.size: list[int] = []
+        self.digits: list[int] = []
+        self.degree: list[int] = []
+
+    def leaf(self, digits: int, degree: int) -> None:
+        self._push(1, digits, degree)
+
+    def poly(self, n_gens: int, terms: list) -> None:
+        n = len(terms)
+        self._push(1 + n_gens + n * (1 + n_gens),
+                   max(_ndigits(c) for _, c in terms) + len(str(n)),
+                   max(sum(exps) for exps, _ in terms))
+
+    def node(self, kind: str, refs: list[int], args: list) -> None:
+        size = 1 + sum(self.size[i] for i in refs)
+        dig = [self.digits[i] for i in refs] or [0]
+        deg = [self.degree[i] for i in refs] or [0]
+        if kind == "Add":
+            digits, degree = max(dig) + len(str(size)), max(deg)
+        elif kind == "Mul":
+            digits, degree = sum(dig), sum(deg)
+        elif kind == "Pow":
+            if len(args) != 2 or not args[1].is_Rational:
+                raise FormatError("Pow node whose exponent is not a rational")
+            k = abs(args[1].p)
+            digits, degree = dig[0] * max(k, 1) + dig[1], deg[0] * k
+        else:  # functions, relations, containers: no arithmetic of their own
+            digits, degree = max(dig) + 1, max(deg)
+        self._push(size, digits, degree)
+
+    def _push(self, size: int, digits: int, degree: int) -> None:
+        if size > MAX_TREE:
+            raise FormatError(f"an expression of more than {MAX_TREE} nodes "
+                              "as a tree")
+        if digits > MAX_DIGITS:
+            raise FormatError(f"arithmetic to more than {MAX_DIGITS} digits")
+        if degree > MAX_DEGREE:
+            raise FormatError(f"a degree above {MAX_DEGREE}")
+        self.size.append(size)
+        self.digits.append(digits)
+        self.degree.append(degree)
+
+
+def _ndigits(r: sp.Rational) -> int:
+    return len(str(max(abs(r.p), r.q)))
+
+
+def _leaf_bounds(e: sp.Basic) -> tuple[int, int]:
+    """(digits, degree) of a leaf."""
+    if e.is_Rational:
+        return _ndigits(e), 0
+    if e.is_Float:
+        return int(e._prec / 3.32) + 1, 0
+    return (0, 1) if e.is_Symbol else (1, 0)
+
+
 def load(payload: object) -> dict[str, sp.Basic]:
     """The expressions of a table written by :func:`dump`.
 
-    Every node is checked against the whitelist before anything is built;
+    Every node is checked against the whitelist, and against the bounds of
+    :class:`_Bounds`, before anything is built; constructors run with
+    sympy's automatic evaluation off (a table written by :func:`dump` holds
+    canonical expressions already, so nothing changes for it).
     FormatError (a ValueError) for anything else.
     """
     if not isinstance(payload, dict) or set(payload) != {"nodes", "exprs"}:
@@ -271,6 +345,7 @@ def load(payload: object) -> dict[str, sp.Basic]:
     if len(nodes) > MAX_NODES:
         raise FormatError(f"more than {MAX_NODES} nodes")
     built: list[sp.Basic] = []
+    bounds = _Bounds()
     for node in nodes:
         if not isinstance(node, list) or not node or not isinstance(node[0], str) \
                 or len(node) > MAX_ARGS:
@@ -278,17 +353,24 @@ def load(payload: object) -> dict[str, sp.Basic]:
         kind = node[0]
         try:
             if kind == "Poly":
-                built.append(_poly(node, built))
+                built.append(_poly(node, built, bounds))
             elif kind in CONSTRUCTORS:
                 args = [_ref(a, built) for a in node[1:]]
                 _check_types(kind, args)
                 _check_arithmetic(kind, args)
-                built.append(CONSTRUCTORS[kind](*args))
+                bounds.node(kind, node[1:], args)
+                with evaluate(False):
+                    built.append(CONSTRUCTORS[kind](*args))
             else:
                 built.append(_leaf(kind, node))
+                bounds.leaf(*_leaf_bounds(built[-1]))
             _check_size(built[-1])
         except FormatError:
             raise
         except Exception as exc:  # sympy refused the arguments (e.g. an arity)
             raise FormatError(f"{kind} node: {type(exc).__name__}") from None
+    out = {name: _ref(i, built) for name, i in roots.items()}
+    if sum(bounds.size[i] for i in roots.values()) > MAX_TREE:
+        raise FormatError(f"expressions of more than {MAX_TREE} nodes as trees")
+    return out
     return {name: _ref(i, built) for name, i in roots.items()}

@@ -1,10 +1,20 @@
-"""On-disk cache of derived *expressions* (never of lambdified functions).
+"""Derived *expressions* (never lambdified functions), shipped and cached.
 
-The key hashes the source of the deriving modules, the versions of sympy,
-python-flint and kinsym, the file format and the entry's name, so editing a
-derivation or upgrading sympy re-derives. ``KINSYM_NO_CACHE`` set to a true
-value (``1``, ``true``, ``yes``, ``on``, any case) bypasses the cache;
-``KINSYM_CACHE_DIR`` moves it (default ``~/.cache/kinsym``).
+Each entry is looked up in two places, in this order:
+
+1. the package's own data, ``kinsym/_derived/<name>.json``, written by
+   ``scripts/derive_shipped.py`` from a fresh, proven derivation and checked
+   against one by the tests. Its key hashes the entry's name, the source of
+   the deriving modules and the file format; it is used when that key is the
+   current source's. It is as trusted as the code beside it, and is
+   spot-checked all the same;
+2. otherwise (the deriving source was edited) the user cache
+   (``KINSYM_CACHE_DIR``, default ``~/.cache/kinsym``), whose key also hashes
+   the versions of sympy, python-flint and kinsym. A file there is only ever
+   a regeneration of this machine's own.
+
+``KINSYM_NO_CACHE`` set to a true value (``1``, ``true``, ``yes``, ``on``,
+any case) bypasses both and derives afresh.
 
 A cache file is data, never code. Loading it cannot run anything:
 
@@ -15,12 +25,16 @@ A cache file is data, never code. Loading it cannot run anything:
 * each file carries the SHA-256 of its content under its key, and the file's
   size, nesting depth and numbers are bounded before and while it is parsed;
 * a caller's ``validate`` hook checks the loaded expressions independently
-  (e.g. exact identities at a random rational point) before they are used.
+  (exact identities at random rational points covering every expression,
+  both signs of the angles and every branch) before they are used; a fresh
+  derivation is checked by ``prove`` (default: ``validate``).
 
-A file that fails any of these is re-derived and replaced, with one warning
-naming its path. A cache that cannot be used at all (no home directory, a
-read-only directory, a FIFO or a directory in place of a file) is skipped with
-one warning; results never depend on the cache.
+A user-cache file that fails any of these is re-derived and replaced, with
+one warning naming its path; a shipped file that fails is not used (one
+warning), and the entry goes on to the user cache. A cache that cannot be
+used at all (no home directory, a read-only directory, a FIFO or a directory
+in place of a file) is skipped with one warning; results never depend on the
+cache.
 """
 
 from __future__ import annotations
@@ -32,7 +46,8 @@ import os
 import stat
 import tempfile
 import warnings
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from types import ModuleType
 from typing import TYPE_CHECKING
@@ -41,11 +56,14 @@ if TYPE_CHECKING:  # sympy is imported only when an entry is loaded or derived
     import sympy as sp
 
 __all__ = ["CacheWarning", "cache_dir", "cache_key", "cached_expressions",
-           "enabled"]
+           "enabled", "recording", "shipped_document", "source_key",
+           "SHIPPED_DIR"]
 
 _FORMAT = 2
 MAX_FILE_BYTES = 64 * 2**20  # the largest derivation file is well below 1 MB
 _TRUE = frozenset({"1", "true", "yes", "on", "y", "t"})
+#: the derivations shipped with the package (tests point it elsewhere)
+SHIPPED_DIR = Path(__file__).resolve().parent / "_derived"
 
 
 class CacheWarning(UserWarning):
@@ -81,7 +99,18 @@ def _versions() -> dict[str, str]:
             "kinsym": kinsym.__version__, "format": str(_FORMAT)}
 
 
+def source_key(name: str, modules: Iterable[ModuleType]) -> str:
+    """The shipped data's key: the entry's name, the deriving source, the
+    file format (no package versions: the expressions are proven identities,
+    and the spot check on load holds them to that under any sympy)."""
+    h = hashlib.sha256(f"{name}\0{_FORMAT}".encode())
+    for mod in modules:
+        h.update(inspect.getsource(mod).encode())
+    return h.hexdigest()[:24]
+
+
 def cache_key(name: str, modules: Iterable[ModuleType]) -> str:
+    """The user cache's key: also the versions of sympy, flint and kinsym."""
     h = hashlib.sha256(name.encode())
     for mod in modules:
         h.update(inspect.getsource(mod).encode())
@@ -150,15 +179,20 @@ def _read(path: Path) -> bytes | None:
     return b"".join(chunks)
 
 
-def _parse(raw: bytes, name: str, key: str) -> dict[str, sp.Basic]:
-    from kinsym import _exprdata
-
+def _document(raw: bytes) -> dict:
     try:
         doc = json.loads(raw.decode("utf-8"))
     except (ValueError, RecursionError) as exc:  # bad UTF-8, bad JSON, too deep
         raise _Damaged(f"not JSON ({type(exc).__name__})") from None
     if not isinstance(doc, dict):
         raise _Damaged("not a JSON object")
+    return doc
+
+
+def _parse(raw: bytes | dict, name: str, key: str) -> dict[str, sp.Basic]:
+    from kinsym import _exprdata
+
+    doc = raw if isinstance(raw, dict) else _document(raw)
     if doc.get("format") != _FORMAT or doc.get("key") != key \
             or doc.get("name") != name:
         raise _Damaged("format, name or key does not match")
@@ -171,15 +205,31 @@ def _parse(raw: bytes, name: str, key: str) -> dict[str, sp.Basic]:
         raise _Damaged(str(exc)) from None
 
 
+def _doc(name: str, key: str, exprs: dict[str, sp.Basic]) -> dict:
+    from kinsym import _exprdata
+
+    payload = _exprdata.dump(exprs)
+    _exprdata.load(payload)  # never write what the loader would refuse
+    return {"format": _FORMAT, "name": name, "key": key,
+            "sha256": _digest(payload), "payload": payload}
+
+
+def shipped_document(name: str, modules: Iterable[ModuleType],
+                     exprs: dict[str, sp.Basic]) -> dict:
+    """The JSON document of a shipped entry (``scripts/derive_shipped.py``)."""
+    import sympy as sp
+
+    return {**_doc(name, source_key(name, modules), exprs),
+            "sympy": sp.__version__}  # informational: the deriving sympy
+
+
 def _write(path: Path, name: str, key: str, exprs: dict[str, sp.Basic]) -> None:
     from kinsym import _exprdata
 
     try:
-        payload = _exprdata.dump(exprs)
+        doc = _doc(name, key, exprs)
     except _exprdata.FormatError:
         return  # an expression the data format cannot hold: simply not cached
-    doc = {"format": _FORMAT, "name": name, "key": key,
-           "sha256": _digest(payload), "payload": payload}
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{name}-",
@@ -198,48 +248,102 @@ def _write(path: Path, name: str, key: str, exprs: dict[str, sp.Basic]) -> None:
               once=("write", str(path.parent)))
 
 
+_RECORDS: list[dict[str, tuple[tuple[ModuleType, ...], dict]]] = []
+
+
+@contextmanager
+def recording() -> Iterator[dict[str, tuple[tuple[ModuleType, ...], dict]]]:
+    """Within the block every entry is derived afresh (and proven), never
+    read, and recorded as ``{name: (modules, expressions)}``: how
+    ``scripts/derive_shipped.py`` and the tests see every entry's fresh
+    derivation."""
+    record: dict[str, tuple[tuple[ModuleType, ...], dict]] = {}
+    _RECORDS.append(record)
+    try:
+        yield record
+    finally:
+        _RECORDS.remove(record)
+
+
+Check = Callable[[dict[str, "sp.Basic"]], object]
+
+
 def cached_expressions(
     name: str,
     derive: Callable[[], dict[str, sp.Basic]],
     modules: Iterable[ModuleType],
     *,
-    validate: Callable[[dict[str, sp.Basic]], object] | None = None,
+    validate: Check | None = None,
+    prove: Check | None = None,
 ) -> dict[str, sp.Basic]:
-    """Return ``derive()``, loading it from disk when the key matches.
+    """Return ``derive()``: from the shipped data or the user cache when the
+    key matches, else derived afresh.
 
-    ``validate(exprs)`` (optional) raises if the expressions are wrong; it runs
-    once on whatever is returned: on a loaded file (a failure there re-derives
-    and replaces the file) and on a fresh derivation (a failure there is a bug
-    and propagates). A test compares cached against fresh.
+    ``validate(exprs)`` (optional) raises if loaded expressions are wrong; it
+    runs on whatever is read, shipped or cached (a failure there re-derives,
+    and replaces a user-cache file, with one warning). ``prove(exprs)``
+    (default ``validate``) checks a fresh derivation; a failure there is a bug
+    and propagates. A test compares shipped and cached against fresh.
     """
+    modules = tuple(modules)
+    if _RECORDS:
+        exprs = _checked(derive(), prove or validate)
+        for record in _RECORDS:
+            record[name] = (modules, exprs)
+        return exprs
     if not enabled():
-        return _checked(derive(), validate)
+        return _checked(derive(), prove or validate)
+    shipped = _shipped(name, modules, validate)
+    if shipped is not None:
+        return shipped
     key = cache_key(name, modules)
     directory = cache_dir()
     if directory is None:
         _warn("kinsym: no home directory for the derivation cache (set "
               "KINSYM_CACHE_DIR); cache skipped", once=("home",))
-        return _checked(derive(), validate)
+        return _checked(derive(), prove or validate)
     path = directory / f"{name}-{key}.json"
     try:
         raw = _read(path)
         if raw is not None:
-            exprs = _parse(raw, name, key)
-            if validate is not None:
-                try:
-                    validate(exprs)
-                except Exception as exc:  # any failure: do not trust the file
-                    raise _Damaged(f"spot check failed: {exc}") from None
-            return exprs
+            return _validated(_parse(raw, name, key), validate)
     except _Unusable as exc:
         _warn(f"kinsym: cannot use the derivation cache {path} ({exc}); "
               "cache skipped", once=("use", str(path)))
-        return _checked(derive(), validate)
+        return _checked(derive(), prove or validate)
     except _Damaged as exc:
         _warn(f"kinsym: damaged derivation cache {path} ({exc}); re-derived "
               "and replaced")
-    exprs = _checked(derive(), validate)
+    exprs = _checked(derive(), prove or validate)
     _write(path, name, key, exprs)
+    return exprs
+
+
+def _shipped(name: str, modules: tuple[ModuleType, ...],
+             validate: Check | None) -> dict[str, sp.Basic] | None:
+    """The shipped entry when its key is the current source's, else None."""
+    path = SHIPPED_DIR / f"{name}.json"
+    try:
+        raw = _read(path)
+        if raw is None:
+            return None
+        doc = _document(raw)
+        key = source_key(name, modules)
+        if doc.get("key") != key:
+            return None  # the deriving source was edited: the user cache's turn
+        return _validated(_parse(doc, name, key), validate)
+    except (_Unusable, _Damaged) as exc:
+        _warn(f"kinsym: the shipped derivation {path} is not usable ({exc}); "
+              "using the derivation cache", once=("shipped", str(path)))
+        return None
+
+
+def _validated(exprs, validate):
+    if validate is not None:
+        try:
+            validate(exprs)
+        except Exception as exc:  # any failure: do not trust the file
+            raise _Damaged(f"spot check failed: {exc}") from None
     return exprs
 
 
