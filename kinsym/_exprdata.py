@@ -25,7 +25,6 @@ from collections.abc import Mapping
 
 import sympy as sp
 from sympy.core.assumptions import _assume_defined
-from sympy.core.parameters import evaluate
 from sympy.functions.elementary.piecewise import ExprCondPair
 
 __all__ = ["FormatError", "dump", "load", "CONSTRUCTORS"]
@@ -328,6 +327,14 @@ def _leaf_bounds(e: sp.Basic) -> tuple[int, int]:
     return (0, 1) if e.is_Symbol else (1, 0)
 
 
+def _build(kind: str, args: list) -> sp.Basic:
+    # sympy's own evaluation off (the kwarg, not the global switch, which
+    # clears sympy's cache); ExprCondPair has no switch and evaluates nothing
+    if kind == "ExprCondPair":
+        return ExprCondPair(*args)
+    return CONSTRUCTORS[kind](*args, evaluate=False)
+
+
 def load(payload: object) -> dict[str, sp.Basic]:
     """The expressions of a table written by :func:`dump`.
 
@@ -359,8 +366,7 @@ def load(payload: object) -> dict[str, sp.Basic]:
                 _check_types(kind, args)
                 _check_arithmetic(kind, args)
                 bounds.node(kind, node[1:], args)
-                with evaluate(False):
-                    built.append(CONSTRUCTORS[kind](*args))
+                built.append(_build(kind, args))
             else:
                 built.append(_leaf(kind, node))
                 bounds.leaf(*_leaf_bounds(built[-1]))

@@ -4,16 +4,19 @@ A derivation step is a frozen dataclass whose fields are sympy expressions,
 tuples of them, or nested steps; ``SYMBOLS`` lists the symbols its results may
 depend on.  ``residuals()`` names the identities the step claims (an
 expression that must vanish, or a boolean that must hold) and
-:meth:`Derivation.validate` proves them all, naming every one that fails.
-:func:`load` runs a derivation through the disk cache
-(:func:`kinsym.cache.cached_expressions`) and validates the result once,
-whether it was derived afresh or loaded.  Kernels are built with
+:meth:`Derivation.validate` proves them all, naming every one that fails;
+:meth:`Derivation.spot_check` checks them at random rational points instead
+(cheap, for loaded data). :func:`load` runs a derivation through the one
+cache path of :func:`kinsym.cache.cached_expressions`: a fresh derivation is
+proven, a loaded one spot-checked, and a file that fails is re-derived and
+replaced with one warning.  Kernels are built with
 :func:`kernel`, the single lambdify idiom of the package.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import random
 import typing
 from collections.abc import Callable, Iterable
 from types import ModuleType
@@ -23,7 +26,7 @@ import sympy as sp
 
 from kinsym.cache import cached_expressions
 
-__all__ = ["Derivation", "is_zero", "kernel", "load"]
+__all__ = ["Derivation", "check_form", "is_zero", "kernel", "load"]
 
 _TRIG = (sp.sin, sp.cos, sp.tan, sp.cot, sp.exp)
 
@@ -39,6 +42,62 @@ def is_zero(expr: sp.Expr) -> bool:
     return sp.cancel(sp.together(e)) == 0
 
 
+_DIGITS = 45  # working precision of the spot check
+_TOL = sp.Float(10) ** -25  # a true identity leaves ~1e-40 here
+
+
+def _point(symbols: list[sp.Symbol], signs: list[int],
+           rng: random.Random) -> dict:
+    """A random nonzero rational for each symbol, of the given sign unless
+    the symbol is nonnegative by assumption (a few units in size: angles in
+    every quadrant, lengths both below and above one)."""
+    out = {}
+    for s, sign in zip(symbols, signs, strict=True):
+        v = sp.Rational(rng.randint(1, 3999), rng.randint(997, 1999))
+        if s.is_integer:
+            v = sp.Integer(rng.randint(1, 5))
+        out[s] = v if s.is_nonnegative else sign * v
+    return out
+
+
+def _near_zero(r: sp.Expr, rng: random.Random, points: int) -> bool:
+    """r vanishes at ``points`` random rational points (45 digits; as Floats,
+    several times faster than exact rationals); every real symbol takes both
+    signs among them."""
+    free = sorted(r.free_symbols, key=str)
+    signs = [rng.choice((-1, 1)) for _ in free]
+    for k in range(points):
+        at = _point(free, [(-1) ** k * g for g in signs], rng)
+        v = sp.N(r.xreplace({s: sp.Float(q, _DIGITS) for s, q in at.items()}),
+                 _DIGITS)
+        if not v.is_number or v.has(sp.nan, sp.zoo) or abs(v) > _TOL:
+            return False
+    return True
+
+
+def check_form(name: str, expr: object, symbols: Iterable[sp.Symbol],
+               functions: Iterable[type] = ()) -> None:
+    """Raise ArithmeticError unless ``expr`` is an expression in ``symbols``
+    built from rationals, +, *, integer powers and ``functions`` only (an
+    ``atan2`` only at the top). Loaded data checked at random points must
+    not hide a branch from them: no Piecewise, sign, Abs, Min/Max or relation
+    can enter, and what remains is analytic wherever it is defined."""
+    funcs = tuple(functions)
+    ok = isinstance(expr, sp.Expr) and expr.free_symbols <= set(symbols)
+    inner = expr.args if ok and isinstance(expr, sp.atan2) else (expr,)
+    if ok and isinstance(expr, sp.atan2) and sp.atan2 not in funcs:
+        ok = False
+    plain = tuple(f for f in funcs if f is not sp.atan2)
+    for node in (n for a in inner if ok for n in sp.preorder_traversal(a)):
+        if not (node.is_Symbol or node.is_Rational
+                or isinstance(node, (sp.Add, sp.Mul, *plain))
+                or (node.is_Pow and node.exp.is_Integer)):
+            ok = False
+            break
+    if not ok:
+        raise ArithmeticError(f"{name} is not of its derived form")
+
+
 class Derivation:
     """Base of the derivation dataclasses (subclasses are frozen dataclasses)."""
 
@@ -48,15 +107,30 @@ class Derivation:
         """Named identities of the step: expressions equal to 0, or booleans."""
         return {}
 
-    def failures(self) -> list[str]:
-        """Names of the identities (here and in nested steps) that do not hold."""
-        bad = [f"{type(self).__name__}.{name}" for name, r in self.residuals().items()
-               if not (r is True if isinstance(r, bool) else is_zero(r))]
+    def spot_residuals(self) -> dict[str, sp.Expr | bool]:
+        """The identities that :meth:`spot_check` evaluates: the residuals,
+        unless a step states the same identities in a form that needs no
+        derivation of its own (a loaded file must not wait for a solve)."""
+        return self.residuals()
+
+    def failures(self, rng: random.Random | None = None,
+                 points: int = 2) -> list[str]:
+        """Names of the identities (here and in nested steps) that do not hold:
+        proved exactly, or with ``rng`` checked at ``points`` random rational
+        points each (either sign of every real symbol)."""
+        def holds(r):
+            if isinstance(r, bool):
+                return r is True
+            return is_zero(r) if rng is None else _near_zero(r, rng, points)
+
+        found = self.residuals() if rng is None else self.spot_residuals()
+        bad = [f"{type(self).__name__}.{name}" for name, r in found.items()
+               if not holds(r)]
         allowed = set(self.SYMBOLS)
         for f in dataclasses.fields(self):
             sub = getattr(self, f.name)
             if isinstance(sub, Derivation):
-                bad += sub.failures()
+                bad += sub.failures(rng, points)
                 continue
             free = set().union(*(sp.sympify(e).free_symbols for e in (
                 sub if isinstance(sub, tuple) else (sub,))))
@@ -71,6 +145,16 @@ class Derivation:
         bad = self.failures()
         if bad:
             raise ArithmeticError("identities fail: " + ", ".join(bad))
+
+    def spot_check(self, seed: int | None = None) -> None:
+        """Check every residual at random rational points (a fresh point per
+        call unless ``seed`` is given, so no file can be made to pass); raise
+        ArithmeticError naming each identity that fails. The check that a
+        loaded derivation gets: exact symbolic proof is for fresh ones."""
+        bad = self.failures(random.Random(seed))
+        if bad:
+            raise ArithmeticError("identities fail at a random point: "
+                                  + ", ".join(bad))
 
     def exprs(self) -> dict[str, sp.Expr]:
         """Fields flattened: ``{"field": e, "tuple.0": e, "step.field": e}``."""
@@ -108,19 +192,27 @@ D = TypeVar("D", bound=Derivation)
 
 def load(cls: type[D], name: str, derive: Callable[[], D],
          modules: Iterable[ModuleType]) -> D:
-    """``derive()`` through the disk cache (keyed by the source of ``modules``),
-    validated once, fresh or loaded.  Cached data that is incomplete or fails
-    validation is never used: the derivation runs afresh and is validated."""
-    try:
-        obj = cls.from_exprs(
-            cached_expressions(name, lambda: derive().exprs(), modules))
-        if not obj.failures():
-            return obj
-    except (KeyError, TypeError):
-        pass
-    obj = derive()
-    obj.validate()
-    return obj
+    """``derive()`` through the cache (keyed by the source of ``modules``):
+    a fresh derivation is proven (:meth:`Derivation.validate`), a loaded one
+    spot-checked (:meth:`Derivation.spot_check`); a file that is incomplete
+    or fails is re-derived and replaced, with one warning."""
+    fresh: list[D] = []
+
+    def produce() -> dict[str, sp.Expr]:
+        fresh.append(derive())
+        return fresh[-1].exprs()
+
+    def prove(data: dict[str, sp.Expr]) -> None:
+        fresh[-1].validate()
+
+    def check(data: dict[str, sp.Expr]) -> None:
+        obj = cls.from_exprs(data)
+        if obj.exprs() != data:
+            raise KeyError("entries that the derivation does not have")
+        obj.spot_check()
+
+    data = cached_expressions(name, produce, modules, validate=check, prove=prove)
+    return fresh[-1] if fresh else cls.from_exprs(data)
 
 
 def kernel(args, expr, modules: str = "numpy") -> Callable:

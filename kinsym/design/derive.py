@@ -23,17 +23,20 @@ wheelbase, eq. 3b), with the vehicle symbols of :mod:`kinsym.symbols`.
 
 from __future__ import annotations
 
+import random
 from functools import cache
 
 import sympy as sp
 
 from kinsym import cache as _cache
 from kinsym import symbols
+from kinsym.derived import check_form
 from kinsym.fourbar import derive_steering
-from kinsym.symbols import kingpin_track, max_inner, phi1, phi2, wheelbase
+from kinsym.fourbar.derivation import steering_reference
+from kinsym.symbols import kingpin_track, max_inner, phi1, phi2, rho, wheelbase
 
 __all__ = ["derive_range", "range_expressions", "range_ends", "symmetry_residual",
-           "delta"]
+           "delta", "check_range"]
 
 delta = max_inner  # maximum inner-wheel angle (rad)
 
@@ -60,13 +63,57 @@ def derive_range() -> dict[str, sp.Expr]:
             "rho_of_vehicle": kingpin_track / wheelbase}
 
 
+_FORMS = {"phi1_of_phi2": ({phi2, rho}, (sp.atan2, sp.sin, sp.cos)),
+          "tan_phi1": ({phi2, rho}, (sp.sin, sp.cos)),
+          "hi": ({delta, rho}, (sp.atan2, sp.sin, sp.cos)),
+          "lo": ({delta}, ()), "rho_of_vehicle": ({kingpin_track, wheelbase}, ())}
+_TOL = 1e-30
+
+
+def check_range(e: dict[str, sp.Expr], seed: int | None = None) -> None:
+    """Every range expression against its defining identity at random points,
+    phi2 of both signs (raise ArithmeticError): phi1(phi2) on the steering
+    condition (3a) and on its branch (phi1 in (-pi, pi], on the side of
+    phi2); tan_phi1 its tangent; hi = phi1(delta); lo = -delta;
+    rho = b_k / l_w. Each is first held to its derived form
+    (:func:`kinsym.derived.check_form`), so no branch can hide between the
+    points. A fresh point per call unless ``seed`` is given."""
+    if set(e) != set(_FORMS):
+        raise ArithmeticError("the range expressions are not the derived set")
+    for name, (syms, funcs) in _FORMS.items():
+        check_form(name, e[name], syms, funcs)
+    rng = random.Random(seed)
+    S = steering_reference()  # eq. (2), expr = 0
+    for sign in (1, -1):
+        p2 = sign * sp.Rational(rng.randint(1, 1560), 1000)
+        d = sp.Rational(rng.randint(1, 1560), 1000)
+        r = sp.Rational(rng.randint(1, 10_000), 1000)
+        v = sp.N(e["phi1_of_phi2"].xreplace({phi2: p2, rho: r}), 40)
+        checks = {
+            "phi1(phi2) on (3a)": S.xreplace({symbols.theta_e: v, symbols.theta_i: p2,
+                                              symbols.b: r * symbols.a}),
+            "tan_phi1": sp.tan(v) - e["tan_phi1"].xreplace({phi2: p2, rho: r}),
+            "hi = phi1(delta)": e["hi"].xreplace({delta: d, rho: r})
+            - e["phi1_of_phi2"].xreplace({phi2: d, rho: r}),
+            "lo = -delta": e["lo"].xreplace({delta: d}) + d,
+            "rho = b_k / l_w": e["rho_of_vehicle"].xreplace(
+                {kingpin_track: d, wheelbase: r}) - d / r}
+        bad = [k for k, c in checks.items() if not abs(sp.N(c, 40)) <= _TOL]
+        if not (v.is_real and abs(v) <= sp.pi and sp.sign(v) == sign):
+            bad.append("phi1(phi2) on its branch")
+        if bad:
+            raise ArithmeticError("range expressions fail: " + ", ".join(bad))
+
+
 @cache
 def range_expressions() -> dict[str, sp.Expr]:
-    """:func:`derive_range`, cached on disk (keyed by the deriving source)."""
+    """:func:`derive_range`, through the derivation cache (keyed by the
+    deriving source; loaded data pass :func:`check_range`)."""
     from kinsym.design import derive as this
 
     return _cache.cached_expressions("design-range", derive_range,
-                                     (symbols, derive_steering, this))
+                                     (symbols, derive_steering, this),
+                                     validate=check_range)
 
 
 def range_ends() -> tuple[sp.Expr, sp.Expr]:

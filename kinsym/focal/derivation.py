@@ -65,6 +65,21 @@ class FocalDerivation(Derivation):
             {symbols.a1: d, symbols.a2: a})
         return {"eq. (6)": eq6.subs(sp.sin(symbols.beta), self.sin_beta) - a3}
 
+    def spot_residuals(self):
+        # eq. (6) without solving it again: the loop closure holds in the
+        # symmetric straight-ahead pose (sigma1 = pi/2 - beta, sigma2 = pi/2 +
+        # beta, a2 = a4), on the root that has beta = 0 at a3 = a1 (the
+        # closure alone fixes a3 only up to sign)
+        s1, s2, be = (symbols.sigma1, symbols.sigma2, symbols.beta)
+        lc = derive_freudenstein.loop_closure().subs(
+            {symbols.a4: symbols.a2, s1: sp.pi / 2 - be, s2: sp.pi / 2 + be})
+        lc = sp.expand_trig(lc).subs({symbols.a1: d, symbols.a2: a,
+                                      symbols.a3: a3})
+        sb = self.sin_beta
+        return {"eq. (6)": lc.subs({sp.sin(be): sb,
+                                    sp.cos(be): sp.sqrt(1 - sb**2)}),
+                "eq. (6): beta = 0 at a3 = a1": sb.subs(a3, d)}
+
 
 def _derive() -> FocalDerivation:
     eq6 = derive_freudenstein.a3_straight_ahead().subs({symbols.a1: d, symbols.a2: a})

@@ -44,7 +44,7 @@ from kinsym.fourbar import (
 from kinsym.symbols import DATA_NAMES, a1, moment_symbols, phi1, phi2, rho, x, y
 
 __all__ = ["FourBarDerivation", "derive_all", "bundle", "fourbar_derivation",
-           "check_octic_cse"]
+           "check_octic_cse", "steering_reference"]
 
 _MODULES = (symbols, derive_steering, derive_freudenstein, derive_normality,
             derive_octic, derive_linkage)
@@ -169,10 +169,76 @@ def _flint_xy(expr: sp.Expr, ctx) -> flint.fmpq_mpoly:
                           for m, c in poly.terms()})
 
 
+_PI = sp.Float(sp.pi, 40)
+_MOMENTS = frozenset(moment_symbols())
+#: the symbols each equation may depend on, and the functions it may use
+_SHAPE: dict[str, tuple[frozenset, frozenset]] = {}
+for _names, _syms, _funcs in (
+        (("cA", "cB", "cC", "cD"), {x, y}, ()),
+        (DATA_NAMES, {phi1, phi2}, (sp.sin, sp.cos)),
+        (("P", "Q", "R"), {phi1, x, y}, (sp.sin, sp.cos)),
+        (("a2", "a4", "a3", "k2"), {a1, x, y}, ()),
+        (("beta",), {x, y}, (sp.atan2,)),
+        (("phi2",), {phi1, rho}, (sp.atan2, sp.sin, sp.cos)),
+        (("z", "gx", "gy", "hxx", "hxy", "hyy", *(f"{c}{i}" for c in "pq"
+                                                  for i in range(1, 5)),
+          *_OCTIC), {x, y, *moment_symbols()}, ())):
+    for _n in _names:
+        _SHAPE[_n] = (frozenset(_syms), frozenset(_funcs))
+_SQRT = frozenset({"a2", "a4", "k2"})  # the only ones with a square root
+
+
+def _check_shape(e) -> None:
+    """Every equation is there, in its own symbols, built only from
+    arithmetic and the functions it needs: no Piecewise, sign, Abs, Min/Max
+    or relation can hide a branch that random points might miss; atan2 only
+    at the top of beta and phi2 (their branch is checked below), square
+    roots only in the link lengths, of x^2 + y^2."""
+    if set(e) != set(_SHAPE):
+        _fail(f"the set of equations ({sorted(set(e) ^ set(_SHAPE))})")
+    for name, (syms, funcs) in _SHAPE.items():
+        ex = e[name]
+        if not isinstance(ex, sp.Expr) or not ex.free_symbols <= syms:
+            _fail(f"{name} in its symbols")
+        inner = ex.args if isinstance(ex, sp.atan2) else (ex,)
+        for node in (n for a in inner for n in sp.preorder_traversal(a)):
+            if node.is_Symbol or node.is_Rational or isinstance(node, (
+                    sp.Add, sp.Mul, *(f for f in funcs if f is not sp.atan2))):
+                continue
+            if node.is_Pow and node.exp.is_Integer:
+                continue
+            if node.is_Pow and name in _SQRT and abs(node.exp) == sp.S.Half \
+                    and node.base == x**2 + y**2:
+                continue
+            _fail(f"{name} built from arithmetic and {sorted(map(str, funcs))}")
+        if isinstance(ex, sp.atan2) != (sp.atan2 in funcs):
+            _fail(f"{name} as atan2")
+
+
+@cache
+def steering_reference() -> sp.Expr:
+    """Eq. (2) as ``expr = 0`` in theta_e, theta_i, a, b, derived from eq. (1)
+    (:func:`~kinsym.fourbar.derive_steering.steering_condition_cot`): the
+    reference the spot checks hold phi2(phi1) and phi1(phi2) to."""
+    return derive_steering.steering_condition_cot()
+
+
 def _validate(d: FourBarDerivation, rng: random.Random) -> None:
     e = d.equations
-    X, Y = _rat(rng), _rat(rng, 1)
-    (c1, s1), (c2, s2) = _unit(_rat(rng)), _unit(_rat(rng))
+    _check_shape(e)
+    # every identity at two points: each coordinate and angle takes both signs
+    signs = [rng.choice((-1, 1)) for _ in range(4)]
+    for k in (1, -1):
+        sx, sy, s1, s2 = (k * g for g in signs)
+        _validate_geometry(e, rng, sx * abs(_rat(rng)), sy * abs(_rat(rng)),
+                           _unit(s1 * abs(_rat(rng))), _unit(s2 * abs(_rat(rng))))
+        _validate_angles(e, rng, k)
+    _validate_moments(e, rng)
+
+
+def _validate_geometry(e, rng, X, Y, u1, u2) -> None:
+    """Eqs. (4)-(9) and the link lengths at one rational point."""
+    (c1, s1), (c2, s2) = u1, u2
     at_xy = {x: X, y: Y, a1: sp.Integer(1)}
     f_geo = _freudenstein_geometric(X, Y, c1, s1, c2, s2)
 
@@ -185,30 +251,41 @@ def _validate(d: FourBarDerivation, rng: random.Random) -> None:
     P, Q, R = (e[k].xreplace(trig).xreplace(at_xy) for k in "PQR")
     if P * c2 + Q * s2 + R != f_geo:
         _fail("P cos(phi2) + Q sin(phi2) + R = f")
-    # eqs. (5), (6), (8): the link lengths of (x, y)
-    a2v, a3v, k2v = (e[k].xreplace(at_xy) for k in ("a2", "a3", "k2"))
-    if a2v**2 != X**2 + Y**2 or e["a4"] != e["a2"] or k2v * a2v != 1 \
-            or a3v != 1 - 2 * X:
-        _fail("k2, a2 = a4, a3 of (x, y) (eqs. 5, 6, 8)")
-    bv = e["beta"].xreplace(at_xy)
+    # eqs. (5), (6), (8): the link lengths of (x, y), for any a1 > 0
+    A1 = abs(_rat(rng))
+    at = {x: X, y: Y, a1: A1}
+    a2v, a4v, a3v, k2v = (e[k].xreplace(at) for k in ("a2", "a4", "a3", "k2"))
+    if not (a2v.is_positive and a2v**2 == A1**2 * (X**2 + Y**2) and a4v == a2v
+            and k2v * a2v == A1 and a3v == A1 * (1 - 2 * X)):
+        _fail("k2, a2 = a4 > 0, a3 of (x, y) (eqs. 5, 6, 8)")
+    a2v, bv = a2v / A1, e["beta"].xreplace(at_xy)
     if abs(sp.N(a2v * sp.sin(bv) - X, 40)) > 1e-30 \
             or abs(sp.N(a2v * sp.cos(bv) - Y, 40)) > 1e-30:
         _fail("x = (a2/a1) sin(beta), y = (a2/a1) cos(beta) (eq. 8)")
 
-    # stable forms of A..D and phi2 of eq. (3a): transcendental, 40 digits
-    v1, v2 = (sp.Rational(rng.randint(-1500, 1500), 1000) for _ in range(2))
+
+def _validate_angles(e, rng, sign: int) -> None:
+    """The stable forms of A..D (eq. 9b) and phi2 of eq. (3a), at 40 digits,
+    at angles of the given sign (both signs over the two calls)."""
+    v1, v2 = (sign * sp.Rational(rng.randint(1, 3000), 1000) for _ in range(2))
     defs = derive_freudenstein.data_functions()
     for j in DATA_NAMES:
-        if abs(sp.N((e[j] - defs[j]).xreplace({phi1: v1, phi2: v2}), 40)) > 1e-30:
+        if abs(sp.N((e[j] - defs[j]).xreplace({phi1: v1, phi2: -v2}), 40)) > 1e-30:
             _fail(f"the stable form of {j} (eq. 9b)")
     rv = _rat(rng, 1, 999) / 100 + sp.Rational(1, 100)
-    p1v = abs(v1) + sp.Rational(1, 100)
+    p1v = sign * sp.Rational(rng.randint(1, 1560), 1000)  # |phi1| < pi/2
     p2v = e["phi2"].xreplace({phi1: p1v, rho: rv})
-    cond = derive_steering.steering_condition_cot()  # eq. (2), expr = 0
+    cond = steering_reference()
     vals = {symbols.theta_e: p1v, symbols.theta_i: p2v, symbols.b: rv * symbols.a}
     if abs(sp.N(cond.xreplace(vals), 40)) > 1e-30:
         _fail("phi2 of phi1 on the steering condition (eq. 2-3a)")
+    # the branch: phi2 in (-pi, pi] on the side of phi1 (phi2 -> 0 with phi1)
+    p2n = sp.N(p2v, 40)
+    if not (p2n.is_real and abs(p2n) <= _PI and sp.sign(p2n) == sign):
+        _fail("phi2 on the branch of phi1 (eq. 3a)")
 
+
+def _validate_moments(e, rng) -> None:
     # eqs. (10)-(16) at a random rational moment vector, exactly (FLINT)
     Mv = {m: _rat(rng) for m in moment_symbols()}
     ctx = flint.fmpq_mpoly_ctx.get(("x", "y"), "lex")

@@ -16,16 +16,19 @@ design error (10a) is a *weighted* structural error with weight f_phi2^2.
 
 from __future__ import annotations
 
+import random
 from functools import cache
 
 import sympy as sp
 
 from kinsym import cache as _cache
 from kinsym import symbols
+from kinsym.derived import check_form
 from kinsym.fourbar import derive_freudenstein
-from kinsym.symbols import phi2, x, y
+from kinsym.symbols import phi1, phi2, x, y
 
-__all__ = ["derive_sensitivities", "sensitivities", "check_implicit"]
+__all__ = ["derive_sensitivities", "sensitivities", "check_implicit",
+           "check_sensitivities"]
 
 
 def derive_sensitivities() -> dict[str, sp.Expr]:
@@ -41,14 +44,52 @@ def derive_sensitivities() -> dict[str, sp.Expr]:
             "dphi2_dx": -fx / fp, "dphi2_dy": -fy / fp}
 
 
+_NAMES = ("f", "f_x", "f_y", "f_phi2", "dphi2_dx", "dphi2_dy")
+
+
+def check_sensitivities(e: dict[str, sp.Expr], seed: int | None = None) -> None:
+    """Every sensitivity against its defining identity, exactly, at two random
+    rational points whose coordinates and angles take both signs (raise
+    ArithmeticError): f against the loop closure of the linkage (eq. 9a
+    from Fig. 3), its partials against f differentiated, and the slopes as
+    -f_(x, y) / f_phi2. Each is first held to its derived form
+    (:func:`kinsym.derived.check_form`: arithmetic, sin and cos only)."""
+    from kinsym.fourbar.derivation import _freudenstein_geometric, _rat, _unit
+
+    if set(e) != set(_NAMES):
+        raise ArithmeticError("the sensitivities are not the derived set")
+    for name in _NAMES:
+        check_form(name, e[name], {phi1, phi2, x, y}, (sp.sin, sp.cos))
+    rng = random.Random(seed)
+    f = e["f"]
+    want = {"f_x": sp.diff(f, x), "f_y": sp.diff(f, y), "f_phi2": sp.diff(f, phi2),
+            "dphi2_dx": -e["f_x"] / e["f_phi2"], "dphi2_dy": -e["f_y"] / e["f_phi2"]}
+    signs = [rng.choice((-1, 1)) for _ in range(4)]
+    for k in (1, -1):
+        X, Y, t1, t2 = (k * g * abs(_rat(rng)) for g in signs)
+        (c1, s1), (c2, s2) = _unit(t1), _unit(t2)
+        at = {sp.cos(phi1): c1, sp.sin(phi1): s1, sp.cos(phi2): c2,
+              sp.sin(phi2): s2}
+
+        def val(ex, at=at, X=X, Y=Y):
+            return ex.xreplace(at).xreplace({x: X, y: Y})
+
+        bad = [] if val(f) == _freudenstein_geometric(X, Y, c1, s1, c2, s2) \
+            else ["f (eq. 9a)"]
+        bad += [n for n, w in want.items() if val(e[n]) != val(w)]
+        if bad:
+            raise ArithmeticError("sensitivities fail: " + ", ".join(bad))
+
+
 @cache
 def sensitivities() -> dict[str, sp.Expr]:
-    """:func:`derive_sensitivities`, from the disk cache when it is warm."""
+    """:func:`derive_sensitivities`, through the derivation cache (loaded
+    data pass :func:`check_sensitivities`)."""
     from kinsym.refine import derive as this
 
     return _cache.cached_expressions(
         "refine-sensitivities", derive_sensitivities,
-        (symbols, derive_freudenstein, this))
+        (symbols, derive_freudenstein, this), validate=check_sensitivities)
 
 
 def check_implicit(var: sp.Symbol = x) -> sp.Expr:
