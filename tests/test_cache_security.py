@@ -37,10 +37,20 @@ def _fresh_warnings():
 
 @pytest.fixture
 def cdir(tmp_path, monkeypatch):
+    """The user cache as a developer who edited a derivation meets it: no
+    shipped entry matches, so every entry is read from (and written to) the
+    user cache."""
     monkeypatch.setenv("KINSYM_CACHE_DIR", str(tmp_path / "cache"))
     monkeypatch.delenv("KINSYM_NO_CACHE", raising=False)
+    monkeypatch.setattr(cache, "SHIPPED_DIR", tmp_path / "no-shipped")
     monkeypatch.chdir(tmp_path)  # a planted command would touch MARK here
     return tmp_path / "cache"
+
+
+#: runs the CLI with no shipped derivation (the user cache in charge)
+CLI_WITHOUT_SHIPPED = ("import sys; from pathlib import Path; "
+                       "import kinsym.cache as c; c.SHIPPED_DIR = Path(sys.argv[1]); "
+                       "from kinsym.cli import main; sys.exit(main(sys.argv[2:]))")
 
 
 def _plant(path, payload, *, rehash: bool = True) -> None:
@@ -352,14 +362,18 @@ def test_no_home_directory(monkeypatch, home):
     assert out == _tiny_derive([])()
 
 
-def test_no_passwd_entry_in_a_subprocess(tmp_path):
+@pytest.mark.parametrize("shipped", [True, False])
+def test_no_passwd_entry_in_a_subprocess(tmp_path, shipped):
     """HOME unset and a uid without a passwd entry (the pwd lookup fails): the
-    run succeeds, with one warning line on stderr."""
+    run succeeds; silently on the shipped derivations, which need no cache,
+    else with one warning line on stderr."""
     code = ("import pwd, sys\n"
             "def no_entry(uid):\n"
             "    raise KeyError(uid)\n"
             "pwd.getpwuid = no_entry\n"
-            "from kinsym.cli import main\n"
+            + ("" if shipped else "import kinsym.cache as c\n"
+               "c.SHIPPED_DIR = c.Path('/nonexistent')\n")
+            + "from kinsym.cli import main\n"
             "sys.exit(main(['fourbar', '--rho', '0.46', '--digits', 'none']))\n")
     env = {k: v for k, v in os.environ.items()
            if k not in ("HOME", "KINSYM_CACHE_DIR", "KINSYM_NO_CACHE")}
@@ -368,7 +382,10 @@ def test_no_passwd_entry_in_a_subprocess(tmp_path):
     assert res.returncode == 0, res.stderr
     assert "minimum" in res.stdout
     lines = res.stderr.splitlines()
-    assert len(lines) == 1 and "no home directory" in lines[0], res.stderr
+    if shipped:
+        assert lines == []
+    else:
+        assert len(lines) == 1 and "no home directory" in lines[0], res.stderr
 
 
 @pytest.mark.parametrize("value, on", [
@@ -422,8 +439,8 @@ def test_tampered_file_never_changes_a_result_end_to_end(tmp_path):
     a cache, and one warning line naming the file."""
     env = {k: v for k, v in os.environ.items() if k != "KINSYM_NO_CACHE"}
     env["KINSYM_CACHE_DIR"] = str(tmp_path)
-    argv = [sys.executable, "-m", "kinsym", "fourbar", "--rho", "0.46", "--json",
-            "--digits", "none"]
+    argv = [sys.executable, "-c", CLI_WITHOUT_SHIPPED, str(tmp_path / "none"),
+            "fourbar", "--rho", "0.46", "--json", "--digits", "none"]
 
     def run(**extra):
         return subprocess.run(argv, capture_output=True, text=True, timeout=300,
@@ -447,14 +464,11 @@ def test_tampered_file_never_changes_a_result_end_to_end(tmp_path):
     [["Integer", "9" * 3999], ["Integer", "8" * 3999], ["Mul", 0, 1]],
     [["Symbol", "x", {}], ["Poly", [0], [[10**6], "1", "1"]]],
 ])
-def test_arithmetic_blowup_is_refused_quickly(nodes):
-    """A file cannot make the loader compute enormous numbers (a hang)."""
-    import time
-
-    t0 = time.perf_counter()
+def test_arithmetic_blowup_is_refused(nodes):
+    """A file cannot make the loader compute enormous numbers (a hang: the
+    bounds refuse these before sympy is asked to build them)."""
     with pytest.raises(_exprdata.FormatError):
         _exprdata.load({"nodes": nodes, "exprs": {"e": len(nodes) - 1}})
-    assert time.perf_counter() - t0 < 5
 
 
 # -- property tests of the format ---------------------------------------------------

@@ -87,6 +87,7 @@ def test_cache_key_depends_on_name_source_and_versions(monkeypatch):
 def test_cached_bundle_equals_fresh_derivation(tmp_path, monkeypatch):
     monkeypatch.setenv("KINSYM_CACHE_DIR", str(tmp_path))
     monkeypatch.delenv("KINSYM_NO_CACHE", raising=False)
+    monkeypatch.setattr(cache, "SHIPPED_DIR", tmp_path / "none")  # the user cache
     cache.cached_expressions("fourbar", derivation.derive_all, derivation._MODULES)
 
     def boom():
@@ -137,12 +138,28 @@ _NO_DERIVATION = textwrap.dedent("""
 """)
 
 
-def test_warm_cache_makes_no_derivation_and_no_sympy_calls(tmp_path, kinsym_proc):
+_NO_SHIPPED = ("import kinsym.cache, pathlib; "
+               "kinsym.cache.SHIPPED_DIR = pathlib.Path('/nonexistent'); ")
+
+
+def test_shipped_derivations_need_no_derivation_and_no_sympy_calls(
+        tmp_path, kinsym_proc):
+    """A fresh install: the shipped data serve every entry; the user cache is
+    neither read nor written."""
     env = {"KINSYM_CACHE_DIR": str(tmp_path), "KINSYM_NO_CACHE": ""}
-    warm = kinsym_proc(["-c", _WARM], env=env)
+    res = kinsym_proc(["-c", _NO_DERIVATION], env=env)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.startswith("OK 4") and not list(tmp_path.iterdir())
+
+
+def test_warm_cache_makes_no_derivation_and_no_sympy_calls(tmp_path, kinsym_proc):
+    """After an edit of the deriving source (no shipped entry matches): the
+    first run fills the user cache, the next one derives nothing."""
+    env = {"KINSYM_CACHE_DIR": str(tmp_path), "KINSYM_NO_CACHE": ""}
+    warm = kinsym_proc(["-c", _NO_SHIPPED + _WARM], env=env)
     assert warm.returncode == 0, warm.stderr
     assert {p.name.split("-")[0] for p in tmp_path.glob("*.json")} >= {"fourbar",
                                                                       "octic"}
-    res = kinsym_proc(["-c", _NO_DERIVATION], env=env)
+    res = kinsym_proc(["-c", _NO_SHIPPED + _NO_DERIVATION], env=env)
     assert res.returncode == 0, res.stderr
     assert res.stdout.startswith("OK 4")
