@@ -462,3 +462,66 @@ def test_warm_loads_cost_no_more_than_three_times_sec2s(tmp_path):
     sec2 = cpu("fourbar")
     for name in ("focal", "spherical", "design", "refine"):
         assert cpu(name) <= 3 * sec2, name
+
+
+def test_derived_load_replaces_a_wrong_or_incomplete_file(user_cache):
+    """derived.load, the path of every Derivation: a cached file that is wrong
+    or incomplete is refused with one warning and replaced; a fresh
+    derivation that fails its proof is a bug and raises."""
+    from kinsym import derived
+    from kinsym.linkage import Dyad, derive_dyad
+
+    good = derive_dyad()
+    for bad in ({**good.exprs(), "K3": good.K3 + 1}, {"K1": sp.Integer(0)}):
+        path = _forge(user_cache, "dyad", (), bad)
+        with pytest.warns(cache.CacheWarning, match="spot check failed") as rec:
+            assert derived.load(Dyad, "dyad", derive_dyad, ()).exprs() == good.exprs()
+        assert len([w for w in rec if str(path) in str(w.message)]) == 1
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            assert derived.load(Dyad, "dyad", derive_dyad, ()).exprs() == good.exprs()
+    wrong = lambda: Dyad(good.closure, good.K1, good.K2, good.K3 + 1)  # noqa: E731
+    with pytest.raises(ArithmeticError, match="Dyad.linear in cos, sin"):
+        derived.load(Dyad, "dyad-wrong", wrong, ())
+
+
+# -- the user cache from the CLI (what a developer who edited a derivation sees) --
+
+_PLAIN = ("fourbar", "--rho", "0.46", "--digits", "none")
+
+
+@pytest.mark.slow
+def test_cli_cache_repair_is_one_warning_line(tmp_path):
+    env = {"KINSYM_CACHE_DIR": str(tmp_path)}
+    none = str(tmp_path / "none")
+    first = _run(["-c", CLI, none, *_PLAIN], env)
+    assert first.returncode == 0 and first.stderr == ""
+    (path,) = tmp_path.glob("fourbar-*.json")
+    path.write_text(json.dumps({"exprs": [1, 2]}))
+    res = _run(["-c", CLI, none, *_PLAIN], env)
+    assert res.returncode == 0 and res.stdout == first.stdout
+    (line,) = res.stderr.splitlines()
+    assert str(path) in line and "re-derived" in line
+    again = _run(["-c", CLI, none, *_PLAIN], env)  # repaired: silent again
+    assert again.returncode == 0 and again.stderr == ""
+    # beside the shipped data the user cache is not even looked at
+    path.write_text("{}")
+    shipped = _run(["-c", CLI, "", *_PLAIN], env)
+    assert (shipped.returncode, shipped.stdout, shipped.stderr) == (
+        0, first.stdout, "")
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no FIFOs here")
+def test_cli_fifo_in_the_cache_does_not_hang(tmp_path):
+    env = {"KINSYM_CACHE_DIR": str(tmp_path)}
+    none = str(tmp_path / "none")
+    first = _run(["-c", CLI, none, *_PLAIN], env)
+    for path in tmp_path.glob("*.json"):
+        path.unlink()
+        os.mkfifo(path)
+    res = _run(["-c", CLI, none, *_PLAIN], env, timeout=120)
+    assert res.returncode == 0 and res.stdout == first.stdout
+    lines = res.stderr.splitlines()
+    assert lines and all("not a regular file" in ln for ln in lines)
+    assert "Traceback" not in res.stderr
