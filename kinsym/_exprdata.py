@@ -15,7 +15,14 @@ read in one flat pass, never recursively. Node kinds:
   would ``sympify`` a string argument).
 
 :func:`load` accepts exactly this and raises :class:`FormatError` on anything
-else; it never calls ``eval``, ``sympify`` or ``parse_expr``.
+else; it never calls ``eval``, ``sympify`` or ``parse_expr``. Before a node is
+built it bounds, counting shared nodes once (:class:`_Bounds`), the size of
+the node written out as a tree, the digits that arithmetic on its numbers can
+reach and its degree, so that neither loading nor a later substitution of
+small rationals (the spot checks) can be made to run without end; the
+constructors run with sympy's evaluation off. ``log`` is not in the
+whitelist (``exp(n*log(x))`` evaluates to ``x**n``) and powers have rational
+exponents only.
 """
 
 from __future__ import annotations

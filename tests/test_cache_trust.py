@@ -525,3 +525,22 @@ def test_cli_fifo_in_the_cache_does_not_hang(tmp_path):
     lines = res.stderr.splitlines()
     assert lines and all("not a regular file" in ln for ln in lines)
     assert "Traceback" not in res.stderr
+
+
+def test_no_cache_derives_afresh_past_the_shipped_data(tmp_path, monkeypatch,
+                                                       fresh_range):
+    """KINSYM_NO_CACHE means a fresh derivation: neither the shipped data nor
+    the user cache is read, and nothing is written."""
+    monkeypatch.setenv("KINSYM_CACHE_DIR", str(tmp_path))
+    monkeypatch.setenv("KINSYM_NO_CACHE", "1")
+    calls = []
+
+    def derive():
+        calls.append(1)
+        return design.derive_range()
+
+    modules = (derivation.symbols, design.derive_steering, design)
+    assert (cache.SHIPPED_DIR / "design-range.json").is_file()
+    got = cache.cached_expressions("design-range", derive, modules,
+                                   validate=design.check_range)
+    assert got == fresh_range and calls == [1] and not list(tmp_path.iterdir())
