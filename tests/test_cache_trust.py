@@ -544,3 +544,19 @@ def test_no_cache_derives_afresh_past_the_shipped_data(tmp_path, monkeypatch,
     got = cache.cached_expressions("design-range", derive, modules,
                                    validate=design.check_range)
     assert got == fresh_range and calls == [1] and not list(tmp_path.iterdir())
+
+
+def test_lying_octic_cse_file_is_refused_and_replaced(user_cache):
+    """A common subexpression that is right for M_AA > 0 only."""
+    from kinsym.fourbar import kernels
+
+    modules = (*derivation._MODULES, kernels)
+    fresh = kernels._derive_octic_cse()
+    sym, expr = fresh["sub0"]
+    m_aa = next(m for m in derivation.moment_symbols() if str(m) == "M_AA")
+    lie = {**fresh, "sub0": sp.Tuple(sym, sp.Piecewise((expr, m_aa > 0),
+                                                       (expr + 1, True)))}
+    path = _forge(user_cache, "octic-cse", modules, lie)
+    _replaced_once(path, lambda: cache.cached_expressions(
+        "octic-cse", kernels._derive_octic_cse, modules,
+        validate=derivation.check_octic_cse), fresh)

@@ -11,13 +11,18 @@
   eq. 16, the output-angle form);
 * ``symbols``: the symbols they depend on, by role.
 
-:meth:`FourBarDerivation.validate` proves the identities that tie these
-together, exactly, at a fresh random rational point: f against the loop
-closure of the linkage, z against the moments, the gradient and Hessian
+:meth:`FourBarDerivation.validate` checks every equation, exactly where it
+can, at fresh random rational points: first its form (the set of equations,
+each in its own symbols, built from arithmetic and only the functions it
+needs, so no Piecewise, sign or Min/Max can hide a branch from the points),
+then its defining identity at two points where each coordinate and angle
+takes both signs: f against the loop closure of the linkage, the link
+lengths (a2 = a4 > 0), beta, the stable data functions, phi2 on the steering
+condition and on its branch, z against the moments, the gradient and Hessian
 against z, the cubic coefficients against the gradient, and the octic against
 the FLINT resultant of the normality conditions (including the factor y of
-eq. 15). It runs once per process, on a fresh derivation and on a cache file
-alike (a file that fails it is re-derived).
+eq. 15). It runs once per process, on a fresh derivation and on loaded data
+alike (a cache file that fails it is re-derived and replaced).
 
 :func:`bundle` is the plain ``{name: expression}`` view that the kernels read.
 """
@@ -34,6 +39,7 @@ import sympy as sp
 
 from kinsym import cache as _cache
 from kinsym import symbols
+from kinsym.derived import check_form
 from kinsym.fourbar import (
     derive_freudenstein,
     derive_linkage,
@@ -105,12 +111,14 @@ class FourBarDerivation:
         return self.equations[name]
 
     def validate(self, seed: int | None = None) -> None:
-        """Prove the derivation's identities at a random rational point.
+        """Check every equation's form and defining identity at random
+        rational points, both signs of every coordinate and angle (module
+        docstring).
 
         Exact (rational/FLINT) except where the expression is transcendental
         in the point (stable data functions, beta, phi2: 40 digits). Raises
         ArithmeticError naming the first identity that fails. ``seed`` fixes
-        the point (default: a fresh one, so no file can be made to pass).
+        the points (default: fresh ones, so no file can be made to pass).
         """
         _validate(self, random.Random(seed))
 
@@ -319,15 +327,27 @@ def _validate_moments(e, rng) -> None:
 
 
 def check_octic_cse(blob: dict[str, sp.Basic], seed: int | None = None) -> None:
-    """Spot check of the cached common subexpressions of r8..r0: replayed at a
-    random rational moment vector they must give the octic's coefficients."""
+    """Spot check of the cached common subexpressions of r8..r0: rational
+    functions of the moments and of the earlier subexpressions only (no
+    branch to hide from the point), and replayed at a random rational moment
+    vector they must give the octic's coefficients."""
     rng = random.Random(seed)
     Mv = {m: _rat(rng) for m in moment_symbols()}
     env = dict(Mv)
     n_sub = sum(1 for k in blob if k.startswith("sub"))
+    if set(blob) != {*(f"sub{i}" for i in range(n_sub)),
+                     *(f"red{i}" for i in range(len(_OCTIC)))}:
+        _fail("the set of common subexpressions")
+    known = set(Mv)
     for i in range(n_sub):
         sym, expr = blob[f"sub{i}"]
+        if type(sym) is not sp.Symbol or sym in known:
+            _fail(f"the common subexpression sub{i}")
+        check_form(f"sub{i}", expr, known)
+        known.add(sym)
         env[sym] = expr.xreplace(env)
+    for i in range(len(_OCTIC)):
+        check_form(f"red{i}", blob[f"red{i}"], known)
     eqs = bundle()
     Mq = {m: flint.fmpq(int(v.p), int(v.q)) for m, v in Mv.items()}
     for i, name in enumerate(_OCTIC):
