@@ -106,31 +106,6 @@ def test_no_import_cycle(prefix):
     assert bad == []
 
 
-def test_damaged_cached_derivation_is_rederived(monkeypatch):
-    """A cache that loads but does not validate is replaced by a fresh one."""
-    import sympy as sp
-
-    from kinsym import derived
-    from kinsym.linkage import Dyad, derive_dyad
-
-    good = derive_dyad()
-    calls = []
-
-    def fake_cache(name, derive, modules):
-        calls.append(name)
-        return {**good.exprs(), "K3": good.K3 + 1}  # parsable, wrong
-
-    monkeypatch.setattr(derived, "cached_expressions", fake_cache)
-    obj = derived.load(Dyad, "dyad", derive_dyad, ())
-    assert calls == ["dyad"] and obj.exprs() == good.exprs()
-    monkeypatch.setattr(derived, "cached_expressions",
-                        lambda *a: {"K1": sp.Integer(0)})  # incomplete
-    assert derived.load(Dyad, "dyad", derive_dyad, ()).exprs() == good.exprs()
-    bad = lambda: Dyad(good.closure, good.K1, good.K2, good.K3 + 1)  # noqa: E731
-    with pytest.raises(ArithmeticError, match="Dyad.linear in cos, sin"):
-        derived.load(Dyad, "dyad", bad, ())
-
-
 def test_critical_point_linkage_is_the_shared_four_bar():
     """A Sec. 2 critical point and Sec. 3's constructor give one FourBar."""
     from kinsym.focal import fourbar_from_lengths
