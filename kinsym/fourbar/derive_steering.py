@@ -8,6 +8,8 @@ angles phi1, phi2 and clearing the sines gives eq. (3a).
 
 from __future__ import annotations
 
+from functools import cache
+
 import sympy as sp
 
 from kinsym.symbols import a, b, phi1, phi2, rho, theta_e, theta_i
@@ -15,6 +17,7 @@ from kinsym.symbols import a, b, phi1, phi2, rho, theta_e, theta_i
 __all__ = ["steering_condition_cot", "steering_condition", "phi2_of_phi1"]
 
 
+@cache  # sympy expressions are immutable: one derivation per process
 def steering_condition_cot() -> sp.Expr:
     """Eq. (2) as ``expr = 0``, obtained by eliminating DE from eq. (1)."""
     DE = sp.Symbol("DE", positive=True)

@@ -21,6 +21,7 @@ Step 6 (eqs. 35-36): F is linear in (k1, k2, k4) at fixed k3 = cos(alpha1).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 import sympy as sp
 
@@ -69,6 +70,7 @@ def _dot(p: sp.Matrix, q: sp.Matrix) -> sp.Expr:
     return sp.expand((p.T * q)[0])
 
 
+@cache  # sympy expressions are immutable: one derivation per process
 def _freudenstein() -> sp.Expr:
     """Eq. (4)-(5) of Sec. 2 in the link lengths, sigma1 = Th, sigma2 = Ga."""
     fr = derive_freudenstein.freudenstein().subs(derive_freudenstein.freudenstein_k())
