@@ -12,6 +12,7 @@ Each subcommand lives beside its capability and registers itself here.
 from __future__ import annotations
 
 import argparse
+import difflib
 import errno
 import importlib
 import json
@@ -23,7 +24,12 @@ import warnings
 from collections.abc import Sequence
 
 from kinsym.cache import CacheWarning
-from kinsym.errors import InputError, NumericalError
+from kinsym.errors import (
+    ClusterError,
+    InputError,
+    NumericalError,
+    OutputWriteError,
+)
 
 # name -> module exposing register(subparsers) and run(args) -> dict | str
 SUBCOMMANDS = {
@@ -37,13 +43,55 @@ SUBCOMMANDS = {
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse that reports usage errors as one line and exit code 2."""
+    """argparse that reports usage errors as one line and exit code 2.
+
+    Options are never abbreviated (``--rh`` is not ``--rho``), and an unknown
+    option is named, with the closest known one, before anything else is
+    checked (a misspelt required option would otherwise be reported as a
+    missing one).
+    """
 
     def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)
         super().__init__(*args, **kwargs)
         # read -1e-3 as a number, not as an option (argparse only knows -1, -.5)
         self._negative_number_matcher = re.compile(
             r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|nan)$", re.IGNORECASE)
+
+    def parse_known_args(self, args=None, namespace=None):
+        args = list(sys.argv[1:] if args is None else args)
+        self._check_options(args)
+        return super().parse_known_args(args, namespace)
+
+    def _check_value(self, action, value):
+        choices = action.choices
+        if choices is not None and value not in choices:
+            names = [str(c) for c in choices]
+            close = difflib.get_close_matches(str(value), names, n=1, cutoff=0.6)
+            hint = f" (did you mean {close[0]}?)" if close else ""
+            raise argparse.ArgumentError(
+                action, f"invalid choice {value!r}{hint}; allowed: "
+                + ", ".join(names))
+        return super()._check_value(action, value)
+
+    def _check_options(self, args: list[str]) -> None:
+        has_sub = self._subparsers is not None
+        known = self._option_string_actions
+        for tok in args:
+            if tok == "--":
+                return
+            if not tok.startswith("-") or tok == "-" or \
+                    self._negative_number_matcher.match(tok):
+                if has_sub:  # the subcommand's own parser checks the rest
+                    return
+                continue
+            flag = tok.split("=", 1)[0]
+            if flag in known:
+                continue
+            close = difflib.get_close_matches(flag, list(known), n=1, cutoff=0.6)
+            hint = f" (did you mean {close[0]}?)" if close else ""
+            self.error(f"unknown option {flag}{hint}; allowed: the options of "
+                       f"'{self.prog} --help'")
 
     def _print_message(self, message, file=None):  # --help, usage
         if not message:
@@ -55,7 +103,7 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message: str):  # noqa: D401
         one_line = " ".join(message.split())  # arguments may hold newlines
-        _say(f"kinsym: error: {one_line}", failed=True)
+        _say(f"{self.prog}: error: {one_line}", failed=True)
         raise SystemExit(2)
 
 
@@ -209,6 +257,9 @@ def _main(argv: Sequence[str] | None) -> int:
         return 2
     except _OutputError as exc:
         _say(f"{command}: error: cannot write the output ({exc})", failed=True)
+        return 1
+    except (OutputWriteError, ClusterError) as exc:
+        _say(f"{command}: error: {_one_line(exc)}", failed=True)
         return 1
     except OSError as exc:  # the environment, not the input (e.g. a full disk)
         if sys.stdout is not None and exc.errno in (errno.EPIPE, errno.ENOSPC):

@@ -18,6 +18,10 @@ __all__ = [
     "check_int",
     "check_interval",
     "collect",
+    "MissingExtraError",
+    "OutputWriteError",
+    "ClusterError",
+    "require_extra",
 ]
 
 
@@ -27,6 +31,44 @@ class InputError(ValueError):
 
 class NumericalError(RuntimeError):
     """A computation that cannot be completed or certified; never silent."""
+
+
+class OutputWriteError(RuntimeError):
+    """A result that could not be written (a full disk, a file-size limit);
+    whatever was there before is left as it was. The CLI exits 1."""
+
+
+class ClusterError(RuntimeError):
+    """Work sent to a cluster that did not come back (a worker or the
+    scheduler lost); the message names what was lost. The CLI exits 1."""
+
+
+class MissingExtraError(InputError):
+    """An optional part of kinsym whose packages are not installed; the message
+    names the extra that provides them (the CLI prints it and exits 2)."""
+
+    def __init__(self, what: str, extra: str, missing: Iterable[str]):
+        self.what, self.extra, self.missing = what, extra, tuple(missing)
+        super().__init__(
+            f"{what} needs the optional extra kinsym[{extra}] (missing: "
+            f"{', '.join(self.missing)}); allowed: pip install 'kinsym[{extra}]'")
+
+
+def require_extra(what: str, extra: str, *modules: str) -> None:
+    """Raise :class:`MissingExtraError` unless every module can be imported
+    (looked up, not imported: a heavy package costs nothing here)."""
+    import importlib.util
+
+    missing = []
+    for name in modules:
+        try:
+            found = importlib.util.find_spec(name) is not None
+        except (ImportError, ValueError):  # a parent package missing, or None
+            found = False
+        if not found:
+            missing.append(name)
+    if missing:
+        raise MissingExtraError(what, extra, missing)
 
 
 def _fmt(value: object) -> str:

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from kinsym.charts.grid import check_values, phi1_limit_deg, range_for_max_inner
+from kinsym.design.vehicle import N_RANGE as DESIGN_N_RANGE
 from kinsym.errors import InputError, check_int, collect
 from kinsym.fourbar import batch
 from kinsym.fourbar.distributed import synthesize_chunks
@@ -22,7 +23,9 @@ from kinsym.fourbar.distributed import synthesize_chunks
 __all__ = ["ChartData", "design_chart", "QUANTITIES", "REASON_SLUGS", "N_RANGE",
            "CSV_COLUMNS", "write_csv"]
 
-N_RANGE = (3, 1000)  # data points per cell
+# data points per cell: design's lower bound (a cell is valid exactly where
+# kinsym design succeeds); the upper one bounds a chart's cost
+N_RANGE = (DESIGN_N_RANGE[0], 1000)
 # quantity -> (ChartData field, label with unit)
 QUANTITIES = {
     "beta": ("beta_deg", "optimum beta (deg), eq. (17)"),
@@ -115,11 +118,12 @@ def design_chart(rho_values, max_inner_values, n: int = 40, *,
 
     Parameters
     ----------
-    rho_values : b/a values (eq. 3b), strictly increasing, each in (0, 10].
+    rho_values : b/a values (eq. 3b), strictly increasing, each in
+        :data:`kinsym.design.vehicle.RHO_RANGE` ([1e-6, 10], design's rule).
     max_inner_values : maximum inner-wheel angles m in degrees, strictly
         increasing, each in (0, 89). The cell's range is lo = -m, hi with
         phi2(hi) = m (see :mod:`kinsym.charts.grid`).
-    n : data points per cell, uniform in phi1, ends included (3..1000).
+    n : data points per cell, uniform in phi1, ends included (5..1000).
     workers : threads for synthesize_batch (None = all cores), local runs.
     client : None (run here), a Dask ``distributed.Client`` or a scheduler
         address ``tcp://HOST:PORT``: the cells' chunks are mapped onto it

@@ -7,7 +7,9 @@ from pathlib import Path
 from kinsym.charts.chart import N_RANGE, QUANTITIES, design_chart, write_csv
 from kinsym.charts.grid import COUNT_MAX, check_values, parse_spec
 from kinsym.cli_help import HelpFormatter
-from kinsym.errors import InputError, collect
+from kinsym.design.vehicle import RHO_RANGE
+from kinsym.errors import InputError, check_int, collect
+from kinsym.export import atomic_folder, check_out_dir
 
 __all__ = ["register", "run", "summary"]
 
@@ -26,14 +28,19 @@ def register(sub) -> None:
     )
     spec = f"START:STOP:COUNT (COUNT 2..{COUNT_MAX}) or one value"
     p.add_argument("--rho", default="0.3:0.8:101",
-                   help=f"b/a values (dimensionless, eq. 3b), in (0, 10]: {spec}")
+                   help="b/a values (dimensionless, eq. 3b), in "
+                   f"[{RHO_RANGE[0]:g}, {RHO_RANGE[1]:g}] (as for kinsym "
+                   f"design): {spec}")
     p.add_argument("--max-inner", dest="max_inner", default="30:50:41",
                    help=f"maximum inner-wheel angles in degrees, in (0, 89): {spec}")
     p.add_argument("--n", default="40",
                    help=f"data points per cell, uniform in phi1, "
-                   f"{N_RANGE[0]}..{N_RANGE[1]}")
-    p.add_argument("--out", default="build/chart",
-                   help="output directory for chart.csv and chart_<quantity>.png")
+                   f"{N_RANGE[0]}..{N_RANGE[1]} (kinsym design needs >= "
+                   f"{N_RANGE[0]})")
+    p.add_argument("--out", default="build/chart", metavar="DIR",
+                   help="output folder for chart.csv and chart_<quantity>.png "
+                   "(written all or nothing: the files appear together, or the "
+                   "folder is left as it was)")
     p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
                    help="Dask scheduler to run the cells on (needs kinsym[dask]); "
                    "none: run on this machine")
@@ -59,6 +66,8 @@ def run(args) -> dict | str:
                                  (parse_spec, "--max-inner", args.max_inner),
                                  (_n, args.n)])
     check_values(rho, max_inner, names=("--rho", "--max-inner"))
+    check_int("--n", n, *N_RANGE)
+    out = check_out_dir("--out", args.out)  # before the computation
     from kinsym.progress import Progress
 
     if args.workers < 1:
@@ -68,7 +77,7 @@ def run(args) -> dict | str:
     if args.scheduler is not None:
         from kinsym.fourbar.distributed import connect
 
-        client = connect(args.scheduler)
+        client = connect(args.scheduler, name="--scheduler")
     cells = rho.size * max_inner.size
     try:
         with Progress(cells, "chart", quiet=args.quiet, unit="cell") as bar:
@@ -77,9 +86,11 @@ def run(args) -> dict | str:
     finally:
         if client is not None:
             client.close()
-    out = Path(args.out)
-    csv_path = write_csv(data, out / "chart.csv")
-    figs = _write_figures(data, out)
+    with atomic_folder(out) as tmp:
+        write_csv(data, tmp / "chart.csv")
+        _write_figures(data, tmp)
+    csv_path = out / "chart.csv"
+    figs = {q: out / f"chart_{q}.png" for q in QUANTITIES}
     info = {"csv": str(csv_path), "figures": {q: str(p) for q, p in figs.items()},
             "grid": list(data.shape), "points": int(data.valid.size),
             "valid": int(data.valid.sum()), "masked": data.masked_counts(),

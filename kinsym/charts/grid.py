@@ -12,12 +12,14 @@ the sense of Sec. 2.4.1.
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 import numpy as np
 
 from kinsym.design.steering_range import MAX_INNER_RANGE, range_for_max_inner
+from kinsym.design.vehicle import RHO_RANGE
 from kinsym.errors import InputError, check_finite
-from kinsym.fourbar.data import RHO_MAX, phi1_upper_limit_deg
+from kinsym.fourbar.data import phi1_upper_limit_deg
 
 __all__ = ["COUNT_MAX", "POINTS_MAX", "MAX_INNER_RANGE", "parse_spec",
            "check_values", "range_for_max_inner", "phi1_limit_deg"]
@@ -26,9 +28,23 @@ COUNT_MAX = 2001  # values per axis
 POINTS_MAX = 10**6  # grid points per chart (a 10^6-case batch takes minutes)
 
 
+def _exact(text: str, value: float) -> Fraction:
+    """The number as typed (``0.46`` is 46/100, not the float nearest it)."""
+    try:
+        return Fraction(text.strip())
+    except (ValueError, ZeroDivisionError):
+        return Fraction(value)
+
+
 def parse_spec(name: str, text: str) -> np.ndarray:
     """``START:STOP:COUNT`` (COUNT an integer in [2, COUNT_MAX], START < STOP,
-    ends included) or a single value -> 1-D float array."""
+    ends included) or a single value -> 1-D float array.
+
+    Grid rule: value k is the float nearest to the exact rational START + k
+    (STOP - START) / (COUNT - 1) of the numbers as typed, so that 0.3:0.8:101
+    holds 0.46 (the float that ``0.46`` reads as), never 0.45999999999999996;
+    chart.csv writes each value as the shortest text that reads back to it.
+    """
     allowed = (f"START:STOP:COUNT with START < STOP and COUNT an integer in "
                f"[2, {COUNT_MAX}], or a single number")
     parts = str(text).strip().split(":")
@@ -54,21 +70,27 @@ def parse_spec(name: str, text: str) -> np.ndarray:
                          f"integer in [2, {COUNT_MAX}]")
     if not start < stop:
         raise InputError(f"{name}={text!r} has START >= STOP; allowed: {allowed}")
-    return np.linspace(start, stop, count)
+    a, b = _exact(parts[0], start), _exact(parts[1], stop)
+    step = (b - a) / (count - 1)
+    return np.array([float(a + k * step) for k in range(count)])
 
 
-def _axis(name: str, values, lo: float, hi: float, hi_closed: bool) -> np.ndarray:
+def _axis(name: str, values, lo: float, hi: float, hi_closed: bool,
+          lo_closed: bool = False) -> np.ndarray:
     arr = np.atleast_1d(np.asarray(values, dtype=float))
+    unit = ", in degrees" if "inner" in name else " (dimensionless)"
     if arr.ndim != 1:
         raise InputError(f"{name} has shape {arr.shape}; allowed: a 1-D sequence")
     if not 1 <= arr.size <= COUNT_MAX:
         raise InputError(f"{name} has {arr.size} values; allowed: 1..{COUNT_MAX}")
     top = "]" if hi_closed else ")"
-    bad = ~np.isfinite(arr) | (arr <= lo) | ((arr > hi) if hi_closed else (arr >= hi))
+    bottom = "[" if lo_closed else "("
+    bad = ~np.isfinite(arr) | ((arr < lo) if lo_closed else (arr <= lo)) | (
+        (arr > hi) if hi_closed else (arr >= hi))
     if bad.any():
         i = int(np.argmax(bad))
         raise InputError(f"{name}[{i}]={float(arr[i])!r} is out of range; allowed: "
-                         f"values in ({lo:g}, {hi:g}{top}")
+                         f"values in {bottom}{lo:g}, {hi:g}{top}{unit}")
     if arr.size > 1 and not np.all(np.diff(arr) > 0):
         raise InputError(f"{name} is not strictly increasing; allowed: strictly "
                          "increasing values")
@@ -80,7 +102,7 @@ def check_values(rho_values, max_inner_values,
                  ) -> tuple[np.ndarray, np.ndarray]:
     """The input contract of a chart; every problem in one InputError."""
     problems, out = [], []
-    for args in ((names[0], rho_values, 0.0, RHO_MAX, True),
+    for args in ((names[0], rho_values, *RHO_RANGE, True, True),
                  (names[1], max_inner_values, *MAX_INNER_RANGE, False)):
         try:
             out.append(_axis(*args))

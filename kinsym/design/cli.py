@@ -4,7 +4,15 @@ from __future__ import annotations
 
 from kinsym.cli_help import HelpFormatter
 from kinsym.design.output import FILES, text_summary, write_design
-from kinsym.design.vehicle import ROOTS, design_vehicle
+from kinsym.design.vehicle import (
+    LENGTH_RANGE_M,
+    MAX_INNER_RANGE,
+    N_RANGE,
+    RHO_RANGE,
+    ROOTS,
+    design_vehicle,
+)
+from kinsym.export import check_out_dir
 from kinsym.progress import Progress
 
 __all__ = ["register", "run"]
@@ -21,15 +29,18 @@ def register(subparsers) -> None:
         "(Sec. 4). A design that cannot be completed is refused with the "
         "stage, the quantity and what to change. With --out DIR: "
         + ", ".join(FILES) + ".")
+    lo, hi = LENGTH_RANGE_M
     p.add_argument("--wheelbase", type=float, required=True,
-                   help="wheelbase in m, 0.001..1000")
+                   help=f"wheelbase in metres, {lo:g}..{hi:g}")
     p.add_argument("--track", type=float, required=True,
-                   help="kingpin track in m, 0.001..1000 and < 10 * wheelbase "
-                   "(the four-bar's a1)")
+                   help=f"kingpin track in metres, {lo:g}..{hi:g} and track / "
+                   f"wheelbase <= {RHO_RANGE[1]:g} (the four-bar's a1)")
     p.add_argument("--max-inner", type=float, required=True,
-                   help="maximum inner-wheel angle in deg, in (0, 89)")
+                   help="maximum inner-wheel angle in degrees, in "
+                   f"({MAX_INNER_RANGE[0]:g}, {MAX_INNER_RANGE[1]:g})")
     p.add_argument("--n", type=int, default=40,
-                   help="data points of the design error, uniform in phi1, >= 5")
+                   help="data points of the design error, uniform in phi1, "
+                   f"{N_RANGE[0]}..{N_RANGE[1]}")
     p.add_argument("--root", choices=ROOTS, default="chain",
                    help="six-bar lambda root: chain = both roots through the "
                    "drive, the one with the smaller drive error is built, a root "
@@ -41,7 +52,9 @@ def register(subparsers) -> None:
                    help="search the drive offsets theta0, gamma0 (Table 3 style; "
                    "about 10 s more)")
     p.add_argument("--out", metavar="DIR", default=None,
-                   help="directory to write " + ", ".join(FILES))
+                   help="folder to write " + ", ".join(FILES) + " into, all or "
+                   "nothing (the files appear together, or the folder is left "
+                   "as it was)")
     p.add_argument("--quiet", action="store_true",
                    help="no progress bar (it is shown only on a terminal)")
     p.add_argument("--json", action="store_true",
@@ -52,12 +65,15 @@ def register(subparsers) -> None:
 
 def run(args) -> dict | str:
     roots = 2 if args.root == "chain" else 1
-    with Progress(1 + roots + (3 if args.out else 0), "design",
+    writes = args.out is not None
+    if writes:  # refused before the computation, not after it
+        check_out_dir("--out", args.out)
+    with Progress(1 + roots + (3 if writes else 0), "design",
                   quiet=args.quiet) as bar:
         d = design_vehicle(args.wheelbase, args.track, args.max_inner, n=args.n,
                            refine=not args.no_refine, root=args.root,
                            optimize_offsets=args.optimize_offsets, progress=bar)
-        paths = write_design(d, args.out, progress=bar) if args.out else []
+        paths = write_design(d, args.out, progress=bar) if writes else []
     if args.json:
         out = d.to_dict()
         out["files"] = [str(p) for p in paths]

@@ -13,7 +13,7 @@ import numpy as np
 
 from kinsym.design.built import EXPLAIN, JOINTS, explain_label, joint_states
 from kinsym.design.vehicle import VehicleDesign, rules
-from kinsym.errors import InputError
+from kinsym.export import atomic_folder, check_out_dir
 
 __all__ = ["write_design", "markdown", "text_summary", "write_joints_csv",
            "FILES", "CSV_STEPS"]
@@ -174,20 +174,21 @@ def write_joints_csv(d: VehicleDesign, path: str | Path,
 
 
 def write_design(d: VehicleDesign, out_dir: str | Path, progress=None) -> list[Path]:
-    """Write FILES into ``out_dir``; return their paths."""
+    """Write FILES into ``out_dir`` all or nothing (:mod:`kinsym.export`:
+    a temporary folder beside it, renamed into place once every file is
+    complete); return their final paths.
+
+    Raises InputError for an ``out_dir`` that cannot be a folder and
+    OutputWriteError (``out_dir`` left as it was) when a write fails.
+    """
     import matplotlib.pyplot as plt
 
     from kinsym.plotting.design import animate_design, plot_design, plot_drawing
 
     step = progress.step if progress is not None else (lambda _label: None)
-    out = Path(out_dir)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"out={str(out)!r}: {exc.strerror}; allowed: a writable "
-                         "directory") from None
-    paths = [out / f for f in FILES]
-    try:
+    out = check_out_dir("out", out_dir)
+    with atomic_folder(out) as tmp:
+        paths = [tmp / f for f in FILES]
         step("writing design.md, design.json, joints.csv")
         paths[0].write_text(markdown(d))
         paths[1].write_text(json.dumps(d.to_dict(), indent=2))
@@ -205,7 +206,4 @@ def write_design(d: VehicleDesign, out_dir: str | Path, progress=None) -> list[P
             plt.close(fig)
         step("animating design.gif")
         animate_design(d, paths[5])
-    except OSError as exc:
-        raise InputError(f"out={str(out)!r}: cannot write ({exc.strerror or exc}); "
-                         "allowed: a writable directory with free space") from None
-    return paths
+    return [out / f for f in FILES]

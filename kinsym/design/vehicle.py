@@ -59,10 +59,16 @@ from kinsym.spherical import synthesize as spherical_synthesize
 
 __all__ = ["VehicleDesign", "Candidate", "DesignRefusal", "design_vehicle",
            "phi1_range_deg", "rules", "BALANCE_MAX", "REDUCTION", "RULES",
-           "MAX_INNER_RANGE", "ROOTS", "STAGES", "DRIVE_ERROR_LIMIT_DEG"]
+           "MAX_INNER_RANGE", "ROOTS", "STAGES", "DRIVE_ERROR_LIMIT_DEG",
+           "N_RANGE", "RHO_RANGE", "LENGTH_RANGE_M", "check_rho"]
 
 BALANCE_MAX = 5.0  # longest / shortest link of the built mechanism
 LENGTH_RANGE_M = (1e-3, 1e3)  # wheelbase and track, m, closed
+N_RANGE = (5, 100_000)  # data points of the design error, closed
+# rho = track / wheelbase, closed: every ratio of two lengths in
+# LENGTH_RANGE_M up to the four-bar's RHO_MAX. A chart cell is valid exactly
+# where a design succeeds, so kinsym chart takes its rho and n from here.
+RHO_RANGE = (LENGTH_RANGE_M[0] / LENGTH_RANGE_M[1], RHO_MAX)
 REDUCTION = 2.0  # N of the N:1 drive (Sec. 1)
 ROOTS = ("chain", "quality", "short", "long")
 STAGES = ("four-bar", "six-bar root", "drive")
@@ -231,19 +237,43 @@ class VehicleDesign:
         return out
 
 
-_length = partial(check_interval, closed=True)
+def _in_unit(check, unit: str):
+    """``check`` whose refusal says the unit the value is read in."""
+
+    def checked(name, value, *args, **kwargs):
+        try:
+            return check(name, value, *args, **kwargs)
+        except InputError as exc:
+            raise InputError(f"{exc}, in {unit}") from None
+
+    return checked
+
+
+_length = _in_unit(partial(check_interval, closed=True), "metres")
+_angle = _in_unit(check_interval, "degrees")
+
+
+def check_rho(rho_v: float, track: float, wheelbase: float) -> float:
+    """The one rule for rho = track / wheelbase, shared with ``kinsym chart``
+    (:data:`RHO_RANGE`): the four-bar's own range (0, RHO_MAX], closed at the
+    top; the ratio itself is compared, never track against RHO_MAX *
+    wheelbase (which rounds differently)."""
+    if not rho_v <= RHO_MAX:
+        raise InputError(f"track={track!r} is out of range; allowed: track / "
+                         f"wheelbase <= {RHO_MAX:g} (track <= "
+                         f"{RHO_MAX * wheelbase:g} m for wheelbase "
+                         f"{wheelbase:g} m), in metres")
+    return rho_v
 
 
 def _check(wheelbase, track, max_inner_deg, n):
     wb, tr, mi, n = collect([
         (_length, "wheelbase", wheelbase, *LENGTH_RANGE_M),
         (_length, "track", track, *LENGTH_RANGE_M),
-        (check_interval, "max_inner", max_inner_deg, *MAX_INNER_RANGE),
-        (check_int, "n", n, 5, 100_000),
+        (_angle, "max_inner", max_inner_deg, *MAX_INNER_RANGE),
+        (check_int, "n", n, *N_RANGE),
     ])
-    if tr >= RHO_MAX * wb:
-        raise InputError(f"track={tr!r} is out of range; allowed: 0 < track < "
-                         f"{RHO_MAX:g} * wheelbase = {RHO_MAX * wb:g} m")
+    check_rho(tr / wb, tr, wb)
     return wb, tr, mi, n
 
 
@@ -390,9 +420,9 @@ def design_vehicle(wheelbase: float, track: float, max_inner_deg: float, *,
     Parameters
     ----------
     wheelbase : a (m), in [1e-3, 1e3].
-    track : kingpin track b (m), in [1e-3, 1e3] and b < 10 a.
+    track : kingpin track b (m), in [1e-3, 1e3] and b / a <= 10.
     max_inner_deg : maximum inner-wheel angle (deg), in (0, 89).
-    n : data points for the design error (>= 5).
+    n : data points for the design error (5..100000).
     refine : add the rms-structural and minimax refinements as candidates.
     spherical : synthesize the spherical drive (Sec. 4).
     optimize_offsets : search the drive's offsets (Table 3) instead of Table 2's.

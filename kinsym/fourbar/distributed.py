@@ -20,7 +20,13 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from kinsym.errors import InputError, check_int
+from kinsym.errors import (
+    ClusterError,
+    InputError,
+    MissingExtraError,
+    check_int,
+    require_extra,
+)
 from kinsym.fourbar.batch import CHUNK, BatchResult, synthesize_batch
 
 __all__ = ["concat_results", "chunk_bounds", "connect", "synthesize_chunks",
@@ -60,27 +66,46 @@ def chunk_bounds(size: int, chunk: int) -> list[tuple[int, int]]:
     return [(s, min(size, s + chunk)) for s in range(0, size, chunk)]
 
 
-def connect(scheduler: str, timeout: float = 10.0):
-    """A ``distributed.Client`` for the scheduler address ``tcp://HOST:PORT``.
+def _tls_configured() -> bool:
+    """Whether Dask's configuration holds what a TLS client needs (a CA file:
+    ``distributed.comm.tls.ca-file``)."""
+    from distributed.security import Security
 
-    Raises InputError (one line) when Dask is not installed, the address is
-    malformed or the scheduler cannot be reached.
+    try:
+        args = Security().get_connection_args("client")
+    except Exception:  # a configured file that cannot be read  # noqa: BLE001
+        return False
+    return args.get("ssl_context") is not None
+
+
+def connect(scheduler: str, timeout: float = 10.0, *, name: str = "scheduler"):
+    """A ``distributed.Client`` for the scheduler address ``tcp://HOST:PORT``
+    (or ``tls://HOST:PORT`` with TLS set up in Dask's configuration).
+
+    Raises InputError (one line, ``name`` naming the parameter) when Dask is
+    not installed, the address is malformed, TLS is asked for but not
+    configured, or the scheduler cannot be reached within ``timeout`` s.
     """
     if not isinstance(scheduler, str) or not SCHEDULER_PATTERN.match(scheduler):
-        raise InputError(f"scheduler={scheduler!r} is not an address; allowed: "
+        raise InputError(f"{name}={scheduler!r} is not an address; allowed: "
                          "tcp://HOST:PORT (or tls://HOST:PORT)")
     try:
+        require_extra(f"{name}={scheduler!r}", "dask", "dask", "distributed")
         from distributed import Client
     except ImportError:
-        raise InputError(f"scheduler={scheduler!r} needs Dask, which is not "
-                         "installed; allowed: install the optional extra "
-                         "(pip install 'kinsym[dask]') or run without a "
-                         "scheduler") from None
+        raise MissingExtraError(f"{name}={scheduler!r}", "dask",
+                                ["distributed"]) from None
+    if scheduler.startswith("tls://") and not _tls_configured():
+        raise InputError(
+            f"{name}={scheduler!r} asks for TLS, but no certificates are "
+            "configured; allowed: tcp://HOST:PORT, or set Dask's "
+            "distributed.comm.tls.ca-file, .client.cert and .client.key (e.g. "
+            "DASK_DISTRIBUTED__COMM__TLS__CA_FILE) for tls://")
     try:
         return Client(scheduler, timeout=timeout, set_as_default=False)
-    except (OSError, TimeoutError) as exc:
-        msg = " ".join(str(exc).split())[:200]
-        raise InputError(f"scheduler={scheduler!r} cannot be reached ({msg}); "
+    except Exception as exc:  # noqa: BLE001 - OSError, TimeoutError, TLS errors
+        msg = " ".join(str(exc).split())[:200] or type(exc).__name__
+        raise InputError(f"{name}={scheduler!r} cannot be reached ({msg}); "
                          "allowed: the address of a running dask scheduler") \
             from None
 
@@ -139,23 +164,68 @@ def synthesize_chunks(rho, lo_deg, hi_deg, n: int = 40, *, client=None,
             client.close()
 
 
+def _run_chunk(rho, lo, hi, n, options: dict) -> BatchResult:
+    """One chunk on a worker: synthesize_batch's own options travel in one
+    dict, so none of them can be taken for one of ``Client.submit``'s (its
+    ``workers=`` restricts where a task may run)."""
+    return synthesize_batch(rho, lo, hi, n, **options)
+
+
 def _on_cluster(client, rho, lo, hi, n, bounds, progress, kwargs) -> BatchResult:
+    """Every chunk as one task; any worker may run any task. A task whose
+    worker dies is rescheduled by the scheduler on another (up to Dask's
+    ``distributed.scheduler.allowed-failures`` times); a chunk lost beyond
+    that, or a cluster gone, raises ClusterError naming the chunks: a result
+    is never returned with cells missing."""
+    import uuid
+
     from distributed import as_completed
 
-    futures = [client.submit(synthesize_batch, rho[s:e], lo[s:e], hi[s:e], n,
-                             workers=1, pure=False, **kwargs) for s, e in bounds]
+    options = {**kwargs, "workers": 1}  # one thread per task: the worker's
+    tag = uuid.uuid4().hex[:12]          # --nthreads sets the parallelism
+    futures = [client.submit(_run_chunk, rho[s:e], lo[s:e], hi[s:e], n, options,
+                             key=f"kinsym-chunk-{tag}-{i}", pure=False)
+               for i, (s, e) in enumerate(bounds)]
     index = {f.key: i for i, f in enumerate(futures)}
     parts: list[BatchResult | None] = [None] * len(futures)
+    lost: dict[int, str] = {}
+    lost_errors = _lost_errors()
     try:
-        for fut in as_completed(futures):
+        for fut in as_completed(futures, loop=client.loop):
             i = index[fut.key]
-            parts[i] = fut.result()
+            try:
+                parts[i] = fut.result()
+            except lost_errors as exc:
+                lost[i] = type(exc).__name__
+                continue
             if progress is not None:
                 progress.update(bounds[i][1] - bounds[i][0])
     finally:
         for fut in futures:
             fut.release()
+    missing = sorted(set(lost) | {i for i, p in enumerate(parts) if p is None})
+    if missing:
+        why = sorted(set(lost.values())) or ["no result"]
+        shown = ", ".join(f"{i} (cases {bounds[i][0]}..{bounds[i][1] - 1})"
+                          for i in missing[:8])
+        more = f" and {len(missing) - 8} more" if len(missing) > 8 else ""
+        raise ClusterError(
+            f"{len(missing)} of {len(bounds)} chunks were lost on the cluster "
+            f"({', '.join(why)}): chunk {shown}{more}; nothing is returned "
+            "without them (restart the workers and run again)")
     return concat_results(parts)
+
+
+def _lost_errors() -> tuple[type[BaseException], ...]:
+    """What a chunk raises when the cluster, not kinsym, lost it."""
+    import asyncio
+    import concurrent.futures
+
+    from distributed.client import FutureCancelledError
+    from distributed.scheduler import KilledWorker
+
+    return (KilledWorker, FutureCancelledError, asyncio.CancelledError,
+            concurrent.futures.CancelledError)
 
 
 def synthesize_batch_distributed(rho, lo_deg, hi_deg, n: int = 40, *, client,

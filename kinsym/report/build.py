@@ -25,8 +25,6 @@ from importlib import metadata
 from pathlib import Path
 from types import ModuleType
 
-import markdown
-
 from kinsym.report.records import CLOSE_REL, Comparison, Erratum, Figure, half_unit
 from kinsym.report.sections import charts, focal, fourbar, refine, spherical
 
@@ -475,6 +473,11 @@ h2{border-bottom:1px solid #ddd;margin-top:2.5rem}
 
 def markdown_to_html(md: str, *, title: str = "kinsym reproduction report") -> str:
     """Standalone HTML page rendered by the ``markdown`` package (tables)."""
+    from kinsym.errors import require_extra
+
+    require_extra("the HTML report", "notebooks", "markdown")  # one line, exit 2
+    import markdown
+
     body = markdown.markdown(md, extensions=["tables"], output_format="html")
     return (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
             f"<title>{html.escape(title)}</title><style>{_CSS}</style></head>"
