@@ -1,14 +1,27 @@
-"""Chunked and Dask-distributed batch synthesis and charts."""
+"""Chunked and Dask-distributed batch synthesis and charts.
+
+The cluster is what a user starts: a real ``dask scheduler`` and two ``dask
+worker --nthreads 1`` processes on 127.0.0.1 (free ports; each worker named
+by its address, as on a real cluster), started and stopped here. The test
+process never has a default Dask client, so code that leans on one fails
+here as it would for a user.
+"""
 
 from __future__ import annotations
 
 import dataclasses
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
 
 import numpy as np
 import pytest
 
 from kinsym.charts import design_chart
-from kinsym.errors import InputError
+from kinsym.errors import ClusterError, InputError
 from kinsym.fourbar.batch import synthesize_batch
 from kinsym.fourbar.distributed import (
     chunk_bounds,
@@ -16,6 +29,7 @@ from kinsym.fourbar.distributed import (
     connect,
     synthesize_chunks,
 )
+from tests.conftest import REPO
 
 RHO = np.linspace(0.2, 1.4, 7)
 MAX_INNER = np.linspace(30.0, 60.0, 5)
@@ -74,54 +88,171 @@ def test_unreachable_scheduler_is_one_line_error():
         connect("tcp://127.0.0.1:9", timeout=1.0)
 
 
+DASK = [sys.executable, "-m", "dask"]
+START_TIMEOUT = 60.0  # s for the scheduler and the workers to come up
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _env(**extra) -> dict:
+    env = {**os.environ, "PYTHONPATH": str(REPO), "MPLBACKEND": "Agg", **extra}
+    env.pop("DASK_SCHEDULER_ADDRESS", None)
+    return env
+
+
+class RealCluster:
+    """``dask scheduler`` plus ``dask worker`` processes (no nanny: the
+    process that is killed is the worker itself)."""
+
+    def __init__(self, workers: int = 2, **scheduler_env):
+        port = _free_port()
+        self.address = f"tcp://127.0.0.1:{port}"
+        self.procs: list[subprocess.Popen] = []
+        self.scheduler = self._start(
+            [*DASK, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+             "--no-dashboard"], _env(**scheduler_env))
+        self.workers = [self._start(
+            [*DASK, "worker", self.address, "--nthreads", "1", "--no-nanny",
+             "--host", "127.0.0.1", "--no-dashboard"], _env())
+            for _ in range(workers)]
+        self.client = self.connect()
+        self.client.wait_for_workers(workers, timeout=START_TIMEOUT)
+
+    def _start(self, argv, env) -> subprocess.Popen:
+        p = subprocess.Popen(argv, env=env, cwd=REPO, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL, start_new_session=True)
+        self.procs.append(p)
+        return p
+
+    def connect(self):
+        from distributed import Client
+
+        deadline = time.monotonic() + START_TIMEOUT
+        while True:
+            try:
+                return Client(self.address, timeout=5, set_as_default=False)
+            except OSError:
+                if time.monotonic() > deadline:
+                    raise
+
+    def worker_addresses(self) -> list[str]:
+        return sorted(self.client.scheduler_info()["workers"])
+
+    def pid_of(self, address: str) -> int:
+        return self.client.run(os.getpid, workers=[address])[address]
+
+    def close(self) -> None:
+        try:
+            self.client.close()
+        finally:
+            for p in reversed(self.procs):
+                if p.poll() is None:
+                    p.terminate()
+            for p in self.procs:
+                try:
+                    p.wait(timeout=10)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    p.wait()
+
+
 @pytest.fixture(scope="module")
 def cluster():
-    distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1,
-                                  host="127.0.0.1", dashboard_address=None,
-                                  processes=True) as lc, \
-            distributed.Client(lc) as client:
-        yield client
+    pytest.importorskip("distributed")
+    c = RealCluster(2)
+    try:
+        # warm: every worker imports kinsym once, outside the measured sweeps
+        c.client.run(lambda: __import__("kinsym.fourbar.batch").__name__)
+        yield c
+    finally:
+        c.close()
 
 
-def test_chart_on_local_cluster_equals_local_chart(cluster):
-    assert len(cluster.scheduler_info()["workers"]) == 2
-    remote = design_chart(RHO, MAX_INNER, n=30, client=cluster, chunk=6)
+def test_no_default_client_in_the_test_process(cluster):
+    from distributed.client import _get_global_client
+
+    assert _get_global_client() is None
+
+
+def test_workers_are_named_by_their_address(cluster):
+    info = cluster.client.scheduler_info()["workers"]
+    assert len(info) == 2
+    assert all(w["name"] == addr for addr, w in info.items())
+
+
+def _chunk_workers(client, since: float) -> dict[str, str]:
+    """chunk key -> address of the worker that ran it, from the scheduler's
+    task stream."""
+    stream = client.get_task_stream(start=since)
+    return {t["key"]: t["worker"] for t in stream
+            if str(t["key"]).startswith("kinsym-chunk-")}
+
+
+def test_chart_on_the_cluster_equals_local_and_uses_both_workers(cluster):
+    client = cluster.client
+    client.get_task_stream()  # the scheduler records tasks from here on
+    t0 = time.time()
+    remote = design_chart(RHO, MAX_INNER, n=30, client=client, chunk=3)
+    ran = _chunk_workers(client, t0)
+    assert len(ran) == -(-RHO.size * MAX_INNER.size // 3)  # every chunk, once
+    assert set(ran.values()) == set(cluster.worker_addresses())
     # the same chunks here: every cell identical, bit for bit
-    _same(remote, design_chart(RHO, MAX_INNER, n=30, chunk=6))
+    _same(remote, design_chart(RHO, MAX_INNER, n=30, chunk=3))
     # one local batch: same cells up to the last bits
     _same(remote, design_chart(RHO, MAX_INNER, n=30, chunk=10**6), rtol=1e-9)
     assert remote.valid.sum() > 0
 
 
-def test_batch_on_cluster_by_address(cluster):
-    addr = cluster.scheduler.address
+def test_options_reach_synthesize_batch_on_the_cluster(cluster):
     rho = np.linspace(0.3, 0.9, 9)
-    _same(synthesize_chunks(rho, -35.0, 25.0, 20, client=addr, chunk=4),
+    remote = synthesize_chunks(rho, -35.0, 25.0, 20, client=cluster.client,
+                               chunk=4, n_eval=101, workers=2)
+    local = synthesize_batch(rho, -35.0, 25.0, 20, n_eval=101)
+    _same(remote, local, rtol=1e-10)
+    default = synthesize_batch(rho, -35.0, 25.0, 20)
+    assert not np.allclose(remote.error_max_deg, default.error_max_deg,
+                           rtol=1e-12, atol=0)  # n_eval=101 was used there
+
+
+def test_batch_on_cluster_by_address(cluster):
+    rho = np.linspace(0.3, 0.9, 9)
+    _same(synthesize_chunks(rho, -35.0, 25.0, 20, client=cluster.address,
+                            chunk=4),
           synthesize_batch(rho, -35.0, 25.0, 20), rtol=1e-10)
 
 
 def test_without_dask_everything_runs_locally(monkeypatch):
-    import sys
-
     monkeypatch.setitem(sys.modules, "distributed", None)  # import fails
     with pytest.raises(InputError, match=r"kinsym\[dask\]"):
         connect("tcp://127.0.0.1:8786")
     assert design_chart([0.46], [40.0], n=20).valid.all()
 
 
-def test_chart_cli_with_scheduler_equals_local(cluster, tmp_path, capsys):
-    from kinsym.cli import main
+def _kinsym(args, timeout=300):
+    return subprocess.run([sys.executable, "-m", "kinsym", *args],
+                          capture_output=True, text=True, env=_env(), cwd=REPO,
+                          timeout=timeout)
 
-    args = ["chart", "--rho", "0.3:0.6:3", "--max-inner", "30:50:3", "--n", "20",
-            "--json"]
-    assert main([*args, "--out", str(tmp_path / "local")]) == 0
-    assert main([*args, "--out", str(tmp_path / "dask"), "--scheduler",
-                 cluster.scheduler.address]) == 0
-    capsys.readouterr()
-    local = (tmp_path / "local" / "chart.csv").read_text().splitlines()
+
+def test_chart_cli_with_scheduler_equals_local(cluster, tmp_path):
+    from kinsym.charts import parse_spec, write_csv
+
+    t0 = time.time()
+    res = _kinsym(["chart", "--rho", "0.3:0.6:4", "--max-inner", "30:50:3", "--n",
+                   "20", "--json", "--quiet", "--out", str(tmp_path / "dask"),
+                   "--scheduler", cluster.address])
+    assert res.returncode == 0 and res.stderr == "", res.stderr
+    ran = _chunk_workers(cluster.client, t0)
+    assert ran and set(ran.values()) <= set(cluster.worker_addresses())
+    here = design_chart(parse_spec("rho", "0.3:0.6:4"),
+                        parse_spec("max_inner", "30:50:3"), n=20)
+    local = write_csv(here, tmp_path / "local.csv").read_text().splitlines()
     remote = (tmp_path / "dask" / "chart.csv").read_text().splitlines()
-    assert len(local) == 10 and local[0] == remote[0]
+    assert len(local) == 13 and local[0] == remote[0]
     for a, b in zip(local[1:], remote[1:], strict=True):
         x, y = a.split(","), b.split(",")
         assert x[:6] == y[:6]  # grid, range, validity, reason
@@ -129,10 +260,81 @@ def test_chart_cli_with_scheduler_equals_local(cluster, tmp_path, capsys):
             assert float(u or 0) == pytest.approx(float(v or 0), rel=1e-9, abs=1e-12)
 
 
-def test_chart_cli_bad_scheduler_exits_2(capsys):
-    from kinsym.cli import main
+@pytest.mark.parametrize("addr, words", [
+    ("127.0.0.1:8786", "not an address"),
+    ("tls://127.0.0.1:8786", "TLS"),
+])
+def test_chart_cli_bad_scheduler_is_one_line(addr, words, tmp_path):
+    res = _kinsym(["chart", "--rho", "0.4", "--max-inner", "40", "--scheduler",
+                   addr, "--out", str(tmp_path / "c")], timeout=60)
+    assert res.returncode == 2 and res.stdout == ""
+    (line,) = res.stderr.splitlines()
+    assert words in line and "--scheduler=" in line and "Traceback" not in line
+    assert not (tmp_path / "c").exists()
 
-    rc = main(["chart", "--rho", "0.4", "--max-inner", "40", "--scheduler",
-               "127.0.0.1:8786"])
-    err = capsys.readouterr().err.strip().splitlines()
-    assert rc == 2 and len(err) == 1 and "scheduler" in err[0]
+
+class _KillOnFirst:
+    """Progress that SIGKILLs one worker as the first chunk comes back, and
+    records which chunks that worker held at that moment."""
+
+    def __init__(self, cluster, victim: str):
+        self.cluster, self.victim = cluster, victim
+        self.pid = cluster.pid_of(victim)
+        self.in_flight: list = []
+        self.done = 0
+
+    def update(self, k: int) -> None:
+        self.done += k
+        if self.in_flight or self.done != k:
+            return
+        self.in_flight = list(self.cluster.client.processing([self.victim])
+                              .get(self.victim, ()))
+        os.kill(self.pid, signal.SIGKILL)
+
+
+@pytest.fixture(scope="module")
+def doomed():
+    """A cluster of three workers, one to be killed by each test below."""
+    pytest.importorskip("distributed")
+    c = RealCluster(3)
+    try:
+        c.client.run(lambda: __import__("kinsym.fourbar.batch").__name__)
+        yield c
+    finally:
+        c.close()
+
+
+def _sweep(cluster, progress):
+    rho = np.linspace(0.25, 1.2, 240)
+    return rho, synthesize_chunks(rho, -40.0, 25.0, 60, client=cluster.client,
+                                  chunk=6, progress=progress)
+
+
+def test_a_worker_killed_mid_sweep_costs_no_cell(doomed):
+    victim = doomed.worker_addresses()[0]
+    bar = _KillOnFirst(doomed, victim)
+    rho, got = _sweep(doomed, bar)  # the scheduler reruns the lost chunks
+    assert bar.in_flight, "the killed worker held no chunk"
+    assert bar.done == rho.size
+    assert victim not in doomed.worker_addresses()
+    _same(got, synthesize_chunks(rho, -40.0, 25.0, 60, chunk=6))
+
+
+def test_a_chunk_lost_beyond_the_retries_fails_in_one_line(doomed):
+    def _allowed_failures(value, dask_scheduler=None):  # local: pickled by value
+        old = dask_scheduler.allowed_failures
+        dask_scheduler.allowed_failures = value
+        return old
+
+    client = doomed.client
+    old = client.run_on_scheduler(_allowed_failures, 0)  # no rerun allowed
+    try:
+        victim = doomed.worker_addresses()[0]
+        bar = _KillOnFirst(doomed, victim)
+        with pytest.raises(ClusterError, match="chunks were lost") as exc:
+            _sweep(doomed, bar)
+    finally:
+        client.run_on_scheduler(_allowed_failures, old)
+    msg = str(exc.value)
+    assert "\n" not in msg and "KilledWorker" in msg and "cases " in msg
+    assert bar.in_flight

@@ -7,7 +7,7 @@ from pathlib import Path
 from kinsym.charts.chart import N_RANGE, QUANTITIES, design_chart, write_csv
 from kinsym.charts.grid import COUNT_MAX, check_values, parse_spec
 from kinsym.cli_help import HelpFormatter
-from kinsym.design.vehicle import RHO_RANGE
+from kinsym.design.limits import RHO_RANGE
 from kinsym.errors import InputError, check_int, collect
 from kinsym.export import atomic_folder, check_out_dir
 

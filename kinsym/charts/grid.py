@@ -16,8 +16,8 @@ from fractions import Fraction
 
 import numpy as np
 
+from kinsym.design.limits import RHO_RANGE
 from kinsym.design.steering_range import MAX_INNER_RANGE, range_for_max_inner
-from kinsym.design.vehicle import RHO_RANGE
 from kinsym.errors import InputError, check_finite
 from kinsym.fourbar.data import phi1_upper_limit_deg
 

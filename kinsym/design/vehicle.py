@@ -37,6 +37,7 @@ from functools import partial
 
 import numpy as np
 
+from kinsym.design.limits import LENGTH_RANGE_M, N_RANGE, RHO_RANGE, check_rho
 from kinsym.design.steering_range import MAX_INNER_RANGE, phi1_range_deg
 from kinsym.errors import (
     InputError,
@@ -50,7 +51,6 @@ from kinsym.focal import synthesize as focal_synthesize
 from kinsym.focal.position import io_check
 from kinsym.focal.transmission import quality
 from kinsym.fourbar import FourBarSynthesis, synthesize
-from kinsym.fourbar.data import RHO_MAX
 from kinsym.fourbar.structural import structural_error
 from kinsym.refine import minimax, structural_optimum
 from kinsym.spherical import SynthesisResult, Vehicle, curvature, io_pairs
@@ -63,12 +63,6 @@ __all__ = ["VehicleDesign", "Candidate", "DesignRefusal", "design_vehicle",
            "N_RANGE", "RHO_RANGE", "LENGTH_RANGE_M", "check_rho"]
 
 BALANCE_MAX = 5.0  # longest / shortest link of the built mechanism
-LENGTH_RANGE_M = (1e-3, 1e3)  # wheelbase and track, m, closed
-N_RANGE = (5, 100_000)  # data points of the design error, closed
-# rho = track / wheelbase, closed: every ratio of two lengths in
-# LENGTH_RANGE_M up to the four-bar's RHO_MAX. A chart cell is valid exactly
-# where a design succeeds, so kinsym chart takes its rho and n from here.
-RHO_RANGE = (LENGTH_RANGE_M[0] / LENGTH_RANGE_M[1], RHO_MAX)
 REDUCTION = 2.0  # N of the N:1 drive (Sec. 1)
 ROOTS = ("chain", "quality", "short", "long")
 STAGES = ("four-bar", "six-bar root", "drive")
@@ -251,19 +245,6 @@ def _in_unit(check, unit: str):
 
 _length = _in_unit(partial(check_interval, closed=True), "metres")
 _angle = _in_unit(check_interval, "degrees")
-
-
-def check_rho(rho_v: float, track: float, wheelbase: float) -> float:
-    """The one rule for rho = track / wheelbase, shared with ``kinsym chart``
-    (:data:`RHO_RANGE`): the four-bar's own range (0, RHO_MAX], closed at the
-    top; the ratio itself is compared, never track against RHO_MAX *
-    wheelbase (which rounds differently)."""
-    if not rho_v <= RHO_MAX:
-        raise InputError(f"track={track!r} is out of range; allowed: track / "
-                         f"wheelbase <= {RHO_MAX:g} (track <= "
-                         f"{RHO_MAX * wheelbase:g} m for wheelbase "
-                         f"{wheelbase:g} m), in metres")
-    return rho_v
 
 
 def _check(wheelbase, track, max_inner_deg, n):

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import sys
 
+from kinsym.errors import require_extra
+from kinsym.export import check_out_dir
 from kinsym.report.reproduce import add_arguments, reproduce
 
 __all__ = ["register", "run"]
@@ -20,7 +22,16 @@ def register(subparsers) -> None:
     p.set_defaults(run=run)
 
 
+# what kinsym reproduce imports beyond the required packages (kinsym[notebooks])
+NOTEBOOK_MODULES = ("nbformat", "nbclient", "ipykernel")
+REPORT_MODULES = ("markdown",)
+
+
 def run(args) -> str:
+    needed = REPORT_MODULES if args.report_only else (*NOTEBOOK_MODULES,
+                                                      *REPORT_MODULES)
+    require_extra("kinsym reproduce", "notebooks", *needed)  # one line, exit 2
+    check_out_dir("--out", args.out)
     res = reproduce(args.out, args.notebooks, report_only=args.report_only,
                     progress=lambda *a, **k: print(*a, **k, file=sys.stderr))
     if not res.ok:  # the summary is the whole answer; the exit code says it failed
