@@ -4,6 +4,7 @@ left and a non-zero exit, never a traceback; warnings are single lines."""
 
 from __future__ import annotations
 
+import csv
 import errno
 import io
 import json
@@ -241,3 +242,188 @@ def test_other_warnings_are_one_line(monkeypatch, capsys):
     assert cap.out == "done\n"
     assert _one_clean_line(cap.err) == "kinsym: UserWarning: something odd across " \
         "lines"
+
+
+# -- the arguments' edges, in a subprocess as a user runs them ------------------
+
+DESIGN = ["design", "--wheelbase", "2.6", "--track", "1.2", "--max-inner", "45"]
+CHART = ["chart", "--rho", "0.4:0.5:2", "--max-inner", "30:40:2", "--n", "20",
+         "--quiet"]
+
+
+def _refused(args, *words, env=None):
+    """Exit 2, nothing on stdout, one stderr line holding every word."""
+    res = _run(args, env=env)
+    assert res.returncode == 2, res.stderr
+    assert res.stdout == ""
+    line = _one_clean_line(res.stderr)
+    for w in words:
+        assert w in line, (w, line)
+    return line
+
+
+@pytest.mark.parametrize("args, words", [
+    (["design", "--wheelbase", "2.6", "--track", "1.2", "--max-inenr", "45"],
+     ["unknown option --max-inenr", "did you mean --max-inner?"]),
+    (["fourbar", "--rh", "0.4"], ["unknown option --rh", "did you mean --rho?"]),
+    (["chart", "--rh", "0.4"], ["unknown option --rh", "did you mean --rho?"]),
+    (["fourbar", "--rho=0.46", "--digit", "20"], ["unknown option --digit"]),
+    (["fourbr", "--rho", "0.4"], ["invalid choice 'fourbr'",
+                                  "did you mean fourbar?"]),
+    (["design", "--root", "chian", "--wheelbase", "1", "--track", "1",
+      "--max-inner", "40"], ["--root", "did you mean chain?"]),
+])
+def test_unknown_options_are_named_with_the_closest(args, words):
+    _refused(args, *words)
+
+
+def test_no_option_is_abbreviated():
+    # --json is the only option that starts with --j: still not taken for it
+    _refused(["fourbar", "--rho", "0.46", "--js"], "unknown option --js")
+    _refused(["spherical", "--theta", "50"], "unknown option --theta")
+
+
+def test_negative_numbers_are_still_values():
+    res = _run(["fourbar", "--rho", "0.46", "--phi1", "-4e1", "3.1e1", "--digits",
+                "none", "--json"])
+    assert res.returncode == 0, res.stderr
+    assert json.loads(res.stdout)["input"]["phi1_deg"] == [-40.0, 31.0]
+
+
+@pytest.mark.parametrize("args, words", [
+    (["design", "--wheelbase", "2600", "--track", "1.2", "--max-inner", "45"],
+     ["wheelbase=2600.0", "[0.001, 1000]", "in metres"]),
+    (["design", "--wheelbase", "1", "--track", "10.5", "--max-inner", "45"],
+     ["track=10.5", "track / wheelbase <= 10", "in metres"]),
+    (["design", "--wheelbase", "2.6", "--track", "1.2", "--max-inner", "95"],
+     ["max_inner=95.0", "(0, 89)", "in degrees"]),
+    (["chart", "--max-inner", "30:95:3"], ["--max-inner[2]=95.0", "in degrees"]),
+    (["chart", "--rho", "0:1:3"], ["--rho[0]=0.0", "[1e-06, 10]", "dimensionless"]),
+])
+def test_range_errors_say_the_unit(args, words):
+    _refused(args, *words)
+
+
+@pytest.mark.parametrize("n", ["3", "4"])
+def test_chart_takes_the_n_design_takes(n):
+    _refused([*DESIGN, "--n", n], f"n={n}", "[5, 100000]")
+    _refused([*CHART[:-3], "--n", n], f"n={n}", "[5, 1000]")
+
+
+def test_chart_at_rho_10_is_valid_where_design_is(tmp_path):
+    """rho = track / wheelbase = 10 is the top of both ranges: the chart's
+    cell and the design of that vehicle both succeed."""
+    res = _run(["chart", "--rho", "10", "--max-inner", "40", "--n", "20",
+                "--quiet", "--json", "--out", str(tmp_path / "c")])
+    assert res.returncode == 0, res.stderr
+    assert json.loads(res.stdout)["valid"] == 1
+    des = _run(["design", "--wheelbase", "0.2", "--track", "2", "--max-inner",
+                "40", "--n", "20", "--no-refine", "--quiet", "--json"])
+    assert des.returncode == 0, des.stderr
+    assert json.loads(des.stdout)["rho"] == 10.0
+    _refused(["design", "--wheelbase", "0.2", "--track", "2.001", "--max-inner",
+              "40"], "track=2.001", "track / wheelbase <= 10")
+    _refused(["chart", "--rho", "10.001", "--max-inner", "40"], "--rho[0]=10.001")
+
+
+@pytest.mark.parametrize("cmd", ["design", "chart"])
+@pytest.mark.parametrize("where", ["empty", "file", "under-a-file", "proc"])
+def test_a_bad_out_is_refused_before_any_computation(tmp_path, cmd, where):
+    """Refused at once: the derivation cache, which the first synthesis
+    fills, stays empty."""
+    target = {"empty": "", "file": str(tmp_path / "f"),
+              "under-a-file": str(tmp_path / "f" / "sub"),
+              "proc": "/proc/kinsym-out"}[where]
+    (tmp_path / "f").write_text("a file")
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    args = DESIGN if cmd == "design" else CHART
+    word = {"empty": "is empty", "file": "existing file",
+            "under-a-file": "not a folder", "proc": "cannot create a folder"}[where]
+    _refused([*args, "--out", target], f"--out={target!r}", word,
+             env={"KINSYM_CACHE_DIR": str(cache), "KINSYM_NO_CACHE": ""})
+    assert list(cache.iterdir()) == []
+    assert (tmp_path / "f").read_text() == "a file"
+
+
+def test_reproduce_refuses_an_empty_out():
+    _refused(["reproduce", "--report-only", "--out", ""], "--out=''", "is empty")
+
+
+def test_chart_csv_writes_the_grid_as_typed(tmp_path):
+    res = _run(["chart", "--rho", "0.3:0.8:101", "--max-inner", "30:50:41",
+                "--n", "20", "--quiet", "--out", str(tmp_path)])
+    assert res.returncode == 0, res.stderr
+    rows = list(csv.DictReader(open(tmp_path / "chart.csv", newline="")))
+    rhos = sorted({r["rho"] for r in rows}, key=float)
+    angles = sorted({r["max_inner_deg"] for r in rows}, key=float)
+    assert rhos[32] == "0.46" and angles[1] == "30.5"
+    assert all(len(v) <= 5 for v in rhos + angles), (rhos, angles)
+    assert rhos == [repr(round(0.3 + k * 0.005, 12)) for k in range(101)]
+
+
+# -- exports are all or nothing ---------------------------------------------------
+
+def _file_limit(nbytes: int):
+    """preexec_fn: a file-size limit (ulimit -f) with SIGXFSZ ignored, so a
+    write past it fails with EFBIG as on a full disk."""
+    import resource
+    import signal
+
+    def apply():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (nbytes, nbytes))
+
+    return apply
+
+
+def _snapshot(folder):
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("cmd", ["design", "chart"])
+def test_a_failed_export_leaves_the_old_folder_untouched(tmp_path, cmd):
+    """An earlier export, then one that hits a 60 kB file-size limit while
+    writing its PNGs: exit 1, one line, and the folder exactly as before (no
+    truncated file, no mix of old and new, no temporary folder left)."""
+    out = tmp_path / "out"
+    if cmd == "design":
+        first = [*DESIGN, "--no-refine", "--quiet", "--out", str(out)]
+        second = ["design", "--wheelbase", "2.6", "--track", "1.2", "--max-inner",
+                  "40", "--no-refine", "--quiet", "--out", str(out)]
+    else:
+        first = [*CHART, "--out", str(out)]
+        second = ["chart", "--rho", "0.4:0.6:3", "--max-inner", "30:40:2", "--n",
+                  "20", "--quiet", "--out", str(out)]
+    assert _run(first).returncode == 0
+    (out / "notes.txt").write_text("mine")  # a file of the user's, kept
+    before = _snapshot(out)
+    res = subprocess.run([sys.executable, "-m", "kinsym", *second], cwd=REPO,
+                         capture_output=True, text=True, timeout=300,
+                         preexec_fn=_file_limit(60_000))
+    assert res.returncode == 1, res.stderr
+    line = _one_clean_line(res.stderr)
+    assert "cannot write" in line and str(out) in line and "File too large" in line
+    assert _snapshot(out) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+    # without the limit the same export replaces the files, keeps the user's
+    assert _run(second).returncode == 0
+    after = _snapshot(out)
+    assert after["notes.txt"] == b"mine" and set(after) == set(before)
+    changed = "design.md" if cmd == "design" else "chart.csv"
+    assert after[changed] != before[changed]
+
+
+def test_no_space_left_while_writing_a_chart_in_process(tmp_path, cli, monkeypatch):
+    from kinsym.charts import cli as chart_cli
+
+    def full(data, out):
+        (out / "chart_beta.png").write_bytes(b"\x89PNG half")
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(chart_cli, "_write_figures", full)
+    code, out, err = cli([*CHART, "--out", str(tmp_path / "c")])
+    assert code == 1 and out == ""
+    assert "No space left on device" in _one_clean_line(err)
+    assert list(tmp_path.iterdir()) == []
