@@ -250,7 +250,8 @@ def _main(argv: Sequence[str] | None) -> int:
             return 1
         return code
     except InputError as exc:
-        _say(f"{command}: error: {_one_line(exc)}", failed=True)
+        _say(f"{command}: error: {_with_units(_one_line(exc), command)}",
+             failed=True)
         return 2
     except NumericalError as exc:
         _say(f"{command}: numerical error: {_one_line(exc)}", failed=True)
@@ -272,6 +273,25 @@ def _main(argv: Sequence[str] | None) -> int:
         _say(f"{command}: internal error: {type(exc).__name__}: {_one_line(exc)} "
              "(please report)", failed=True)
         return 1
+
+
+def _with_units(message: str, command: str) -> str:
+    """Add the unit a value is read in to each range error that lacks it:
+    ``a1=-1.0 is out of range; allowed: a1 > 0, in metres``. Units come from
+    the subcommand module's ``UNITS`` (parameter name -> "in metres", ...)."""
+    name = command.removeprefix("kinsym").strip()
+    path = SUBCOMMANDS.get(name)
+    mod = sys.modules.get(path) if path else None
+    for param, unit in getattr(mod, "UNITS", {}).items():
+        pat = re.compile(rf"(?<![\w-]){re.escape(param)}(?:\[\d+\])?(?: \([^)]*\))?="
+                         r"\S+ is out of range; allowed: [^;]*")
+
+        def add(m, unit=unit):
+            text = m.group(0).rstrip()
+            return text if text.endswith(unit) else f"{text}, {unit}"
+
+        message = pat.sub(add, message)
+    return message
 
 
 def _one_line(exc: BaseException) -> str:

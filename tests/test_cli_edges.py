@@ -299,6 +299,12 @@ def test_negative_numbers_are_still_values():
      ["max_inner=95.0", "(0, 89)", "in degrees"]),
     (["chart", "--max-inner", "30:95:3"], ["--max-inner[2]=95.0", "in degrees"]),
     (["chart", "--rho", "0:1:3"], ["--rho[0]=0.0", "[1e-06, 10]", "dimensionless"]),
+    (["fourbar", "--rho", "0.46", "--a1", "-1"], ["a1=-1.0", "in metres"]),
+    (["fourbar", "--rho", "0.46", "--phi1", "-95", "30"], ["(lo)=-95.0",
+                                                           "in degrees"]),
+    (["fourbar", "--rho", "11"], ["rho=11.0", "dimensionless"]),
+    (["focal", "--s", "2"], ["s=2.0", "in metres"]),
+    (["spherical", "--theta0", "500"], ["theta0=500.0", "in degrees"]),
 ])
 def test_range_errors_say_the_unit(args, words):
     _refused(args, *words)

@@ -11,6 +11,10 @@ from kinsym.jsoninput import LongNumber, read_json
 
 __all__ = ["register", "run"]
 
+# the unit each ranged parameter is read in (added to range errors by the CLI)
+UNITS = {"beta_deg": "in degrees", "phi1_deg": "in degrees", "phi1": "in degrees",
+         **{k: "in metres" for k in "abcds"}}
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(

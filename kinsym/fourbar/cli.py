@@ -11,6 +11,10 @@ from kinsym.fourbar.synthesis import DIGITS_RANGE, FourBarSynthesis, synthesize
 
 __all__ = ["register", "run", "format_table", "format_certificate"]
 
+# the unit each ranged parameter is read in (added to range errors by the CLI)
+UNITS = {"phi1_deg": "in degrees", "a1": "in metres",
+         "rho": "dimensionless (track / wheelbase)"}
+
 
 def _real(text: str) -> float:
     try:

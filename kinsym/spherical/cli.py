@@ -11,6 +11,10 @@ from kinsym.spherical.synthesis import synthesize
 
 __all__ = ["register", "run", "format_table"]
 
+# the unit each ranged parameter is read in (added to range errors by the CLI)
+UNITS = {"theta0": "in degrees", "gamma0": "in degrees", "alpha1": "in degrees",
+         "k": "in 1/(m rad)"}
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
