@@ -204,3 +204,38 @@ def test_chart_progress_on_a_terminal_only(monkeypatch, tmp_path, quiet):
     with contextlib.redirect_stdout(io.StringIO()):
         assert main(args) == 0
     assert ("cell" in tty.getvalue()) is not quiet
+
+
+# -- the grid as typed, and design's input rule -----------------------------------
+
+def test_grid_values_are_the_typed_decimals():
+    from fractions import Fraction
+
+    from kinsym.charts import parse_spec
+
+    v = parse_spec("rho", "0.3:0.8:101")
+    assert repr(float(v[32])) == "0.46"  # linspace gives 0.45999999999999996
+    exact = [float(Fraction("0.3") + k * Fraction("0.005")) for k in range(101)]
+    assert v.tolist() == exact
+    assert parse_spec("m", "0:1:4").tolist() == [0.0, 1 / 3, 2 / 3, 1.0]
+    assert parse_spec("m", "1e-3:2e-3:3").tolist() == [0.001, 0.0015, 0.002]
+
+
+@pytest.mark.parametrize("n", [3, 4])
+def test_chart_refuses_the_n_design_refuses(n):
+    with pytest.raises(InputError, match=f"n={n}"):
+        design_chart([0.46], [40.0], n=n)
+    with pytest.raises(InputError, match=f"n={n}"):
+        from kinsym.design import design_vehicle
+
+        design_vehicle(2.6, 1.2, 40.0, n=n)
+
+
+def test_chart_rho_range_is_design_rho_range():
+    from kinsym.design.limits import RHO_RANGE
+
+    d = design_chart([RHO_RANGE[0], RHO_RANGE[1]], [40.0], n=20)
+    assert d.shape == (2, 1)
+    for bad in (RHO_RANGE[0] * 0.999, RHO_RANGE[1] * 1.001):
+        with pytest.raises(InputError, match="rho"):
+            design_chart([bad], [40.0], n=20)

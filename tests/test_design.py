@@ -311,3 +311,35 @@ def test_help_shows_defaults_and_units(capsys):
     assert "(default: 40)" in out and "(default: chain)" in out
     assert "(default: None)" not in out and "(default: False)" not in out
     assert "wheelbase in m" in out and "in deg" in out
+
+
+def test_write_design_is_all_or_nothing(car45, tmp_path, monkeypatch):
+    from kinsym.design import output
+    from kinsym.errors import OutputWriteError
+    from kinsym.plotting import design as plotting_design
+
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "design.md").write_text("an earlier design")
+
+    def no_space(d, path, *a, **k):
+        open(path, "wb").write(b"GIF89a half")
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(plotting_design, "animate_design", no_space)
+    with pytest.raises(OutputWriteError, match="No space left on device"):
+        output.write_design(car45, out)
+    assert [p.name for p in out.iterdir()] == ["design.md"]
+    assert (out / "design.md").read_text() == "an earlier design"
+    assert [p.name for p in tmp_path.iterdir()] == ["out"]  # no partial folder
+    with pytest.raises(InputError, match="existing file"):
+        output.write_design(car45, out / "design.md")
+
+
+def test_track_over_wheelbase_of_ten_is_the_top_of_the_range():
+    from kinsym.design.limits import RHO_RANGE, check_rho
+
+    assert RHO_RANGE == (1e-6, 10.0)
+    assert check_rho(3.0 / 0.3, 3.0, 0.3) == 10.0  # 3.0 / 0.3 == 10.0 exactly
+    with pytest.raises(InputError, match="track / wheelbase <= 10"):
+        check_rho(3.0001 / 0.3, 3.0001, 0.3)

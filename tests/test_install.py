@@ -96,6 +96,7 @@ def test_the_build_prints_no_license_deprecation(bare):
     _bindir, log, _tmp = bare
     assert "Successfully built kinsym" in log or "kinsym-" in log
     assert "project.license" not in log and "License classifiers" not in log
+    assert "Deprecat" not in log and "BuildBackendWarning" not in log
 
 
 def test_help_of_kinsym_and_every_subcommand(bare):
