@@ -76,7 +76,8 @@ def _umask() -> int:
 def _reason(exc: BaseException) -> str:
     if isinstance(exc, OSError):
         text = exc.strerror or str(exc) or type(exc).__name__
-        return f"{text}: {exc.filename}" if exc.filename else text
+        # the file by its name: its temporary folder is gone by now
+        return f"{text} ({Path(str(exc.filename)).name})" if exc.filename else text
     return f"{type(exc).__name__}: {' '.join(str(exc).split())[:200]}"
 
 
@@ -88,21 +89,24 @@ def atomic_folder(target: str | os.PathLike) -> Iterator[Path]:
     Raises OutputWriteError (one line; the CLI exits 1) when the folder cannot
     be created or a write fails; ``target`` is then as it was.
     """
-    out = Path(target)
+    shown = Path(target)
+    # beside the real folder (a symlinked target included), so that every
+    # rename stays on one file system
+    out = Path(os.path.realpath(shown))
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-",
                                     dir=out.parent))
         os.chmod(tmp, 0o777 & ~_umask())  # a new folder as mkdir would make it
     except OSError as exc:
-        raise OutputWriteError(f"cannot write {str(out)!r}: {_reason(exc)}; "
+        raise OutputWriteError(f"cannot write {str(shown)!r}: {_reason(exc)}; "
                                "nothing was written") from None
     try:
         try:
             yield tmp
         except (OSError, MemoryError) as exc:
             raise OutputWriteError(
-                f"cannot write {str(out)!r}: {_reason(exc)}; nothing was "
+                f"cannot write {str(shown)!r}: {_reason(exc)}; nothing was "
                 "written, the folder is as it was") from None
         try:
             if not os.path.lexists(out):
@@ -111,7 +115,7 @@ def atomic_folder(target: str | os.PathLike) -> Iterator[Path]:
             for f in sorted(tmp.iterdir()):
                 os.replace(f, out / f.name)
         except OSError as exc:
-            raise OutputWriteError(f"cannot move the files into {str(out)!r}: "
+            raise OutputWriteError(f"cannot move the files into {str(shown)!r}: "
                                    f"{_reason(exc)}") from None
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
