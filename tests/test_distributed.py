@@ -338,3 +338,37 @@ def test_a_chunk_lost_beyond_the_retries_fails_in_one_line(doomed):
     msg = str(exc.value)
     assert "\n" not in msg and "KilledWorker" in msg and "cases " in msg
     assert bar.in_flight
+
+
+def test_a_peer_that_never_answers_is_one_line_error():
+    """A port that accepts connections but speaks no Dask (a wrong address):
+    refused after the timeout, not held forever."""
+    pytest.importorskip("distributed")
+    import threading
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(4)
+    held, stop = [], threading.Event()
+
+    def accept():
+        server.settimeout(0.2)
+        while not stop.is_set():
+            try:
+                held.append(server.accept()[0])
+            except OSError:
+                continue
+
+    t = threading.Thread(target=accept, daemon=True)
+    t.start()
+    try:
+        port = server.getsockname()[1]
+        with pytest.raises(InputError, match="cannot be reached") as exc:
+            connect(f"tcp://127.0.0.1:{port}", timeout=1.0)
+        assert "\n" not in str(exc.value) and held
+    finally:
+        stop.set()
+        t.join()
+        for c in held:
+            c.close()
+        server.close()

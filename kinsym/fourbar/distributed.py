@@ -102,12 +102,37 @@ def connect(scheduler: str, timeout: float = 10.0, *, name: str = "scheduler"):
             "distributed.comm.tls.ca-file, .client.cert and .client.key (e.g. "
             "DASK_DISTRIBUTED__COMM__TLS__CA_FILE) for tls://")
     try:
-        return Client(scheduler, timeout=timeout, set_as_default=False)
+        return _within(timeout + 5.0, Client, scheduler, timeout=timeout,
+                       set_as_default=False)
     except Exception as exc:  # noqa: BLE001 - OSError, TimeoutError, TLS errors
         msg = " ".join(str(exc).split())[:200] or type(exc).__name__
         raise InputError(f"{name}={scheduler!r} cannot be reached ({msg}); "
                          "allowed: the address of a running dask scheduler") \
             from None
+
+
+def _within(seconds: float, func, *args, **kwargs):
+    """``func(*args, **kwargs)`` in a daemon thread, TimeoutError after
+    ``seconds``: a peer that accepts the connection but never answers Dask's
+    handshake holds ``Client()`` past its own timeout."""
+    import threading
+
+    box: dict = {}
+
+    def call():
+        try:
+            box["value"] = func(*args, **kwargs)
+        except BaseException as exc:  # noqa: BLE001 - handed to the caller
+            box["error"] = exc
+
+    t = threading.Thread(target=call, name="kinsym-connect", daemon=True)
+    t.start()
+    t.join(seconds)
+    if t.is_alive():
+        raise TimeoutError(f"no answer from the scheduler within {seconds:g} s")
+    if "error" in box:
+        raise box["error"]
+    return box["value"]
 
 
 def _inputs(rho, lo_deg, hi_deg):
