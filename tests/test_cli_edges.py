@@ -303,7 +303,7 @@ def test_negative_numbers_are_still_values():
     (["fourbar", "--rho", "0.46", "--phi1", "-95", "30"], ["(lo)=-95.0",
                                                            "in degrees"]),
     (["fourbar", "--rho", "11"], ["rho=11.0", "dimensionless"]),
-    (["focal", "--s", "2"], ["s=2.0", "in metres"]),
+    (["focal", "--d", "-1"], ["d=-1.0", "in metres"]),
     (["spherical", "--theta0", "500"], ["theta0=500.0", "in degrees"]),
 ])
 def test_range_errors_say_the_unit(args, words):
