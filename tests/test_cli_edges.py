@@ -433,3 +433,25 @@ def test_no_space_left_while_writing_a_chart_in_process(tmp_path, cli, monkeypat
     assert code == 1 and out == ""
     assert "No space left on device" in _one_clean_line(err)
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("missing", ["markdown", "nbclient"])
+def test_reproduce_without_its_extra_is_one_line(monkeypatch, cli, tmp_path,
+                                                 missing):
+    monkeypatch.setitem(sys.modules, missing, None)  # as if not installed
+    args = ["reproduce", "--out", str(tmp_path / "r")]
+    code, out, err = cli(args + (["--report-only"] if missing == "markdown" else []))
+    assert code == 2 and out == ""
+    line = _one_clean_line(err)
+    assert f"missing: {missing}" in line and "pip install 'kinsym[notebooks]'" in line
+    assert not (tmp_path / "r").exists()
+
+
+def test_the_html_report_names_its_extra(monkeypatch):
+    from kinsym.errors import MissingExtraError
+    from kinsym.report.build import markdown_to_html
+
+    assert "<table>" in markdown_to_html("| a |\n|---|\n| 1 |")
+    monkeypatch.setitem(sys.modules, "markdown", None)
+    with pytest.raises(MissingExtraError, match=r"kinsym\[notebooks\]"):
+        markdown_to_html("# x")
