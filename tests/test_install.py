@@ -4,8 +4,8 @@ required dependencies and no extra, and then ``kinsym --help``, every
 subcommand's ``--help`` and one real run of each work there. The optional
 parts (kinsym reproduce, Dask) are refused in one line naming their extra.
 
-pip uses this machine's configured index. The whole test takes about 1.5
-minutes (about 35 s of it the install), hence ``slow``.
+pip uses this machine's configured index. The module takes about 2 minutes
+on a 2-core machine (the install 40-70 s of it), hence ``slow``.
 """
 
 from __future__ import annotations
