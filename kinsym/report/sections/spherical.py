@@ -9,17 +9,15 @@ import numpy as np
 import sympy as sp
 
 from kinsym.fourbar import paper
+from kinsym.paper.sec4 import (  # paper_linkage: re-exported for notebook 05
+    alternative_quality,
+    audit,
+    paper_linkage,
+)
 from kinsym.report.records import Comparison, Erratum, Figure
 from kinsym.spherical import derivation as d
-from kinsym.spherical import derive_vehicle, quality
-from kinsym.spherical.offsets import linkage_at, optimize_offsets
-from kinsym.spherical.pairs import K_PAPER, io_pairs, transmission_ratio
-from kinsym.spherical.synthesis import (
-    SphericalLinkage,
-    evaluate,
-    synthesize,
-    transmission_quality,
-)
+from kinsym.spherical import derive_vehicle
+from kinsym.spherical.pairs import K_PAPER, transmission_ratio
 
 __all__ = ["TITLE", "assumptions", "comparisons", "errata", "figures",
            "PAPER_TABLE2", "PAPER_TABLE3", "paper_linkage", "alternative_quality",
@@ -74,56 +72,10 @@ def _assume_t3(t3, atp, ratio: float) -> str:
         "measures the distance from alpha4 = 90 deg, not an error.")
 
 
-def paper_linkage(table: dict) -> SphericalLinkage:
-    r = math.radians
-    return SphericalLinkage(r(45.0), r(table["alpha2"]), r(table["alpha3"]),
-                            r(table["alpha4"]), r(table["theta0"]), r(table["gamma0"]))
-
-
-def alternative_quality(result) -> float:
-    """The quality with the input angle replaced by pi - Th (the sign slip)."""
-    return quality.alternatives(result)["pi_minus_theta_dtheta"]
-
-
-@cache
-def _results():
-    pairs = io_pairs()
-    t2 = synthesize(50.0, -80.0, 45.0, pairs)
-    t3 = optimize_offsets(pairs)[0]
-    p2 = evaluate(paper_linkage(PAPER_TABLE2), pairs)
-    p3 = evaluate(paper_linkage(PAPER_TABLE3), pairs)
-    at_paper = evaluate(linkage_at(pairs, math.radians(PAPER_TABLE3["theta0"]),
-                                   math.radians(PAPER_TABLE3["gamma0"]),
-                                   math.radians(45)), pairs)
-    alts = {name: quality.alternatives(r)
-            for name, r in (("t2", t2), ("t3", t3), ("p2", p2), ("p3", p3))}
-    slip = {name: quality.slip_evidence(r) for name, r in (("t2", t2), ("t3", t3))}
-    slip["window"] = _common_window(t2, t3)
-    return pairs, t2, t3, p2, p3, at_paper, alts, slip
-
-
-def _common_window(t2, t3) -> tuple[float, float, float]:
-    """(shift deg, Q2, Q3): the one shift of both input windows that comes
-    closest to both printed qualities (grid of 0.05 deg over a full turn)."""
-    def window(r):
-        Th = r.pairs.total_input(r.linkage.theta0)
-        return float(Th.min()), float(Th.max())
-
-    (a2, b2), (a3, b3) = window(t2), window(t3)
-    best = (math.inf, 0.0, 0.0, 0.0)
-    for sd in np.arange(-180.0, 180.0, 0.05):
-        sh = math.radians(sd)
-        q2 = transmission_quality(t2.linkage, a2 + sh, b2 + sh)
-        q3 = transmission_quality(t3.linkage, a3 + sh, b3 + sh)
-        e = abs(q2 - PAPER_TABLE2["quality"]) + abs(q3 - PAPER_TABLE3["quality"])
-        best = min(best, (e, float(sd), q2, q3))
-    return best[1:]
-
-
 @cache
 def _assume_t3_text() -> str:
-    pairs, t2, t3, p2, p3, atp, *_ = _results()
-    return _assume_t3(t3, atp, float(np.sum(atp.error**2) / np.sum(t3.error**2)))
+    a = audit()
+    return _assume_t3(a.t3, a.at_paper, a.at_paper_ratio)
 
 
 def assumptions() -> list[str]:
@@ -164,7 +116,9 @@ def _quality_rows(tab: dict, res, printed_res, alts: dict, alts_p: dict,
 
 
 def comparisons() -> list[Comparison]:
-    pairs, t2, t3, p2, p3, atp, alts, _ = _results()
+    a = audit()
+    pairs, t2, t3, p2, p3, atp, alts = (a.pairs, a.t2, a.t3, a.p2, a.p3,
+                                        a.at_paper, a.alts)
     t3_note = _assume_t3_text()
     out = []
     ratio = (pairs.theta[-1] - pairs.theta[0]) / (pairs.gamma[-1] - pairs.gamma[0])
@@ -189,16 +143,26 @@ def comparisons() -> list[Comparison]:
                           p3.max_error_deg, t3.max_error_deg, None, "deg",
                           "paper column: the printed linkage simulated by kinsym",
                           (ASSUME_PAIRS, t3_note)))
-    out.append(Comparison(SEC, "input is a crank (1 = yes)", "Sec. 4.3 (Table 2)",
-                          1.0, float(t2.mobility.input_is_crank), 0))
-    out.append(Comparison(SEC, "output is a crank (1 = yes)", "Sec. 4.3 (Table 3)",
-                          1.0, float(t3.mobility.output_is_crank), 0,
+    out.append(Comparison(SEC, "input is a crank", "Sec. 4.3 (Table 2)",
+                          True, bool(t2.mobility.input_is_crank), 0))
+    out.append(Comparison(SEC, "output is a crank", "Sec. 4.3 (Table 3)",
+                          True, bool(t3.mobility.output_is_crank), 0,
                           note="erratum E-S2"))
     return out
 
 
+def _small(r: float, floor: float = 1e-12) -> str:
+    """A residual; below ``floor`` only the bound (its digits are round-off)."""
+    return f"< {floor:g}" if r < floor else f"{r:.0e}"
+
+
+def _yes(flag) -> str:
+    return "yes" if flag else "no"
+
+
 def errata() -> list[Erratum]:
-    pairs, t2, t3, p2, p3, atp, alts, slip = _results()
+    a = audit()
+    t2, t3, p2, p3, alts, slip = a.t2, a.t3, a.p2, a.p3, a.alts, a.slip
     v = d.vehicle()
     r32 = sp.simplify(derive_vehicle.printed_32() - v["R"])
     m = p3.mobility
@@ -212,10 +176,10 @@ def errata() -> list[Erratum]:
                 "the output link of the second linkage is a crank as well",
                 "the output of the Table 3 linkage is not a crank",
                 f"printed k's: (k1-k4)^2-(k2+k3)^2 = {m.out_plus:.4f} > 0; a full "
-                "turn of the output fails to assemble (full-rotation simulation: "
-                f"{p3.output_full_turn}); kinsym's optimum likewise "
-                f"({t3.output_full_turn}). The input is a crank "
-                f"({p3.input_full_turn})", SEC),
+                "turn of the output fails to assemble (full-rotation simulation "
+                f"assembles: {_yes(p3.output_full_turn)}); kinsym's optimum likewise "
+                f"({_yes(t3.output_full_turn)}). The input is a crank (full turn "
+                f"assembles: {_yes(p3.input_full_turn)})", SEC),
         Erratum("E-S3", "caption of Fig. 15", "Error plot of the linkage of Table 3",
                 "Fig. 15 is the error of the Table 2 linkage",
                 "text: Table 2 -> 'the error ... being plotted in Fig. 15'; "
@@ -229,7 +193,8 @@ def errata() -> list[Erratum]:
                 "The derived value is the same on two paths: the closed form of "
                 "derivation Step 6 and the angle between the great arcs at V from "
                 "the joint axes of the motion that satisfies (34) (closure "
-                f"residual {max(slip['t2']['closure'], slip['t3']['closure']):.0e}). "
+                f"residual {_small(max(slip['t2']['closure'], slip['t3']['closure']))})"
+                ". "
                 "The nearest reading, the input angle pi - theta in the diagonal "
                 f"U-W, gives {a2['pi_minus_theta_dtheta']:.4f} and "
                 f"{a3['pi_minus_theta_dtheta']:.4f} ({a2['pi_minus_theta_dgamma']:.4f}"
@@ -261,25 +226,40 @@ def figures() -> list[Figure]:
         plot_io,
         plot_linkage_3d,
     )
+    from kinsym.plotting.style import fit_title
 
-    pairs, t2, t3, *_ = _results()
+    a = audit()
+    pairs, t2, t3 = a.pairs, a.t2, a.t3
     L = t2.linkage
+    f12 = plot_curvature(name=None)[0]
+    # phi1 is the left wheel's angle (the inner wheel only in a left turn)
+    fit_title(f12.axes[0], r"left-wheel angle $\varphi_1$ against path curvature "
+              r"$\kappa$")
+    thetas = np.degrees(L.theta0) + np.array([-40.0, 0.0, 40.0])  # total input
+    keys = tuple(f"ϑ = {t:.1f}°" for t in thetas)
     return [
-        Figure("fig12_phi1_vs_kappa", plot_curvature(name=None)[0],
-               "Steering angle phi1 against the curvature kappa of the vehicle's "
-               "path, eq. (32) as derived (E-S1), b = 1 m.", "Fig. 12"),
+        Figure("fig12_phi1_vs_kappa", f12,
+               "The left-wheel angle φ1 against the curvature κ of the vehicle's "
+               "path, eq. (32) as derived (E-S1), b = 1 m.", "Fig. 12",
+               quantity="φ1"),
         Figure("fig14_gamma_vs_theta", plot_io(pairs, name=None)[0],
-               "The input-output pairs: rotation gamma of the six-bar's SF against "
-               "the steering-wheel angle theta (eq. 33), close to 2:1.", "Fig. 14"),
+               "The input-output pairs: rotation γ of the six-bar's SF against "
+               "the steering-wheel angle ϑ (eq. 33), close to 2:1.", "Fig. 14",
+               quantity="γ"),
         Figure("fig15_error_table2", plot_error(t2, name=None)[0],
-               "Structural error gamma_des - gamma_gen of kinsym's Table 2 linkage "
-               "(offsets 50 deg, -80 deg).", "Fig. 15"),
+               "Structural error γ_des - γ_gen of kinsym's Table 2 linkage "
+               f"(offsets ϑ0 = {np.degrees(L.theta0):g}°, γ0 = "
+               f"{np.degrees(L.gamma0):g}°).", "Fig. 15", quantity="γ_des - γ_gen"),
         Figure("fig16_error_table3", plot_error(t3, name=None)[0],
-               "Structural error of kinsym's Table 3 linkage (offsets optimised): "
-               "an order of magnitude below Fig. 15.", "Fig. 16"),
-        Figure("spherical_3d", plot_linkage_3d(
-            L, L.theta0 + np.radians([-40.0, 0.0, 40.0]), name=None)[0],
-            "The Table 2 drive on the unit sphere in three configurations "
-            "(input -40, 0, +40 deg about straight ahead); cf. the sketch of "
-            "Fig. 13.", "Fig. 13"),
+               "Structural error γ_des - γ_gen of kinsym's Table 3 linkage (offsets "
+               f"optimised: ϑ0 = {np.degrees(t3.linkage.theta0):.2f}°, γ0 = "
+               f"{np.degrees(t3.linkage.gamma0):.2f}°), max "
+               f"{t3.max_error_deg:.3g}° against Fig. 15's "
+               f"{t2.max_error_deg:.3g}°.", "Fig. 16", quantity="γ_des - γ_gen"),
+        Figure("spherical_3d", plot_linkage_3d(L, np.radians(thetas), name=None)[0],
+               "The Table 2 drive on the unit sphere: the ground link T-W and "
+               "three configurations, " + ", ".join(keys) + " (the input offset "
+               f"ϑ0 = {np.degrees(L.theta0):.1f}° and ±40° about it); cf. the "
+               "sketch of Fig. 13.", "Fig. 13",
+               legend=("ground link T-W", *keys)),
     ]
