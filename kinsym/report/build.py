@@ -608,6 +608,9 @@ h2{border-bottom:1px solid #ddd;margin-top:2.5rem}
 
 def markdown_to_html(md: str, *, title: str = "kinsym reproduction report") -> str:
     """Standalone HTML page rendered by the ``markdown`` package (tables)."""
+    from kinsym.errors import require_extra
+
+    require_extra("the HTML report", "notebooks", "markdown")  # one line, exit 2
     import markdown
 
     body = markdown.markdown(md, extensions=["tables"], output_format="html")
