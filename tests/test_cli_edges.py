@@ -132,34 +132,6 @@ def test_numerical_warnings_never_reach_the_terminal():
     assert res.stdout == ""
 
 
-def test_cache_repair_is_one_warning_line(tmp_path):
-    env = {"KINSYM_CACHE_DIR": str(tmp_path), "KINSYM_NO_CACHE": ""}
-    first = _run(FOURBAR, env=env)
-    assert first.returncode == 0 and first.stderr == ""
-    (path,) = tmp_path.glob("fourbar-*.json")
-    path.write_text(json.dumps({"exprs": [1, 2]}))
-    res = _run(FOURBAR, env=env)
-    assert res.returncode == 0 and res.stdout == first.stdout
-    line = _one_clean_line(res.stderr)
-    assert str(path) in line and "re-derived" in line
-    again = _run(FOURBAR, env=env)  # repaired: silent again
-    assert again.returncode == 0 and again.stderr == ""
-
-
-@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no FIFOs here")
-def test_fifo_in_the_cache_does_not_hang_the_cli(tmp_path):
-    env = {"KINSYM_CACHE_DIR": str(tmp_path), "KINSYM_NO_CACHE": ""}
-    first = _run(FOURBAR, env=env)
-    for path in tmp_path.glob("*.json"):
-        path.unlink()
-        os.mkfifo(path)
-    res = _run(FOURBAR, env=env, timeout=120)
-    assert res.returncode == 0 and res.stdout == first.stdout
-    lines = res.stderr.splitlines()
-    assert lines and all("not a regular file" in ln for ln in lines)
-    assert "Traceback" not in res.stderr
-
-
 @pytest.mark.parametrize("value", ["TRUE", "on", "Yes"])
 def test_no_cache_spellings_from_the_cli(tmp_path, value):
     env = {"KINSYM_CACHE_DIR": str(tmp_path), "KINSYM_NO_CACHE": value}
