@@ -63,7 +63,7 @@ def test_structural_many_equals_the_direct_loop_closure():
 def test_high_precision_moments_equal_direct_mpmath(rho, lo, hi, n):
     dps = 60 + engine.guard_digits(rho)
     with mp_context(dps) as ctx:
-        _W, M = engine._data_moments_hp(ctx, rho, lo, hi, n)
+        _W, M, _balls = engine._data_moments_hp(ctx, rho, lo, hi, n)
         p1, p2 = engine._phi_mp(ctx, rho, lo, hi, n)
         ref = engine._moments_mp(ctx, p1, p2)
         for a, b in zip(M, ref, strict=True):

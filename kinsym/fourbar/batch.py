@@ -38,7 +38,7 @@ CHUNK = 4096  # cases per chunk: ~40 MB per (chunk x N_EVAL) float array
 ROUTES = ("inclusion discs (float64)", "exact isolation (30+ digits)")
 
 (OK, NO_MINIMUM, NO_ACCEPTABLE_MINIMUM, CERTIFY_FAILED, ROOT_COUNT_MISMATCH,
- NON_FINITE) = range(6)
+ NON_FINITE, UNDECIDED) = range(7)
 REASONS = {
     OK: "ok",
     NO_MINIMUM: "no local minimum among the real critical points",
@@ -48,6 +48,9 @@ REASONS = {
     ROOT_COUNT_MISMATCH: "proven real-root count differs from the distinct y "
     "polished (synthesize raises NumericalError here)",
     NON_FINITE: "a value of the optimum came out non-finite (flagged, not shown)",
+    UNDECIDED: "the real-root count stays undecided within the data's rounding "
+    "up to the precision cap (a double root at a fold, or a range too narrow "
+    "to resolve; synthesize raises NumericalError here)",
 }
 
 
@@ -76,7 +79,7 @@ class BatchResult:
     n_critical: np.ndarray  # real critical points of z after dedupe
     n_minima: np.ndarray  # local minima among them (acceptable or not)
     certified: np.ndarray  # bool: the real-root count is proven (all but
-    # CERTIFY_FAILED)
+    # CERTIFY_FAILED and UNDECIDED)
     route: np.ndarray  # int8 index into ROUTES: how the count was proven
     escalated: np.ndarray  # int bit flags of engine.ESCALATION: why float64
     # could not decide the case (0: it did)
@@ -157,7 +160,7 @@ def _optimum(sol: engine.Solution, rho, lo, hi, n_eval) -> dict:
     n_crit = np.bincount(p.case, minlength=c)
     n_min = np.bincount(p.case, weights=p.kind == 0, minlength=c).astype(int)
     ill = np.bincount(p.case, weights=p.ill, minlength=c) > 0
-    mismatch = engine.distinct_y(p.case, p.y, c) != sol.n_real
+    mismatch = sol.n_distinct != sol.n_real
     # usable minima, tried in order of z (points are sorted by (case, z))
     pending = np.flatnonzero((p.kind == 0) & usable(a3, p.x, p.y, True))
     chosen = np.full(c, -1)
@@ -178,6 +181,7 @@ def _optimum(sol: engine.Solution, rho, lo, hi, n_eval) -> dict:
     reason[n_min == 0] = NO_MINIMUM
     reason[mismatch] = ROOT_COUNT_MISMATCH
     reason[sol.failed] = CERTIFY_FAILED
+    reason[sol.undecided] = UNDECIDED
     have = chosen >= 0
     sel = np.where(have, chosen, 0)
 

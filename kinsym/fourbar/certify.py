@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 import threading
+from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import cache
 
@@ -40,8 +41,23 @@ DISCS = "inclusion discs (float64 octic with a rigorous error bound)"
 EXACT = "exact isolation (flint arb_fmpz_poly_complex_roots on the exact octic " \
     "of the high-precision moments)"
 _U = 2.0**-53
-_FLINT_LOCK = threading.Lock()  # flint.ctx.prec is process-wide: set under a lock
+_FLINT_LOCK = threading.RLock()  # flint.ctx.prec is process-wide: set under a lock
 SNAP = 1e-7  # |Im z| / (1 + |z|) below this: the disc is centred on the axis
+
+
+@contextmanager
+def flint_prec(bits: int):
+    """FLINT's arb precision at ``bits`` for the enclosed block, restored after.
+
+    python-flint (0.9) keeps one process-wide precision and no local context,
+    so kinsym sets it here only, under one lock, for the shortest blocks."""
+    with _FLINT_LOCK:
+        old = flint.ctx.prec
+        flint.ctx.prec = int(bits)
+        try:
+            yield
+        finally:
+            flint.ctx.prec = old
 
 
 # --------------------------------------------------------------------------
@@ -322,13 +338,8 @@ def isolate(M, prec_bits: int = 128):
     if poly.degree() < 1:
         raise NumericalError("the octic vanishes identically for this data set "
                              "(degenerate data: cannot certify)")
-    with _FLINT_LOCK:
-        old = flint.ctx.prec
-        try:
-            flint.ctx.prec = prec_bits
-            roots = poly.complex_roots()
-        finally:
-            flint.ctx.prec = old
+    with flint_prec(prec_bits):
+        roots = poly.complex_roots()
     return poly.degree(), roots, ints[-1] == 0
 
 
@@ -433,3 +444,140 @@ def certify_octic(M, prec_bits: int = 128) -> Certificate:
     NumericalError if FLINT cannot (it raises only for a zero polynomial)."""
     degree, roots, r0_zero = isolate(M, prec_bits)
     return certify_from_roots(degree, roots, r0_zero, M)
+
+
+# --------------------------------------------------------------------------
+# exact route over balls of moments (the high-precision path from the data)
+
+BALLS = "exact isolation (flint arb_fmpz_poly_complex_roots) of the octic of " \
+    "the moment balls' midpoints, with inclusion discs that hold for every " \
+    "octic within the balls"
+
+
+@cache
+def _mpolys_abs():
+    """r8..r0 with |coefficients|: increasing in each |moment|."""
+    names = tuple(str(s) for s in moment_symbols())
+    ctx = flint.fmpz_mpoly_ctx.get(names, "lex")
+    return [ctx.from_dict({k: abs(v) for k, v in P.items()})
+            for P in _octic_terms_int()]
+
+
+def ball_octic(balls) -> tuple[list[flint.fmpz], list[flint.fmpz]]:
+    """The octic of the moment balls' midpoints and a bound on its change
+    within the balls, both exact and in one scale 2^(6 e): (r8..r0, E8..E0)
+    with |r_k(M) - r_k(mid)| <= E_k for every M in the balls. E_k is the
+    |coefficient| octic at |mid| + rad minus the same at |mid|: every
+    monomial's change is at most that of its bound (rigorous to all orders)."""
+    parts = []
+    for b in balls:
+        m, e = (int(t) for t in b.mid().man_exp())
+        rm, re = (int(t) for t in b.rad().man_exp())
+        parts.append((m, e, rm, re))
+    exps = [e for m, e, _, _ in parts if m] + [re for _, _, rm, re in parts if rm]
+    e0 = min(exps, default=0)
+    mid = [flint.fmpz(m << (e - e0)) if m else flint.fmpz(0) for m, e, _, _ in parts]
+    rad = [flint.fmpz(rm << (re - e0)) if rm else flint.fmpz(0)
+           for _, _, rm, re in parts]
+    r = [p(*mid) for p in _mpolys()]
+    amid = [abs(v) for v in mid]
+    up = [a + d for a, d in zip(amid, rad, strict=True)]
+    E = [p(*up) - p(*amid) for p in _mpolys_abs()]
+    return r, E
+
+
+def _disc_radii(r, E, roots, bits: int):
+    """Weierstrass discs |z - z_i| <= 8 |q(z_i)| / (|q8| prod |z_i - z_j|)
+    around the centres z_i of ``roots`` for every q with |q_k - r_k| <= E_k,
+    in Arb at ``bits``: balls that hold the radii (float upper bounds), or
+    None when the discs are not certainly disjoint, or a non-real centre's
+    disc may meet the real axis. Otherwise each disc holds exactly one root
+    of every such q, real iff its centre is (a real-centred disc is its own
+    mirror image)."""
+    A, C = flint.arb, flint.acb
+    with flint_prec(bits):
+        rc = [A(v) for v in r]
+        ec = [A(v) for v in E]
+        z = [C(t.real.mid(), t.imag.mid() if t.imag != 0 else 0) for t in roots]
+        lead = abs(rc[0]) - ec[0]
+        if not lead > 0:
+            return None
+        rad = []
+        for i, zi in enumerate(z):
+            pv, az, box = C(0), abs(zi), A(0)
+            for rk, ek in zip(rc, ec, strict=True):
+                pv = pv * zi + rk
+                box = box * az + ek
+            den = lead
+            for j, zj in enumerate(z):
+                if j != i:
+                    den *= abs(zi - zj)
+            if not den > 0:
+                return None
+            w = 8 * (abs(pv) + box) / den
+            if not w.is_finite():
+                return None
+            rad.append(w)
+        for i, zi in enumerate(z):
+            if roots[i].imag != 0 and not abs(zi.imag) > rad[i]:
+                return None
+            for j in range(i + 1, len(z)):
+                if not abs(zi - z[j]) > rad[i] + rad[j]:
+                    return None
+        return [_float_up(w) for w in rad]
+
+
+def _float_up(w) -> float:
+    """An upper bound of the ball w >= 0 as a float (inf if it overflows)."""
+    m, e = (int(t) for t in w.upper().man_exp())  # exact: arb_get_ubound_arf
+    if m <= 0:
+        return 0.0
+    # m has at most a few hundred bits: keep the top 53, rounded up
+    shift = max(0, m.bit_length() - 53)
+    top = -(-m >> shift) if shift else m
+    try:
+        return math.nextafter(math.ldexp(float(top), e + shift), math.inf)
+    except OverflowError:
+        return math.inf
+
+
+def isolate_balls(balls, bits: int):
+    """Prove the octic's real-root count for every moment vector in the Arb
+    ``balls`` (10): isolate the exact octic of the midpoints, then check that
+    its root discs, widened by the coefficients' change within the balls,
+    stay disjoint. Returns (roots [(acb, 1)] of the midpoint octic, radii,
+    r0 == 0), or None when the balls are too wide to decide (a degree that
+    may drop, a multiple root, discs that meet): the data need more
+    precision."""
+    r, E = ball_octic(balls)
+    poly = flint.fmpz_poly(list(reversed(r)))
+    if poly.degree() != 8 or abs(r[0]) <= E[0]:
+        return None
+    with flint_prec(bits):
+        roots = poly.complex_roots()
+    if len(roots) != 8 or any(m != 1 for _, m in roots):
+        return None
+    rad = _disc_radii(r, E, [t for t, _ in roots], bits)
+    if rad is None:
+        return None
+    return roots, rad, r[-1] == 0 and E[-1] == 0
+
+
+def certify_balls(roots, rad, r0_zero: bool, M) -> Certificate:
+    """Certificate of :func:`isolate_balls`: the real roots' intervals are
+    their discs on the axis, rounded outward."""
+    real, n_complex = [], 0
+    for (root, _m), w in zip(roots, rad, strict=True):
+        if root.imag == 0:
+            c = float(root.real.mid())
+            down = math.nextafter(c - w * (1 + 2.0**-50), -math.inf)
+            up = math.nextafter(c + w * (1 + 2.0**-50), math.inf)
+            real.append((math.nextafter(down, -math.inf),
+                         math.nextafter(up, math.inf), 1))
+        else:
+            n_complex += 1
+    real.sort()
+    return Certificate(method=BALLS, degree=8, n_real=len(real),
+                       n_complex=n_complex, intervals=real, r0_is_zero=r0_zero,
+                       complex_multiplicity=n_complex,
+                       origin_simple=origin_simple(M))

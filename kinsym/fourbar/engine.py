@@ -39,6 +39,8 @@ SAME_POINT = 1e-7  # two polished points closer than this (relative) are one
 ORIGIN = 1e-12  # |x|, |y| below this: the origin a2 = 0, never a linkage
 X_KEEP = (10.0, 1e-8)  # x kept when its (13)-residual <= max(10 best, 1e-8)
 NEWTON_ITERS = 30
+PROOF_DIGITS_MAX = 3000  # the data's digits for a proof rise at most to this ...
+PROOF_BUDGET = 8_000_000  # ... while n * digits stays within this
 _EPS = float(np.finfo(float).eps)
 _EXT_EPS = float(np.finfo(np.longdouble).eps)
 
@@ -105,6 +107,10 @@ class Solution:
     disc_y: np.ndarray  # (c, 8) real roots of the float route, +inf padded
     disc_radius: np.ndarray  # (c, 8) radii of their inclusion discs
     n_complex: np.ndarray  # proven non-real roots
+    n_distinct: np.ndarray  # distinct y among the polished points, compared at
+    # the case's own precision (equals n_real when every root gave its point)
+    undecided: np.ndarray  # bool: failed because no precision up to the cap
+    # proved the count (not a degenerate data set)
     certificates: dict = field(default_factory=dict)  # case -> Certificate
     notes: dict = field(default_factory=dict)  # case -> list[str]
 
@@ -246,11 +252,25 @@ def is_origin(x, y):
     return (abs(x) < ORIGIN) & (abs(y) < ORIGIN)
 
 
-def dedupe(case: np.ndarray, x: np.ndarray, y: np.ndarray, c: int) -> np.ndarray:
+def same_tols(ys: np.ndarray) -> np.ndarray:
+    """:func:`same_tol` of every case: ys (c, k) proven real roots, +inf
+    padded (ascending per row)."""
+    ys = np.sort(ys, axis=1)
+    with np.errstate(invalid="ignore"):
+        gap = np.abs(np.diff(ys, axis=1)) / (1 + np.maximum(np.abs(ys[:, 1:]),
+                                                            np.abs(ys[:, :-1])))
+    gap = np.where(np.isfinite(gap), gap / 4, SAME_POINT)
+    return np.minimum(SAME_POINT, gap.min(axis=1, initial=SAME_POINT))
+
+
+def dedupe(case: np.ndarray, x: np.ndarray, y: np.ndarray, c: int,
+           tol: np.ndarray | None = None) -> np.ndarray:
     """Mask of the points kept: within a case (``case`` ascending), a point
-    closer than SAME_POINT (relative) to an earlier kept one is dropped."""
+    closer than tol[case] (relative; default SAME_POINT) to an earlier kept
+    one is dropped."""
     if case.size == 0:
         return np.zeros(0, dtype=bool)
+    tol = np.full(c, SAME_POINT) if tol is None else np.asarray(tol, dtype=float)
     start = np.searchsorted(case, np.arange(c))
     rank = np.arange(case.size) - start[case]
     S = int(rank.max()) + 1
@@ -260,23 +280,26 @@ def dedupe(case: np.ndarray, x: np.ndarray, y: np.ndarray, c: int) -> np.ndarray
     kept = np.zeros((c, S), dtype=bool)
     filled = np.zeros((c, S), dtype=bool)
     filled[case, rank] = True
+    t = tol[:, None]
     for j in range(S):
         with np.errstate(invalid="ignore"):
             Xp, Yp = X[:, :j], Y[:, :j]
-            near = ((np.abs(X[:, j:j + 1] - Xp) <= SAME_POINT * (1 + np.abs(Xp)))
-                    & (np.abs(Y[:, j:j + 1] - Yp) <= SAME_POINT * (1 + np.abs(Yp))))
+            near = ((np.abs(X[:, j:j + 1] - Xp) <= t * (1 + np.abs(Xp)))
+                    & (np.abs(Y[:, j:j + 1] - Yp) <= t * (1 + np.abs(Yp))))
         kept[:, j] = filled[:, j] & ~np.any(near & kept[:, :j], axis=1)
     return kept[case, rank]
 
 
-def distinct_y(case: np.ndarray, y: np.ndarray, c: int) -> np.ndarray:
-    """Distinct y per case (SAME_POINT relative)."""
+def distinct_y(case: np.ndarray, y: np.ndarray, c: int,
+               tol: np.ndarray | None = None) -> np.ndarray:
+    """Distinct y per case (relative tol[case]; default SAME_POINT)."""
+    tol = np.full(c, SAME_POINT) if tol is None else np.asarray(tol, dtype=float)
     o = np.lexsort((y, case))
     cs, ys = case[o], y[o]
     new = np.ones(cs.size, dtype=bool)
     with np.errstate(invalid="ignore"):
         new[1:] = (cs[1:] != cs[:-1]) | (np.abs(ys[1:] - ys[:-1])
-                                         > SAME_POINT * (1 + np.abs(ys[1:])))
+                                         > tol[cs[1:]] * (1 + np.abs(ys[1:])))
     return np.bincount(cs[new], minlength=c)
 
 
@@ -331,13 +354,14 @@ def points_of_moments(M) -> list[tuple[float, float, float]]:
     px, py, res = newton(px, py, [m[pc] for m in M])
     keep = ~is_origin(px, py)
     pc, px, py, res = pc[keep], px[keep], py[keep], res[keep]
-    keep = dedupe(pc, px, py, 1)
+    keep = dedupe(pc, px, py, 1, same_tols(y[None, :]))
     return [(float(a), float(b), float(c)) for a, b, c in
             zip(px[keep], py[keep], res[keep], strict=True)]
 
 
 def _solve_float(rho, lo, hi, n: int):
-    """The float64 pipeline; returns (Points, n_real, escalated, r, M)."""
+    """The float64 pipeline; returns (Points, n_real, escalated, r, M, (disc
+    y, radii, n_complex), distinct polished y)."""
     c = rho.size
     p1, p2 = phi_float(rho, lo, hi, n)
     W = data_float(p1, p2)
@@ -356,7 +380,8 @@ def _solve_float(rho, lo, hi, n: int):
     px, py, res = newton(px, py, [m[pc] for m in M])
     keep = ~is_origin(px, py)
     pc, px, py, res = pc[keep], px[keep], py[keep], res[keep]
-    keep = dedupe(pc, px, py, c)
+    tol = same_tols(ys)
+    keep = dedupe(pc, px, py, c, tol)
     pc, px, py, res = pc[keep], px[keep], py[keep], res[keep]
     Mk = M[:, pc]
     hxx, hxy, hyy = _cols(kernels("numpy").hess(px, py, list(Mk)), px.shape)
@@ -366,7 +391,8 @@ def _solve_float(rho, lo, hi, n: int):
     esc = np.where(proven, 0, DISCS)
     bad = ~(relative_residual(px, py, res, Mk) <= FLOAT_REL_TOL)
     esc |= np.where(np.bincount(pc, weights=bad, minlength=c) > 0, RESIDUAL, 0)
-    esc |= np.where(proven & (distinct_y(pc, py, c) != n_real), COUNT, 0)
+    n_dist = distinct_y(pc, py, c, tol)
+    esc |= np.where(proven & (n_dist != n_real), COUNT, 0)
     # the kind is in doubt where the smaller eigenvalue is within reach of the
     # Hessian's rounding: KIND_DOUBT of the size of its terms, as in the residual
     size = np.max(np.abs(Mk), axis=0) * (1 + np.abs(px) + np.abs(py)) ** 2
@@ -374,7 +400,7 @@ def _solve_float(rho, lo, hi, n: int):
     esc |= np.where(np.bincount(pc, weights=doubt, minlength=c) > 0, KIND, 0)
     pts = Points(case=pc, x=px, y=py, residual=res, z=z, kind=kind,
                  ev_lo=mid - rad, ev_hi=mid + rad, ill=np.zeros(pc.size, bool))
-    return pts, n_real, esc, r, M, (ys, disc_rad, n_cx)
+    return pts, n_real, esc, r, M, (ys, disc_rad, n_cx), n_dist
 
 
 # --------------------------------------------------------------------------
@@ -399,62 +425,59 @@ def _to_mpf(ctx, a):
     return ctx.mpf((int(m), int(e)))
 
 
-def _data_moments_hp(ctx, rho, lo, hi, n) -> tuple[list, list]:
+def _data_moments_hp(ctx, rho, lo, hi, n) -> tuple[list, list, list]:
     """A..D (4 lists of n) and the ten moments at the context's precision,
-    from the decimals, in Arb ball arithmetic (FLINT precision set under the
-    lock, restored after). Per point one cos/sin of phi1/2; phi2 of (3a) is
+    from the decimals, in Arb ball arithmetic (FLINT precision set by
+    certify.flint_prec). Per point one cos/sin of phi1/2; phi2 of (3a) is
     atan2(v, u), with u > 0 on the validated range (|phi2| < 90 deg), so its
     half-angle cos and sin are algebraic in (u, v); the data kernel is eq.
     (9b) in half angles. The moments are summed in a fixed order; the working
     precision rises until every moment's ball radius is within 2^-prec of the
     sum of its |terms|, so the midpoints are as accurate as the context's own
-    arithmetic would make them. Returns (A..D as Arb balls, mpf moments)."""
+    arithmetic would make them. Returns (A..D as Arb balls, mpf moments, the
+    moments' Arb balls)."""
     import flint
 
     k = kernels("mpctx")
     A = flint.arb
     extra = 32
-    with certify._FLINT_LOCK:
-        old = flint.ctx.prec
-        try:
-            for _ in range(6):
-                flint.ctx.prec = ctx.prec + extra
-                lo_, hi_, r = A(repr(lo)), A(repr(hi)), A(repr(rho))
-                step = (hi_ - lo_) / (n - 1)
-                to_half = A.pi() / 360
-                rows = []
-                for i in range(n):
-                    s1, c1 = ((lo_ + i * step) * to_half).sin_cos()
-                    v, u = k.phi2_dir(c1 * c1 - s1 * s1, 2 * s1 * c1, r)
-                    if u > 0:
-                        h = (u * u + v * v).sqrt()
-                        c2 = ((1 + u / h) / 2).sqrt()
-                        s2 = v / (2 * h * c2)
-                    else:  # outside the validated range: the angle itself
-                        s2, c2 = (A.atan2(v, u) / 2).sin_cos()
-                    rows.append(k.data_half(c1, s1, c2, s2))
-                W = list(zip(*rows, strict=True))
-                M, size = [], []
-                for a in range(4):
-                    for b in range(a, 4):
-                        acc, mag = A(0), A(0)
-                        for p, q in zip(W[a], W[b], strict=True):
-                            t = p * q
-                            acc += t
-                            mag += abs(t)
-                        M.append(acc)
-                        size.append(mag.mid())
-                tol = A(2) ** (-ctx.prec)
-                if all(m.rad() <= tol * z for m, z in zip(M, size, strict=True)):
-                    break
-                extra *= 2
-            else:
-                raise NumericalError(
-                    f"the moments of rho={rho!r}, phi1 in [{lo!r}, {hi!r}] deg, "
-                    f"n={n} do not reach {ctx.dps} digits at {flint.ctx.prec} bits")
-            return W, [_to_mpf(ctx, m) for m in M]
-        finally:
-            flint.ctx.prec = old
+    for _ in range(6):
+        with certify.flint_prec(ctx.prec + extra):
+            bits = ctx.prec + extra
+            lo_, hi_, r = A(repr(lo)), A(repr(hi)), A(repr(rho))
+            step = (hi_ - lo_) / (n - 1)
+            to_half = A.pi() / 360
+            rows = []
+            for i in range(n):
+                s1, c1 = ((lo_ + i * step) * to_half).sin_cos()
+                v, u = k.phi2_dir(c1 * c1 - s1 * s1, 2 * s1 * c1, r)
+                if u > 0:
+                    h = (u * u + v * v).sqrt()
+                    c2 = ((1 + u / h) / 2).sqrt()
+                    s2 = v / (2 * h * c2)
+                else:  # outside the validated range: the angle itself
+                    s2, c2 = (A.atan2(v, u) / 2).sin_cos()
+                rows.append(k.data_half(c1, s1, c2, s2))
+            W = list(zip(*rows, strict=True))
+            M, size = [], []
+            for a in range(4):
+                for b in range(a, 4):
+                    acc, mag = A(0), A(0)
+                    for p, q in zip(W[a], W[b], strict=True):
+                        t = p * q
+                        acc += t
+                        mag += abs(t)
+                    M.append(acc)
+                    size.append(mag.mid())
+            tol = A(2) ** (-ctx.prec)
+            if all(m.rad() <= tol * z for m, z in zip(M, size, strict=True)):
+                break
+        extra *= 2
+    else:
+        raise NumericalError(
+            f"the moments of rho={rho!r}, phi1 in [{lo!r}, {hi!r}] deg, "
+            f"n={n} do not reach {ctx.dps} digits at {bits} bits")
+    return W, [_to_mpf(ctx, m) for m in M], M
 
 
 def _z_hp(ctx, W, c) -> object:
@@ -463,18 +486,13 @@ def _z_hp(ctx, W, c) -> object:
     a fixed order, 32 guard bits (FLINT precision under the lock)."""
     import flint
 
-    with certify._FLINT_LOCK:
-        old = flint.ctx.prec
-        try:
-            flint.ctx.prec = ctx.prec + 32
-            cA, cB, cC, cD = (flint.arb(certify.to_fmpq(v)) for v in c)
-            acc = flint.arb(0)
-            for a, b, cc, d in zip(*W, strict=True):
-                f = cA * a + cB * b + cC * cc + cD * d
-                acc += f * f
-            return _to_mpf(ctx, acc) / 2
-        finally:
-            flint.ctx.prec = old
+    with certify.flint_prec(ctx.prec + 32):
+        cA, cB, cC, cD = (flint.arb(certify.to_fmpq(v)) for v in c)
+        acc = flint.arb(0)
+        for a, b, cc, d in zip(*W, strict=True):
+            f = cA * a + cB * b + cC * cc + cD * d
+            acc += f * f
+    return _to_mpf(ctx, acc) / 2
 
 
 def _data_mp(p1, p2) -> list:
@@ -496,29 +514,24 @@ def _newton_real(prec: int, p: list, seeds: list[float]) -> list:
 
     A = flint.arb
     out = []
-    with certify._FLINT_LOCK:
-        old = flint.ctx.prec
-        try:
-            flint.ctx.prec = prec
-            P = [A(certify.to_fmpq(t)) for t in p]
-            tol = A(2) ** (8 - prec)
-            for seed in seeds:
-                xv = A(seed)
-                for _ in range(200):
-                    v, dv = P[0], A(0)
-                    for t in P[1:]:
-                        dv = dv * xv + v
-                        v = v * xv + t
-                    dv = dv.mid()
-                    if dv == 0:
-                        break
-                    step = (v.mid() / dv).mid()
-                    xv = (xv - step).mid()
-                    if abs(step) <= tol * (1 + abs(xv)):
-                        out.append(xv)
-                        break
-        finally:
-            flint.ctx.prec = old
+    with certify.flint_prec(prec):
+        P = [A(certify.to_fmpq(t)) for t in p]
+        tol = A(2) ** (8 - prec)
+        for seed in seeds:
+            xv = A(seed)
+            for _ in range(200):
+                v, dv = P[0], A(0)
+                for t in P[1:]:
+                    dv = dv * xv + v
+                    v = v * xv + t
+                dv = dv.mid()
+                if dv == 0:
+                    break
+                step = (v.mid() / dv).mid()
+                xv = (xv - step).mid()
+                if abs(step) <= tol * (1 + abs(xv)):
+                    out.append(xv)
+                    break
     return out
 
 
@@ -556,59 +569,101 @@ def _newton_mp(ctx, x, y, M, digits: int, iters: int = 60):
     k = kernels("mpctx")
     A = flint.arb
     ok = False
-    with certify._FLINT_LOCK:
-        old = flint.ctx.prec
-        try:
-            flint.ctx.prec = ctx.prec
-            X, Y = A(certify.to_fmpq(x)), A(certify.to_fmpq(y))
-            Ma = [A(certify.to_fmpq(m)) for m in M]
-            tol = (A(10) ** (-digits)).mid()
-            for _ in range(iters):
-                gx, gy = (v.mid() for v in k.grad(X, Y, Ma))
-                hxx, hxy, hyy = (v.mid() for v in k.hess(X, Y, Ma))
-                det = (hxx * hyy - hxy * hxy).mid()
-                if det == 0:
-                    break
-                dx = ((-gx * hyy + gy * hxy) / det).mid()
-                dy = ((gx * hxy - gy * hxx) / det).mid()
-                X, Y = (X + dx).mid(), (Y + dy).mid()
-                if abs(dx) <= tol * (1 + abs(X)) and abs(dy) <= tol * (1 + abs(Y)):
-                    ok = True
-                    break
+    with certify.flint_prec(ctx.prec):
+        X, Y = A(certify.to_fmpq(x)), A(certify.to_fmpq(y))
+        Ma = [A(certify.to_fmpq(m)) for m in M]
+        tol = (A(10) ** (-digits)).mid()
+        for _ in range(iters):
             gx, gy = (v.mid() for v in k.grad(X, Y, Ma))
-            res = max(abs(gx), abs(gy))
-            return _to_mpf(ctx, X), _to_mpf(ctx, Y), _to_mpf(ctx, res), ok
-        finally:
-            flint.ctx.prec = old
+            hxx, hxy, hyy = (v.mid() for v in k.hess(X, Y, Ma))
+            det = (hxx * hyy - hxy * hxy).mid()
+            if det == 0:
+                break
+            dx = ((-gx * hyy + gy * hxy) / det).mid()
+            dy = ((gx * hxy - gy * hxx) / det).mid()
+            X, Y = (X + dx).mid(), (Y + dy).mid()
+            if abs(dx) <= tol * (1 + abs(X)) and abs(dy) <= tol * (1 + abs(Y)):
+                ok = True
+                break
+        gx, gy = (v.mid() for v in k.grad(X, Y, Ma))
+        res = max(abs(gx), abs(gy))
+    return _to_mpf(ctx, X), _to_mpf(ctx, Y), _to_mpf(ctx, res), ok
+
+
+def proof_digits_cap(work: int, n: int) -> int:
+    """Digits up to which the data's precision rises until the count is
+    proven: four times the working digits, or more while n * digits stays
+    within the high-precision budget (about a minute on 2 cores)."""
+    return max(4 * work, min(PROOF_DIGITS_MAX, PROOF_BUDGET // n))
+
+
+def _proven_data(rho, lo, hi, n, work):
+    """Data, moments and the proof of the octic's real-root count for every
+    moment vector within the moments' balls: the data's precision doubles
+    until the proof holds, up to :func:`proof_digits_cap`, then refuses.
+    Returns (dps, W, M, (roots, radii, r0 == 0), notes)."""
+    dps, cap, notes = work + 10, proof_digits_cap(work + 10, n), []
+    while True:
+        with mp_context(dps) as ctx:
+            W, M, balls = _data_moments_hp(ctx, rho, lo, hi, n)
+        got = certify.isolate_balls(balls, int(3.4 * dps) + 64)
+        if got is not None:
+            return dps, W, M, got, notes
+        if dps >= cap:
+            raise NumericalError(
+                f"the octic's real-root count is not decided by the data of "
+                f"rho={rho!r}, phi1 in [{lo!r}, {hi!r}] deg, n={n} even at "
+                f"{dps} digits: within the moments' rounding its roots meet or "
+                "its degree drops (a double root at a fold, or a range too "
+                "narrow to resolve); allowed: data away from the fold, or a "
+                "wider phi1 range")
+        nxt = min(2 * dps, cap)
+        notes.append(f"the moments' balls at {dps} digits left the octic's "
+                     f"real-root count undecided; the data reran at {nxt} digits")
+        dps = nxt
+
+
+def same_tol(y_roots) -> float:
+    """Relative distance below which two polished points are one: SAME_POINT,
+    or a quarter of the smallest gap between the proven real roots y
+    (relative to 1 + |y|), whichever is smaller; points polished from
+    different proven roots are never merged."""
+    ys = sorted(y_roots)
+    gaps = [abs(b - a) / (1 + max(abs(a), abs(b))) for a, b in zip(ys, ys[1:])]
+    return min([SAME_POINT] + [g / 4 for g in gaps])
 
 
 def _solve_mp_once(rho, lo, hi, n, digits, work):
     k = kernels("mpctx")
-    with mp_context(work + 10) as ctx:
-        W, M = _data_moments_hp(ctx, rho, lo, hi, n)
-        degree, roots, r0z = certify.isolate(M, int(3.4 * (work + 10)) + 32)
-        cert = certify.certify_from_roots(degree, roots, r0z, M)
+    dps, W, M, (roots, radii, r0z), notes = _proven_data(rho, lo, hi, n, work)
+    cert = certify.certify_balls(roots, radii, r0z, M)
+    with mp_context(dps) as ctx:
+        real = sorted((_to_mpf(ctx, t.real) for t, _m in roots
+                       if t.imag == 0))
+        tol = same_tol(real)
         pts, all_ok = [], True
-        for root, _m in sorted((t for t in roots if t[0].imag == 0),
-                               key=lambda t: float(t[0].real.mid())):
-            m, e = root.real.mid().man_exp()
-            yv = ctx.mpf((int(m), int(e)))
+        for yv in real:
             for xv in _x_mp(ctx, yv, M):
                 x, y, res, ok = _newton_mp(ctx, xv, yv, M, work)
                 all_ok &= ok
                 if not is_origin(x, y):
                     pts.append((x, y, res, ok))
-        fx = np.array([float(p[0]) for p in pts])
-        fy = np.array([float(p[1]) for p in pts])
-        if not (np.all(np.isfinite(fx)) and np.all(np.isfinite(fy))):
+        if not all(ctx.isfinite(p[0]) and ctx.isfinite(p[1])
+                   and abs(p[0]) < 1e308 and abs(p[1]) < 1e308 for p in pts):
             raise NumericalError(
                 f"a critical point lies beyond the float64 range (|x| or |y| > "
                 f"1.8e308) for rho={rho:g}: the wheels turn alike and the linkage "
                 "degenerates; allowed: a larger rho")
-        keep = dedupe(np.zeros(fx.size, dtype=int), fx, fy, 1)
-        pts = [p for p, kk in zip(pts, keep, strict=True) if kk]
+        kept = []
+        for p in sorted(pts, key=lambda t: t[2]):  # the best polished first
+            if not any(abs(p[0] - q[0]) <= tol * (1 + abs(q[0]))
+                       and abs(p[1] - q[1]) <= tol * (1 + abs(q[1])) for q in kept):
+                kept.append(p)
+        ys = sorted(p[1] for p in kept)
+        distinct = sum(1 for i, v in enumerate(ys)
+                       if i == 0 or abs(v - ys[i - 1]) > tol * (1 + abs(v)))
         out = []
-        for x, y, res, ok in pts:
+        for x, y, res, ok in kept:
             hxx, hxy, hyy = k.hess(x, y, M)
             mid = (hxx + hyy) / 2
             rad = ctx.sqrt(((hxx - hyy) / 2) ** 2 + hxy ** 2)
@@ -618,20 +673,20 @@ def _solve_mp_once(rho, lo, hi, n, digits, work):
                         ctx.nstr(y, digits)))
         octic = [float(v) for v in certify.exact_octic(M)]
         moms = [float(v) for v in M]
-        distinct = int(distinct_y(np.zeros(fy[keep].size, dtype=int), fy[keep], 1)[0]) \
-            if pts else 0
-        return out, cert, octic, moms, all_ok and distinct == cert.n_real
+        return (out, cert, octic, moms, all_ok and distinct == cert.n_real,
+                distinct, notes)
 
 
 def solve_mp(rho: float, lo: float, hi: float, n: int, digits: int):
     """One case at ``digits`` from the decimal data; precision doubles (up to
     twice) where Newton does not converge. Returns (rows, Certificate, octic,
-    moments, digits used, notes)."""
+    moments, digits used, notes, distinct polished y)."""
     guard = guard_digits(rho)
     notes = []
     for attempt in range(3):
-        rows, cert, octic, moms, ok = _solve_mp_once(rho, lo, hi, n, digits,
-                                                     digits + guard)
+        rows, cert, octic, moms, ok, distinct, nt = _solve_mp_once(
+            rho, lo, hi, n, digits, digits + guard)
+        notes += [t for t in nt if t not in notes]
         if ok:
             break
         if attempt < 2:
@@ -641,7 +696,7 @@ def solve_mp(rho: float, lo: float, hi: float, n: int, digits: int):
     else:
         notes.append(f"some points remain ill-conditioned at {digits} digits "
                      "(flag 'ill_conditioned')")
-    return rows, cert, octic, moms, digits, notes
+    return rows, cert, octic, moms, digits, notes, distinct
 
 
 def _mp_points(case: int, rows) -> Points:
@@ -667,7 +722,8 @@ def solve(rho, lo, hi, n: int, digits: int | None = None) -> Solution:
     route = np.zeros(c, dtype=np.int8)
     used = np.zeros(c, dtype=int)
     if digits is None:
-        pts, n_real, esc, r, M, (dy, drad, n_cx) = _solve_float(rho, lo, hi, n)
+        pts, n_real, esc, r, M, (dy, drad, n_cx), n_dist = _solve_float(rho, lo,
+                                                                        hi, n)
         todo = np.flatnonzero(esc)
         target = ESCALATION_DIGITS
     else:
@@ -675,6 +731,7 @@ def solve(rho, lo, hi, n: int, digits: int | None = None) -> Solution:
         r, M = np.zeros((9, c)), np.zeros((10, c))
         dy, drad = np.full((c, 8), np.inf), np.full((c, 8), np.inf)
         n_cx = np.zeros(c, dtype=int)
+        n_dist = np.zeros(c, dtype=int)
         todo = np.arange(c)
         target = digits
     octic, moms = r.T.copy(), M.T.copy()
@@ -685,15 +742,18 @@ def solve(rho, lo, hi, n: int, digits: int | None = None) -> Solution:
                            for k, v in vars(pts).items()})]
     certs, notes = {}, {}
     failed = np.zeros(c, dtype=bool)
+    undecided = np.zeros(c, dtype=bool)
     for i in todo:
         route[i] = 1
         try:
-            rows, cert, oc, mo, work, nt = solve_mp(float(rho[i]), float(lo[i]),
-                                                    float(hi[i]), n, target)
+            rows, cert, oc, mo, work, nt, nd = solve_mp(
+                float(rho[i]), float(lo[i]), float(hi[i]), n, target)
         except NumericalError as exc:
-            failed[i], n_real[i] = True, 0
+            failed[i], n_real[i], n_dist[i] = True, 0, 0
+            undecided[i] = "not decided" in str(exc)
             notes[int(i)] = [str(exc)]
             continue
+        n_dist[i] = nd
         parts.append(_mp_points(int(i), rows))
         n_real[i], n_cx[i], used[i] = cert.n_real, cert.n_complex, work
         octic[i], moms[i], certs[int(i)] = oc, mo, cert
@@ -708,4 +768,5 @@ def solve(rho, lo, hi, n: int, digits: int | None = None) -> Solution:
     return Solution(points=Points.cat(parts), n_real=n_real, route=route,
                     digits=used, escalated=esc, octic=octic, moments=moms,
                     failed=failed, disc_y=dy, disc_radius=drad, n_complex=n_cx,
+                    n_distinct=n_dist, undecided=undecided,
                     certificates=certs, notes=notes)

@@ -17,6 +17,8 @@ from typing import Any
 
 import mpmath
 import sympy as sp
+from sympy.printing.precedence import PRECEDENCE
+from sympy.printing.pycode import MpmathPrinter
 
 from kinsym import cache as _cache
 from kinsym.fourbar import derivation
@@ -116,6 +118,19 @@ def mp_context(dps: int):
         _TLS.ctx = prev
 
 
+class _ProductPowers(MpmathPrinter):
+    """mpmath printer that writes small positive integer powers as products:
+    the "mpctx" kernels also run on FLINT arb balls, whose ``**`` goes through
+    exp/log (NaN for a ball that contains 0, such as sin of phi1 = 0)."""
+
+    def _print_Pow(self, expr, rational=False):
+        e = expr.exp
+        if e.is_Integer and 2 <= int(e) <= 8:
+            base = self.parenthesize(expr.base, PRECEDENCE["Mul"], strict=False)
+            return "*".join([f"({base})"] * int(e))
+        return super()._print_Pow(expr, rational=rational)
+
+
 def _linear(ex: sp.Expr, cs) -> list[sp.Expr]:
     """[coefficient of cs[0], of cs[1], rest] of ``ex``, linear in cs."""
     P = sp.Poly(ex, *cs)
@@ -136,9 +151,18 @@ def kernels(backend: str = "numpy") -> Kernels:
     mods = ([{n: _dispatch(n) for n in _MP_NAMES}, "mpmath"] if backend == "mpctx"
             else backend)
 
+    if backend == "mpctx":
+        printer = {"printer": _ProductPowers({"fully_qualified_modules": False,
+                                              "inline": True,
+                                              "allow_unknown_functions": True,
+                                              "user_functions": {
+                                                  n: n for n in _MP_NAMES}})}
+    else:
+        printer = {}
+
     def lam(args, ex, **kw):
         return lambda: sp.lambdify(args, ex() if callable(ex) else ex, modules=mods,
-                                   **kw)
+                                   **printer, **kw)
 
     cs = sp.symbols("c_phi1 s_phi1", real=True)
     on_cs = {sp.cos(phi1): cs[0], sp.sin(phi1): cs[1]}

@@ -244,7 +244,7 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
                              f"in [{problem.lo_deg:g}, {problem.hi_deg:g}] deg, "
                              f"n={problem.n}")
     pts = sol.points
-    distinct = int(engine.distinct_y(pts.case, pts.y, 1)[0])
+    distinct = int(sol.n_distinct[0])
     if distinct != sol.n_real[0]:
         raise NumericalError(f"the octic has {sol.n_real[0]} proven real roots but "
                              f"{distinct} distinct y were polished")
