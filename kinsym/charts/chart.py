@@ -38,6 +38,7 @@ REASON_SLUGS = {
     batch.CERTIFY_FAILED: "certify_failed",
     batch.ROOT_COUNT_MISMATCH: "root_count_mismatch",
     batch.NON_FINITE: "non_finite",
+    batch.UNDECIDED: "count_undecided",
 }
 REASON_TEXT = {REASON_SLUGS[k]: v for k, v in batch.REASONS.items()} | {
     RANGE_INVALID: "phi1 range not admissible: hi >= acot(rho) or lo <= -90 deg"}

@@ -420,6 +420,11 @@ def _phi_mp(ctx, rho, lo, hi, n):
     return p1, [k.phi2(v, r) for v in p1]
 
 
+def _to_mpf_any(v):
+    """A float seed's real value as float or mpf (numpy scalars to float)."""
+    return float(v) if isinstance(v, np.floating | int) else v
+
+
 def _to_mpf(ctx, a):
     m, e = a.mid().man_exp()
     return ctx.mpf((int(m), int(e)))
@@ -518,7 +523,8 @@ def _newton_real(prec: int, p: list, seeds: list[float]) -> list:
         P = [A(certify.to_fmpq(t)) for t in p]
         tol = A(2) ** (8 - prec)
         for seed in seeds:
-            xv = A(seed)
+            xv = A(certify.to_fmpq(seed if isinstance(seed, float) else
+                                   _to_mpf_any(seed)))
             for _ in range(200):
                 v, dv = P[0], A(0)
                 for t in P[1:]:
@@ -535,6 +541,27 @@ def _newton_real(prec: int, p: list, seeds: list[float]) -> list:
     return out
 
 
+def _polygon_seeds(ctx, p) -> list:
+    """Seeds +-r for the real roots of p (mpf, highest first, p[0] != 0) whose
+    coefficients span more than float64's range: the magnitudes r of its
+    roots from the slopes of the Newton polygon of log|p_k| (each within a
+    small factor of a root's magnitude for well-separated scales)."""
+    d = len(p) - 1
+    pts = [(d - i, ctx.log(abs(c))) for i, c in enumerate(p) if c != 0][::-1]
+    hull: list = []
+    for pt in pts:  # upper convex hull, by increasing power
+        while len(hull) >= 2 and ((hull[-1][0] - hull[-2][0]) * (pt[1] - hull[-2][1])
+                                  - (hull[-1][1] - hull[-2][1])
+                                  * (pt[0] - hull[-2][0])) >= 0:
+            hull.pop()
+        hull.append(pt)
+    seeds = [ctx.mpf(0)] if p[-1] == 0 else []
+    for (i, li), (j, lj) in zip(hull, hull[1:]):
+        r = ctx.exp((li - lj) / (j - i))
+        seeds += [r, -r]
+    return seeds
+
+
 def _x_mp(ctx, y, M) -> list:
     """Real roots x of the cubic (12) at y where (13) nearly vanishes: float
     seeds refined by Newton on (12) at the context's precision (in Arb)."""
@@ -545,8 +572,14 @@ def _x_mp(ctx, y, M) -> list:
     if len(p) < 2:
         return []
     big = max(abs(t) for t in p)
-    seeds = [float(z0.real) for z0 in np.roots([float(t / big) for t in p])
-             if abs(z0.imag) <= 1e-3 * (1 + abs(z0))]  # else a clear complex pair
+    fp = [float(t / big) for t in p]
+    if abs(fp[0]) >= 1e-200 and all(t == 0 or abs(t) >= 1e-300 for t in fp):
+        roots = np.roots(fp)
+        roots = [z0.real for z0 in roots
+                 if abs(z0.imag) <= 1e-3 * (1 + abs(z0))]  # else a complex pair
+    else:  # coefficients far beyond float64's range (a tiny phi1 range)
+        roots = _polygon_seeds(ctx, p)
+    seeds = list(roots)
     xs = [_to_mpf(ctx, v) for v in _newton_real(ctx.prec, p, seeds)]
     rel = []
     for xv in xs:
@@ -655,7 +688,7 @@ def _solve_mp_once(rho, lo, hi, n, digits, work):
                 f"1.8e308) for rho={rho:g}: the wheels turn alike and the linkage "
                 "degenerates; allowed: a larger rho")
         kept = []
-        for p in sorted(pts, key=lambda t: t[2]):  # the best polished first
+        for p in pts:  # in the order of the roots y
             if not any(abs(p[0] - q[0]) <= tol * (1 + abs(q[0]))
                        and abs(p[1] - q[1]) <= tol * (1 + abs(q[1])) for q in kept):
                 kept.append(p)
