@@ -1,0 +1,138 @@
+"""Every proven count covers the data: the high-precision route proves the
+octic's real-root count for every moment vector within the moments' balls,
+raising the data's precision until it holds, or refuses and says why. Each
+reproducer here once gave a wrong count, a crash or a misleading refusal;
+the reference is an independent Sturm count of the exact octic of moments
+computed at 400 digits or more."""
+
+from __future__ import annotations
+
+import random
+
+import flint
+import pytest
+
+from kinsym.errors import NumericalError
+from kinsym.fourbar import certify, engine, synthesize, synthesize_batch
+from kinsym.fourbar import batch as batch_mod
+from kinsym.fourbar.kernels import mp_context
+
+FOLD = 0.5176549492678945  # rho of a fold on Dudita's range (two points merge)
+TINY = (0.1, (-1e-24, 3.6999999999999996e-25), 40)
+
+
+def sturm_count(r) -> int:
+    """Distinct real roots of the exact polynomial r (highest first) by a
+    Sturm sequence in exact rationals (independent of root isolation)."""
+    p = flint.fmpq_poly(list(reversed(r)))
+    seq = [p, p.derivative()]
+    while seq[-1].degree() > 0:
+        seq.append(-(seq[-2] % seq[-1]))
+    seq = [s for s in seq if s != 0]
+    lead = [s[s.degree()] for s in seq]
+
+    def changes(signs):
+        signs = [v for v in signs if v != 0]
+        return sum(1 for a, b in zip(signs, signs[1:]) if (a > 0) != (b > 0))
+
+    at_minus = changes([v if s.degree() % 2 == 0 else -v
+                        for s, v in zip(seq, lead, strict=True)])
+    return at_minus - changes(lead)
+
+
+def reference_count(rho, phi1_deg, n, dps=400) -> int:
+    """Sturm count of the exact octic of the moments at ``dps`` digits."""
+    with mp_context(dps) as ctx:
+        p1, p2 = engine._phi_mp(ctx, rho, *phi1_deg, n)
+        M = engine._moments_mp(ctx, p1, p2)
+    return sturm_count(certify.exact_octic(M))
+
+
+def test_sturm_reference_counts_a_known_octic():
+    # (y - 1)(y - 2)(y + 3)(y^2 + 1)(y^2 + 4)(y - 5): 4 real roots
+    p = flint.fmpz_poly([-1, 1]) * flint.fmpz_poly([-2, 1]) * flint.fmpz_poly(
+        [3, 1]) * flint.fmpz_poly([1, 0, 1]) * flint.fmpz_poly([4, 0, 1]) \
+        * flint.fmpz_poly([-5, 1])
+    assert sturm_count(list(reversed(p.coeffs()))) == 4
+
+
+@pytest.mark.parametrize("digits", [20, None])
+def test_tiny_range_count_covers_the_moments_balls(digits):
+    ref = reference_count(TINY[0], TINY[1], TINY[2])
+    assert ref == 4
+    res = synthesize(*TINY, digits=digits)
+    assert res.certificate.n_real == ref == len(res.critical_points)
+    assert res.root_method == certify.BALLS
+    assert any("undecided" in t for t in res.notes)  # the data's precision rose
+
+
+def test_ball_bound_holds_at_the_corners():
+    """|r_k(M) - r_k(mid)| <= E_k for moment vectors inside the balls."""
+    with mp_context(40) as ctx:
+        _W, _M, balls = engine._data_moments_hp(ctx, 0.46, -40.0, 31.1918, 40)
+    wide = [flint.arb(b.mid(), b.rad() * 2**60 + abs(b.mid()) * 2.0**-30)
+            for b in balls]
+    r, E = certify.ball_octic(wide)
+    parts = [(b.mid().man_exp(), b.rad().man_exp()) for b in wide]
+    e0 = min(int(e) for (m, e), (rm, re) in parts for e in (
+        [e] if m else []) + ([re] if rm else []))
+    rng = random.Random(5)
+    for _ in range(8):
+        pick = []
+        for (m, e), (rm, re) in parts:
+            mid, rad = int(m) << (int(e) - e0), int(rm) << (int(re) - e0)
+            pick.append(flint.fmpz(mid + rng.choice((-1, 1)) * rad))
+        got = [p(*pick) for p in certify._mpolys()]
+        assert all(abs(g - v) <= bound for g, v, bound in zip(got, r, E, strict=True))
+    assert any(bound > 0 for bound in E)
+
+
+def test_undecided_count_is_refused_with_the_reason(monkeypatch):
+    monkeypatch.setattr(engine, "proof_digits_cap", lambda work, n: work)
+    with pytest.raises(NumericalError, match="not decided by the data"):
+        synthesize(*TINY, digits=20)
+    res = synthesize_batch([TINY[0]], TINY[1][0], TINY[1][1], TINY[2])
+    assert not res.valid[0] and res.reason[0] == batch_mod.UNDECIDED
+    assert "degenerate" not in res.reason_text(0)
+
+
+@pytest.mark.parametrize("rel", [1e-14, 1e-15])
+def test_distinct_points_near_a_fold_are_kept(rel):
+    rho = FOLD * (1 - rel)
+    assert reference_count(rho, (-40.0, 31.1918), 40) == 4
+    for digits in (None, 50):
+        res = synthesize(rho, (-40.0, 31.1918), 40, digits=digits)
+        assert res.certificate.n_real == 4 == len(res.critical_points)
+        ys = sorted(c.y for c in res.critical_points)
+        assert min(b - a for a, b in zip(ys, ys[1:])) > 0
+    b = synthesize_batch([rho], -40.0, 31.1918, 40)
+    assert b.valid[0] and b.n_real[0] == b.n_critical[0] == 4
+
+
+def test_a_data_point_at_phi1_zero_is_exact_data(cli):
+    ref = reference_count(0.46, (-15.9, 15.9), 5)
+    for digits in (None, 50):
+        res = synthesize(0.46, (-15.9, 15.9), 5, digits=digits)
+        assert res.certificate.n_real == ref == len(res.critical_points)
+    with mp_context(40) as ctx:
+        W, _M, balls = engine._data_moments_hp(ctx, 0.46, -15.9, 15.9, 5)
+    assert all(b.is_finite() for b in balls)
+    assert all(v.is_finite() for col in W for v in col)
+    code, out, err = cli(["fourbar", "--rho", "0.46", "--phi1", "-15.9", "15.9",
+                          "--n", "5"])
+    assert code == 0 and err == "" and "minimum" in out
+    b = synthesize_batch([0.46] * 3, [-15.9, -20.0, -7.5], [15.9, 20.0, 7.5], 5)
+    assert b.valid.all() and not (b.reason == batch_mod.CERTIFY_FAILED).any()
+
+
+@pytest.mark.parametrize("width", [1e-20, 1e-60])
+def test_tiny_symmetric_range_is_solved(width):
+    ref = reference_count(0.46, (-width, width), 40, dps=1200)
+    for digits in (None, 50):
+        res = synthesize(0.46, (-width, width), 40, digits=digits)
+        assert res.certificate.n_real == ref == len(res.critical_points)
+
+
+def test_proof_cap_follows_the_data_size():
+    assert engine.proof_digits_cap(60, 40) == engine.PROOF_DIGITS_MAX
+    assert engine.proof_digits_cap(60, 10**6) == 240
