@@ -93,12 +93,19 @@ def test_no_acceptable_minimum_is_flagged_not_nan():
 
 
 def test_chunks_and_threads_do_not_change_results():
+    """Every field bit for bit, whatever the chunk size: a case's answer
+    never depends on its batch-mates (chunk = 1 once changed error_rms_deg
+    in the last bits; cases sharing one range take a shared-grid path)."""
     rho, lo, hi = _cases(3, 40)
+    rho[:5], lo[:5], hi[:5] = rho[0], lo[0], hi[0]
     ref = synthesize_batch(rho, lo, hi, 40)
-    for kw in ({"chunk": 7}, {"chunk": 9, "workers": 2}):
+    names = ("x", "y", "z", "beta_deg", "a2", "a3", "error_rms_deg",
+             "error_max_deg", "n_real", "n_critical", "route", "reason")
+    for kw in ({"chunk": 1}, {"chunk": 7}, {"chunk": 9, "workers": 2}):
         other = synthesize_batch(rho, lo, hi, 40, **kw)
-        np.testing.assert_array_equal(other.x.data, ref.x.data)
-        np.testing.assert_array_equal(other.n_real, ref.n_real)
+        for name in names:
+            np.testing.assert_array_equal(np.ma.getdata(getattr(other, name)),
+                                          np.ma.getdata(getattr(ref, name)), name)
 
 
 def test_memory_is_bounded_by_the_chunk():

@@ -120,6 +120,22 @@ def _lin(t, c1, s1) -> np.ndarray:
     return out
 
 
+def _row_sum(a: np.ndarray) -> np.ndarray:
+    """Sum over the last axis in one fixed pairwise order (zero padded to a
+    power of two, halves added): a row's sum never depends on how many rows
+    come with it (numpy's own reductions change order with the shape)."""
+    n = a.shape[-1]
+    size = 1 << max(0, (n - 1).bit_length())
+    if size != n:
+        b = np.zeros((*a.shape[:-1], size))
+        b[..., :n] = a
+        a = b
+    while a.shape[-1] > 1:
+        h = a.shape[-1] // 2
+        a = a[..., :h] + a[..., h:]
+    return a[..., 0]
+
+
 def _grid(lo, hi, n_eval: int) -> tuple[np.ndarray, np.ndarray]:
     """cos and sin of the uniform phi1 grid of every row (rows, n_eval)."""
     phi1 = np.radians(np.linspace(lo, hi, n_eval, axis=-1))
@@ -169,6 +185,6 @@ def structural_many(x, y, rho, lo, hi, n_eval: int = N_EVAL):
             err = np.arctan2(b * ratio + a * sinb, a * ratio - b * sinb)
         err[~ok] = 0.0
         out_ok[sl] = ok
-        out_rms[sl] = np.degrees(np.sqrt(np.mean(err * err, axis=1)))
+        out_rms[sl] = np.degrees(np.sqrt(_row_sum(err * err) / n_eval))
         out_max[sl] = np.degrees(np.max(np.abs(err), axis=1))
     return out_ok, out_rms, out_max
