@@ -10,11 +10,12 @@ from __future__ import annotations
 import random
 
 import flint
+import numpy as np
 import pytest
 
 from kinsym.errors import NumericalError
-from kinsym.fourbar import certify, engine, synthesize, synthesize_batch
 from kinsym.fourbar import batch as batch_mod
+from kinsym.fourbar import certify, engine, synthesize, synthesize_batch
 from kinsym.fourbar.kernels import mp_context
 
 FOLD = 0.5176549492678945  # rho of a fold on Dudita's range (two points merge)
@@ -33,7 +34,7 @@ def sturm_count(r) -> int:
 
     def changes(signs):
         signs = [v for v in signs if v != 0]
-        return sum(1 for a, b in zip(signs, signs[1:]) if (a > 0) != (b > 0))
+        return sum(1 for a, b in zip(signs, signs[1:], strict=False) if (a > 0) != (b > 0))
 
     at_minus = changes([v if s.degree() % 2 == 0 else -v
                         for s, v in zip(seq, lead, strict=True)])
@@ -104,7 +105,7 @@ def test_distinct_points_near_a_fold_are_kept(rel):
         res = synthesize(rho, (-40.0, 31.1918), 40, digits=digits)
         assert res.certificate.n_real == 4 == len(res.critical_points)
         ys = sorted(c.y for c in res.critical_points)
-        assert min(b - a for a, b in zip(ys, ys[1:])) > 0
+        assert min(b - a for a, b in zip(ys, ys[1:], strict=False)) > 0
     b = synthesize_batch([rho], -40.0, 31.1918, 40)
     assert b.valid[0] and b.n_real[0] == b.n_critical[0] == 4
 
@@ -136,3 +137,54 @@ def test_tiny_symmetric_range_is_solved(width):
 def test_proof_cap_follows_the_data_size():
     assert engine.proof_digits_cap(60, 40) == engine.PROOF_DIGITS_MAX
     assert engine.proof_digits_cap(60, 10**6) == 240
+
+
+# -- the float route's data term without a long double --------------------------
+
+
+def test_a_priori_data_bound_covers_the_actual_rounding():
+    """|M_float64 - M_exact| <= the a-priori bound, M_exact from the decimal
+    range at 60 digits, on random problems (tiny and wide ranges)."""
+    rng = np.random.default_rng(1)
+    for _ in range(25):
+        rho = float(np.exp(rng.uniform(np.log(0.05), np.log(5))))
+        top = np.degrees(np.arctan2(1.0, rho))
+        lo, hi = -rng.uniform(1e-3, 60), rng.uniform(1e-3, 0.98 * top)
+        n = int(rng.integers(3, 200))
+        args = (np.array([rho]), np.array([lo]), np.array([hi]))
+        p1, p2 = engine.phi_float(*args, n)
+        W = engine.data_float(p1, p2)
+        M, _ = engine.moments_float(W)
+        box = engine.data_rounding_bound(*args, p1, p2, W)[:, 0]
+        with mp_context(60) as ctx:
+            q1, q2 = engine._phi_mp(ctx, rho, lo, hi, n)
+            exact = engine._moments_mp(ctx, q1, q2)
+            err = [abs(ctx.mpf(float(a)) - b) for a, b in zip(M[:, 0], exact,
+                                                              strict=True)]
+        assert all(e <= b for e, b in zip(err, box, strict=True)), (rho, lo, hi, n)
+
+
+@pytest.mark.parametrize("rho", [0.5176549492681306, 0.517654949267705,
+                                 FOLD * (1 + 1e-9), FOLD * (1 - 1e-9),
+                                 FOLD * (1 + 1e-6), FOLD * (1 - 1e-6)])
+def test_without_long_double_counts_near_folds_agree(monkeypatch, rho):
+    monkeypatch.setattr(engine, "data_extended", lambda *a: None)
+    fast = synthesize(rho, (-40.0, 31.1918), 40, digits=None)
+    ref = synthesize(rho, (-40.0, 31.1918), 40, digits=50)
+    assert fast.certificate.n_real == ref.certificate.n_real
+    assert [c.kind for c in fast.critical_points] == [
+        c.kind for c in ref.critical_points]
+
+
+def test_without_long_double_the_bound_is_used(monkeypatch):
+    calls = []
+    real = engine.data_rounding_bound
+
+    def spy(*a):
+        calls.append(1)
+        return real(*a)
+
+    monkeypatch.setattr(engine, "data_extended", lambda *a: None)
+    monkeypatch.setattr(engine, "data_rounding_bound", spy)
+    res = synthesize(0.46, digits=None)
+    assert calls and res.certificate.n_real == 4

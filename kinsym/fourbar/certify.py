@@ -174,18 +174,27 @@ DATA_SAFETY = 4.0  # factor on the estimated effect of the data's rounding
 _LIFT = 2.0**20  # the moment shift is scaled up so that rounding cannot hide it
 
 
-def octic_with_bound(M: np.ndarray, dM: np.ndarray):
+def octic_with_bound(M: np.ndarray, dM: np.ndarray, box: np.ndarray | None = None):
     """The octic (9, c) from moments M (10, c), a bound E (9, c) on its
-    distance from the exact octic of M + dM, and the part S <= E of that
-    bound due to dM alone (the exact octic of M is within S of that of M + dM).
+    distance from the exact octic of the exact data, and the part S <= E of
+    that bound due to the data alone (the exact octic of M is within S of
+    that of the data).
 
     Each case is first scaled by a power of two (exact; the octic is
     homogeneous of degree 6, so its roots do not change); each coefficient's
     monomials are then evaluated with a fixed number of roundings and summed
     pairwise, so |fl(r) - r(M)| <= gamma_K times the same sum of |terms|
-    (rigorous). The shift dM (the data's rounding, estimated) moves r by
-    r(M + t dM) - r(M) over t to first order, t = 2^20; DATA_SAFETY times that
-    is added. Returns (r, E, S)."""
+    (rigorous). The data's rounding enters in one of two ways:
+
+    * ``box`` (10, c), a rigorous bound on |M - M_exact|: every monomial moves
+      by at most what the |coefficient| octic R+ (nonnegative coefficients)
+      gains from |M| to |M| + box, and R+ is convex along that ray, so
+      (R+(|M| + t box) - R+(|M|)) / t, t = 2^20, bounds it (rigorous);
+    * else ``dM``, a signed estimate of M_exact - M (extended precision):
+      r moves by r(M + t dM) - r(M) over t to first order; DATA_SAFETY times
+      that is added.
+
+    Returns (r, E, S)."""
     trip, pair, idx, coef, gamma = _monomial_table()
     with np.errstate(all="ignore"):
         big = np.max(np.abs(M), axis=0)
@@ -194,7 +203,12 @@ def octic_with_bound(M: np.ndarray, dM: np.ndarray):
         r, a1 = _octic_terms(Ms.T, trip, pair, idx, coef)
         rounding = 3 * gamma * a1 + 2.0**-1000 * np.abs(coef).sum(axis=1)
         shift = np.zeros_like(r)
-        if np.any(dMs):
+        if box is not None:
+            bs = np.ldexp(np.asarray(box, dtype=float), -e)
+            _r2, a2 = _octic_terms((np.abs(Ms) + _LIFT * bs).T, trip, pair, idx,
+                                   coef)
+            shift = (a2 - a1 + 3 * gamma * (a1 + a2)) / _LIFT
+        elif np.any(dMs):
             r1, a2 = _octic_terms((Ms + _LIFT * dMs).T, trip, pair, idx, coef)
             shift = DATA_SAFETY * (np.abs(r1 - r) + 3 * gamma * (a1 + a2)) / _LIFT
         up = 6 * e[:, None]

@@ -23,7 +23,7 @@ import numpy as np
 
 from kinsym.errors import NumericalError
 from kinsym.fourbar import certify
-from kinsym.fourbar.kernels import kernels, mp_context
+from kinsym.fourbar.kernels import data_error_constants, kernels, mp_context
 
 __all__ = ["Points", "Solution", "solve", "phi_float", "data_float", "data_extended",
            "moments_float", "pairwise_sum", "points_of_moments", "newton", "links",
@@ -41,6 +41,9 @@ X_KEEP = (10.0, 1e-8)  # x kept when its (13)-residual <= max(10 best, 1e-8)
 NEWTON_ITERS = 30
 PROOF_DIGITS_MAX = 3000  # the data's digits for a proof rise at most to this ...
 PROOF_BUDGET = 8_000_000  # ... while n * digits stays within this
+# the float route's data term: "estimate" (extended precision where numpy has
+# a long double, else the a-priori bound) or "a-priori" everywhere
+DATA_BOUND = "estimate"
 _EPS = float(np.finfo(float).eps)
 _EXT_EPS = float(np.finfo(np.longdouble).eps)
 
@@ -164,6 +167,50 @@ def data_extended(rho, lo, hi, n: int) -> np.ndarray | None:
     p2 = kernels("numpy").phi2(p1, np.asarray(rho, dtype=np.longdouble)[:, None])
     return np.array([np.broadcast_to(v, p1.shape)
                      for v in kernels("numpy").data(p1, p2)])
+
+
+def data_rounding_bound(rho, lo, hi, p1, p2, W) -> np.ndarray:
+    """A rigorous a-priori bound (10, c) on |M - M_exact|: the float64
+    moments against those of the exact data (the decimal range, phi2 from
+    (3a) exactly), with libm's sin, cos and atan2 within 1 ulp.
+
+    phi1: linspace and radians round a few times (and a decimal lo, hi is
+    within half an ulp of its double): e1. phi2 = atan2(v, u) adds its own
+    rounding e2 (v, u within a few ulps, atan2's ulp). Each J of (9b) moves
+    by |dJ/dphi1 + phi2' dJ/dphi2| e1 + |dJ/dphi2| e2 (the slopes at the
+    point, with their own rounding), plus gamma_N hat J for its N roundings
+    and u |t| hat(dJ/dt) for each sin/cos argument t, plus S2 (e1 + e2)^2
+    (:func:`kernels.data_error_constants`); the moments add |J| dK + |K| dJ
+    + dJ dK and their pairwise sums' rounding. Twice that is returned."""
+    k = kernels("numpy")
+    cst = data_error_constants()
+    u = _EPS / 2
+    rho = np.asarray(rho, dtype=float)[:, None]
+    span = (np.abs(np.asarray(lo, float)) + np.abs(np.asarray(hi, float)))[:, None]
+    e1 = math.radians(1) * 6 * u * span + 3 * u * np.abs(p1)
+    v, w = (np.asarray(t, dtype=float) for t in k.phi2_dir(np.cos(p1), np.sin(p1),
+                                                             rho))
+    slope = np.abs(np.asarray(k.dphi2(p1, rho), dtype=float)) * (1 + 1e-6)
+    e2 = u * (3 + 2 * rho) / np.hypot(v, w) * (1 + 1e-6) + 2 * u * np.abs(p2)
+    parts = [np.broadcast_to(np.asarray(t, dtype=float), p1.shape)
+             for t in cst["kernel"](p1, p2, slope)]
+    second = cst["S2"] * (e1 + e2) ** 2
+    dW = np.empty_like(W)
+    for j in range(4):
+        tot, d2, hat, argterm, hat_tot, hat_d2 = parts[6 * j:6 * j + 6]
+        gam = cst["N"][j] * u / (1 - cst["N"][j] * u)
+        dW[j] = ((tot + 8 * u * hat_tot) * e1 + (d2 + 8 * u * hat_d2) * e2
+                 + gam * hat + 2 * u * argterm + second) * (1 + 1e-6)
+    Wa = np.abs(W)
+    depth = max(1, math.ceil(math.log2(W.shape[-1]))) + 1
+    gam = depth * u / (1 - depth * u)
+    out = []
+    for i in range(4):
+        for j in range(i, 4):
+            terms = Wa[i] * dW[j] + Wa[j] * dW[i] + dW[i] * dW[j] \
+                + gam * Wa[i] * Wa[j]
+            out.append(pairwise_sum(terms))
+    return 2 * np.array(out) * (1 + 1e-6)
 
 
 def _moment_sums(W: np.ndarray) -> np.ndarray:
@@ -365,8 +412,10 @@ def _solve_float(rho, lo, hi, n: int):
     c = rho.size
     p1, p2 = phi_float(rho, lo, hi, n)
     W = data_float(p1, p2)
-    M, dM = moments_float(W, data_extended(rho, lo, hi, n))
-    r, err, shift = certify.octic_with_bound(M, dM)
+    ext = None if DATA_BOUND == "a-priori" else data_extended(rho, lo, hi, n)
+    M, dM = moments_float(W, ext)
+    box = data_rounding_bound(rho, lo, hi, p1, p2, W) if ext is None else None
+    r, err, shift = certify.octic_with_bound(M, dM, box)
     ys, disc_rad, n_real, n_cx, proven = certify.disc_roots(r, err)
     for i in np.flatnonzero(~proven):  # exact centres, where rounding hid them
         try:
@@ -556,7 +605,7 @@ def _polygon_seeds(ctx, p) -> list:
             hull.pop()
         hull.append(pt)
     seeds = [ctx.mpf(0)] if p[-1] == 0 else []
-    for (i, li), (j, lj) in zip(hull, hull[1:]):
+    for (i, li), (j, lj) in zip(hull, hull[1:], strict=False):
         r = ctx.exp((li - lj) / (j - i))
         seeds += [r, -r]
     return seeds
@@ -662,7 +711,7 @@ def same_tol(y_roots) -> float:
     (relative to 1 + |y|), whichever is smaller; points polished from
     different proven roots are never merged."""
     ys = sorted(y_roots)
-    gaps = [abs(b - a) / (1 + max(abs(a), abs(b))) for a, b in zip(ys, ys[1:])]
+    gaps = [abs(b - a) / (1 + max(abs(a), abs(b))) for a, b in zip(ys, ys[1:], strict=False)]
     return min([SAME_POINT] + [g / 4 for g in gaps])
 
 

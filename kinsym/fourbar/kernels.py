@@ -24,7 +24,7 @@ from kinsym import cache as _cache
 from kinsym.fourbar import derivation
 from kinsym.symbols import a1, moment_symbols, phi1, phi2, rho, x, y
 
-__all__ = ["Kernels", "kernels", "octic_cse", "mp_context"]
+__all__ = ["Kernels", "kernels", "octic_cse", "mp_context", "data_error_constants"]
 
 _MOD = "numpy"
 
@@ -54,6 +54,82 @@ def octic_cse() -> tuple[list[tuple[sp.Symbol, sp.Expr]], list[sp.Expr]]:
     return reps, reduced
 
 
+def _abs_bound(ex: sp.Expr) -> float:
+    """A bound of |ex| over all angles, ex a sum of constants times products
+    of sines and cosines: the sum of the constants' absolute values."""
+    total = 0.0
+    for t in sp.Add.make_args(sp.expand(ex)):
+        c, rest = t.as_coeff_Mul()
+        for f in sp.Mul.make_args(rest):
+            base = f.as_base_exp()[0]
+            if f != 1 and not isinstance(base, sp.sin | sp.cos):
+                raise TypeError(f"{ex} is not a trigonometric polynomial")
+        total += abs(float(c))
+    return total
+
+
+def _hat(e: sp.Expr) -> sp.Expr:
+    """e with every constant, symbol and sin/cos value by its absolute value and
+    every sum of absolute values: bounds each partial result of e's
+    evaluation in magnitude."""
+    if e.is_Number:
+        return abs(e)
+    if e.is_Symbol or isinstance(e, sp.sin | sp.cos):
+        return sp.Abs(e)
+    if e.is_Add or e.is_Mul:
+        return e.func(*[_hat(a) for a in e.args])
+    if e.is_Pow and e.exp.is_Integer and e.exp > 0:
+        return _hat(e.base) ** e.exp
+    raise TypeError(f"{e} is not a polynomial in sines and cosines")
+
+
+def _trig_args(ex: sp.Expr) -> list[sp.Expr]:
+    """The arguments of sin/cos in ex, each checked to be rounded at most
+    once in float64 (a * phi1 + b * phi2, a and b 0 or +-2^-k: the halvings
+    are exact, one sum rounds)."""
+    args = sorted({f.args[0] for f in ex.atoms(sp.sin, sp.cos)},
+                  key=sp.default_sort_key)
+    for t in args:
+        P = sp.Poly(t, phi1, phi2)
+        coef = [P.coeff_monomial(v) for v in (phi1, phi2)]
+        ok = P.total_degree() == 1 and P.coeff_monomial(1) == 0 and all(
+            c == 0 or (abs(c) <= 1 and sp.log(abs(c), 2).is_Integer) for c in coef)
+        if not ok:
+            raise TypeError(f"sin/cos argument {t} is not a single rounding")
+    return args
+
+
+@cache
+def data_error_constants() -> dict[str, Any]:
+    """Ingredients of the a-priori bound on the float64 data's rounding, read
+    off the derived A..D (9b) for each J: N, its operation count (each
+    rounding, each sin/cos within 1 ulp), and a numpy kernel
+    ``(phi1, phi2, F) -> [|dJ/dphi1 + F dJ/dphi2|, |dJ/dphi2|, hat J, the sum
+    over its sin/cos arguments t of hat(dJ/dt) |t|, hat(dJ/dphi1) + F
+    hat(dJ/dphi2), hat(dJ/dphi2)]`` (F = d phi2 / d phi1; hat: the evaluation
+    on absolute values), and S2, a bound of every second derivative."""
+    b = derivation.bundle()
+    F = sp.Symbol("F", real=True)
+    out, N, S2 = [], [], 0.0
+    for j in "ABCD":
+        ex = b[j]
+        args = _trig_args(ex)
+        ts = sp.symbols(f"t0:{len(args)}", real=True)
+        ext = ex.xreplace(dict(zip(args, ts, strict=True)))
+        d1, d2 = (sp.diff(ex, v) for v in (phi1, phi2))
+        argterm = sum((_hat(sp.diff(ext, t)).xreplace(dict(zip(ts, args,
+                                                                strict=True)))
+                       * sp.Abs(a) for t, a in zip(ts, args, strict=True)),
+                      sp.S.Zero)
+        out += [sp.Abs(d1 + F * d2), sp.Abs(d2), _hat(ex), argterm,
+                _hat(d1) + sp.Abs(F) * _hat(d2), _hat(d2)]
+        N.append(int(sp.count_ops(ex)))
+        S2 = max([S2] + [_abs_bound(sp.diff(ex, v, w)) for v in (phi1, phi2)
+                         for w in (phi1, phi2)])
+    fn = sp.lambdify((phi1, phi2, F), out, modules="numpy")
+    return {"N": N, "S2": S2, "kernel": fn}
+
+
 class Kernels:
     """Lambdified kernels for one backend ("numpy" or "mpmath"), each built
     on first use (a float64 synthesis never builds the mpmath ones, nor the
@@ -74,6 +150,7 @@ class Kernels:
     pqr_lin: Any  # (x, y) -> [P_c, P_s, P_1, Q_c, ..., R_1]: P = P_c cos phi1
     # + P_s sin phi1 + P_1, the same for Q and R (P, Q, R are linear in them)
     phi2_dir: Any  # (cos phi1, sin phi1, rho) -> (v, u): phi2 = atan2(v, u), (3a)
+    dphi2: Any  # (phi1, rho) -> d phi2 / d phi1 on the steering condition (3a)
     f: Any  # (phi1, phi2, x, y) -> f, eq. (9a) derived
     fc: Any  # (x, y) -> [cA, cB, cC, cD]: f = sum c_J J, eq. (9)
 
@@ -201,6 +278,7 @@ def kernels(backend: str = "numpy") -> Kernels:
         pqr_lin=lam((x, y), lambda: [t for k in "PQR"
                                      for t in _linear(b[k].xreplace(on_cs), cs)]),
         phi2_dir=lam((*cs, rho), [a.xreplace(on_cs) for a in b["phi2"].args]),
+        dphi2=lam((phi1, rho), lambda: sp.simplify(sp.diff(b["phi2"], phi1))),
         f=lam((phi1, phi2, x, y), fxy),
         fc=lam((x, y), [b[f"c{j}"] for j in "ABCD"]),
     ))
