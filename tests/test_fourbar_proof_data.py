@@ -34,7 +34,8 @@ def sturm_count(r) -> int:
 
     def changes(signs):
         signs = [v for v in signs if v != 0]
-        return sum(1 for a, b in zip(signs, signs[1:], strict=False) if (a > 0) != (b > 0))
+        return sum(1 for a, b in zip(signs, signs[1:], strict=False)
+                   if (a > 0) != (b > 0))
 
     at_minus = changes([v if s.degree() % 2 == 0 else -v
                         for s, v in zip(seq, lead, strict=True)])

@@ -711,7 +711,8 @@ def same_tol(y_roots) -> float:
     (relative to 1 + |y|), whichever is smaller; points polished from
     different proven roots are never merged."""
     ys = sorted(y_roots)
-    gaps = [abs(b - a) / (1 + max(abs(a), abs(b))) for a, b in zip(ys, ys[1:], strict=False)]
+    gaps = [abs(b - a) / (1 + max(abs(a), abs(b)))
+            for a, b in zip(ys, ys[1:], strict=False)]
     return min([SAME_POINT] + [g / 4 for g in gaps])
 
 
