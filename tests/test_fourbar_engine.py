@@ -11,7 +11,8 @@ import mpmath as mp
 import numpy as np
 import pytest
 
-from kinsym.errors import InputError
+from kinsym.errors import InputError, NumericalError
+from kinsym.fourbar import batch as batch_mod
 from kinsym.fourbar import engine, synthesize, synthesize_batch
 from kinsym.fourbar.data import n_limit
 
@@ -188,3 +189,89 @@ def test_scalar_float_high_precision_and_batch_agree():
             assert batch.valid[0] and batch.x[0] == pytest.approx(cr.x, rel=1e-6)
         if batch.escalated[0]:
             assert batch.escalation_text(0) and fast.notes
+
+
+# -- agreement with 400 digits: tiny ranges and near folds ----------------------
+
+
+def _tiny_and_fold_problems(k: int, seed: int = 21):
+    """Ranges of width 1e-20 .. 1 deg (random rho and split), and rho within
+    1e-14 .. 1e-3 (relative) of a fold of Dudita's range on both sides."""
+    from tests._proof_reference import FOLD
+
+    rng = np.random.default_rng(seed)
+    out = []
+    for w in np.logspace(-20, 0, max(6, k // 2)):
+        rho = float(np.exp(rng.uniform(np.log(0.05), np.log(5))))
+        frac = float(rng.uniform(0.2, 0.8))
+        out.append((rho, (-float(w) * frac, float(w) * (1 - frac)),
+                    int(rng.integers(3, 60))))
+    for rel in np.logspace(-14, -3, max(5, k // 4)):
+        for side in (1, -1):
+            out.append((FOLD * (1 + side * float(rel)), (-40.0, 31.1918), 40))
+    return out
+
+
+def test_counts_of_tiny_ranges_and_near_folds_are_those_of_400_digits():
+    """A returned count (float64 with its escalation, digits=50, the batch) is
+    the Sturm count of the exact octic of 400-digit moments, or a refusal
+    that says why. KINSYM_AGREEMENT_CASES scales the number of cases."""
+    from tests._proof_reference import reference_count
+
+    k = max(12, int(os.environ.get("KINSYM_AGREEMENT_CASES", "200")) // 16)
+    for rho, rng_, n in _tiny_and_fold_problems(k):
+        ref = reference_count(rho, rng_, n)
+        for digits in (None, 50):
+            try:
+                res = synthesize(rho, rng_, n, digits=digits)
+            except NumericalError as exc:
+                assert "not decided" in str(exc), (rho, rng_, n, digits)
+                continue
+            assert res.certificate.n_real == ref, (rho, rng_, n, digits)
+            assert len(res.critical_points) == ref, (rho, rng_, n, digits)
+        b = synthesize_batch([rho], rng_[0], rng_[1], n)
+        assert b.n_real[0] == ref or b.reason[0] == batch_mod.UNDECIDED, (rho, rng_)
+
+
+def test_kinsym_leaves_flint_precision_as_it_found_it():
+    """python-flint keeps one process-wide precision and no local context:
+    kinsym sets it only inside its own blocks (one helper, one lock) and
+    restores it; its answers do not depend on the caller's setting, and a
+    thread changing it meanwhile gets a refusal that says so, never a
+    silently less accurate answer."""
+    import threading
+
+    import flint
+
+    ref = synthesize(0.46, digits=50)
+    old = flint.ctx.prec
+    try:
+        flint.ctx.prec = 20
+        got = synthesize(0.46, digits=50)
+        assert flint.ctx.prec == 20
+        stop = threading.Event()
+
+        def meddle():
+            while not stop.is_set():
+                flint.ctx.prec = 12
+                flint.arb(2).sqrt()
+
+        t = threading.Thread(target=meddle)
+        t.start()
+        busy = []
+        try:
+            for _ in range(3):
+                try:
+                    busy.append(synthesize(0.46, digits=50))
+                except NumericalError as exc:
+                    assert "another thread changed FLINT" in str(exc)
+        finally:
+            stop.set()
+            t.join()
+    finally:
+        flint.ctx.prec = old
+    for r in (got, *busy):
+        assert [c.kind for c in r.critical_points] == _kinds(ref)
+        assert r.certificate.n_real == ref.certificate.n_real
+        for a, b in zip(r.critical_points, ref.critical_points, strict=True):
+            assert abs(mp.mpf(a.x_hp) - mp.mpf(b.x_hp)) < mp.mpf(10) ** -45

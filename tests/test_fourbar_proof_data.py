@@ -17,37 +17,9 @@ from kinsym.errors import NumericalError
 from kinsym.fourbar import batch as batch_mod
 from kinsym.fourbar import certify, engine, synthesize, synthesize_batch
 from kinsym.fourbar.kernels import mp_context
+from tests._proof_reference import FOLD, reference_count, sturm_count
 
-FOLD = 0.5176549492678945  # rho of a fold on Dudita's range (two points merge)
 TINY = (0.1, (-1e-24, 3.6999999999999996e-25), 40)
-
-
-def sturm_count(r) -> int:
-    """Distinct real roots of the exact polynomial r (highest first) by a
-    Sturm sequence in exact rationals (independent of root isolation)."""
-    p = flint.fmpq_poly(list(reversed(r)))
-    seq = [p, p.derivative()]
-    while seq[-1].degree() > 0:
-        seq.append(-(seq[-2] % seq[-1]))
-    seq = [s for s in seq if s != 0]
-    lead = [s[s.degree()] for s in seq]
-
-    def changes(signs):
-        signs = [v for v in signs if v != 0]
-        return sum(1 for a, b in zip(signs, signs[1:], strict=False)
-                   if (a > 0) != (b > 0))
-
-    at_minus = changes([v if s.degree() % 2 == 0 else -v
-                        for s, v in zip(seq, lead, strict=True)])
-    return at_minus - changes(lead)
-
-
-def reference_count(rho, phi1_deg, n, dps=400) -> int:
-    """Sturm count of the exact octic of the moments at ``dps`` digits."""
-    with mp_context(dps) as ctx:
-        p1, p2 = engine._phi_mp(ctx, rho, *phi1_deg, n)
-        M = engine._moments_mp(ctx, p1, p2)
-    return sturm_count(certify.exact_octic(M))
 
 
 def test_sturm_reference_counts_a_known_octic():

@@ -48,9 +48,10 @@ REASONS = {
     ROOT_COUNT_MISMATCH: "proven real-root count differs from the distinct y "
     "polished (synthesize raises NumericalError here)",
     NON_FINITE: "a value of the optimum came out non-finite (flagged, not shown)",
-    UNDECIDED: "the real-root count stays undecided within the data's rounding "
-    "up to the precision cap (a double root at a fold, or a range too narrow "
-    "to resolve; synthesize raises NumericalError here)",
+    UNDECIDED: "the high-precision rerun refused the case: the real-root count "
+    "stays undecided within the data's rounding up to the precision cap (a "
+    "double root at a fold, or a range too narrow to resolve), or another "
+    "numerical refusal (synthesize raises NumericalError with the reason)",
 }
 
 

@@ -50,12 +50,22 @@ def flint_prec(bits: int):
     """FLINT's arb precision at ``bits`` for the enclosed block, restored after.
 
     python-flint (0.9) keeps one process-wide precision and no local context,
-    so kinsym sets it here only, under one lock, for the shortest blocks."""
+    so kinsym sets it here only, under one lock, for the shortest blocks. A
+    block during which another thread changed it is refused (its balls stay
+    rigorous, but its midpoint arithmetic may have run at another precision).
+    """
+    bits = int(bits)
     with _FLINT_LOCK:
         old = flint.ctx.prec
-        flint.ctx.prec = int(bits)
+        flint.ctx.prec = bits
         try:
             yield
+            if flint.ctx.prec != bits:
+                raise NumericalError(
+                    "another thread changed FLINT's process-wide precision "
+                    f"(flint.ctx.prec) to {flint.ctx.prec} while kinsym computed "
+                    f"at {bits} bits; allowed: no FLINT precision changes during "
+                    "a kinsym call")
         finally:
             flint.ctx.prec = old
 

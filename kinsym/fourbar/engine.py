@@ -112,8 +112,9 @@ class Solution:
     n_complex: np.ndarray  # proven non-real roots
     n_distinct: np.ndarray  # distinct y among the polished points, compared at
     # the case's own precision (equals n_real when every root gave its point)
-    undecided: np.ndarray  # bool: failed because no precision up to the cap
-    # proved the count (not a degenerate data set)
+    undecided: np.ndarray  # bool: failed for a reason other than an octic
+    # that vanishes identically (e.g. no precision up to the cap proved the
+    # count); notes say which
     certificates: dict = field(default_factory=dict)  # case -> Certificate
     notes: dict = field(default_factory=dict)  # case -> list[str]
 
@@ -833,7 +834,7 @@ def solve(rho, lo, hi, n: int, digits: int | None = None) -> Solution:
                 float(rho[i]), float(lo[i]), float(hi[i]), n, target)
         except NumericalError as exc:
             failed[i], n_real[i], n_dist[i] = True, 0, 0
-            undecided[i] = "not decided" in str(exc)
+            undecided[i] = "vanishes identically" not in str(exc)
             notes[int(i)] = [str(exc)]
             continue
         n_dist[i] = nd
