@@ -13,7 +13,8 @@ why). A case's result depends on its own data only, never on its batch-mates.
 
 Chunks bound memory and may run on several threads (numpy releases the GIL
 in its loops; FLINT's precision is set under a lock, mpmath works in a
-local context per case).
+local context per case). Every reduction runs in a fixed order per case, so
+answers are bit-identical for every chunk size and thread count.
 """
 
 from __future__ import annotations

@@ -16,6 +16,14 @@ rationals; scaled by a common power of two they are integers, and the octic,
 homogeneous of degree 6 in them, is an exact integer polynomial (``fmpz_mpoly``
 evaluation of the derived coefficients). ``arb_fmpz_poly_complex_roots``
 isolates every root in disjoint balls, the real ones with zero imaginary part.
+
+Over the moments' balls (the high-precision path from the data). The data's
+moments are Arb balls, not numbers: the count must hold for every octic within
+them. The midpoints' octic is isolated exactly; the change of each coefficient
+within the balls is bounded exactly by the |coefficient| octic (``ball_octic``);
+Weierstrass discs around the isolated roots, widened by those bounds, prove the
+count when they stay disjoint (``isolate_balls``). Otherwise the caller raises
+the data's precision.
 """
 
 from __future__ import annotations

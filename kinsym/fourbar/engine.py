@@ -10,8 +10,11 @@ decide (discs that overlap, a residual, a count or a kind in doubt) reruns the
 whole pipeline from the data at higher precision, and says why.
 
 ``synthesize`` calls it with one case, ``synthesize_batch`` with many. The
-high-precision path (``digits``) computes in a local mpmath context; nothing
-process-wide changes.
+high-precision path (``digits``) computes the data and moments as Arb balls
+and proves the count for every octic within them, raising the data's
+precision until it holds (or refusing at a cap); mpmath works in a local
+context. FLINT's arb precision is process-wide in python-flint: kinsym sets it
+only inside ``certify.flint_prec`` blocks and restores it.
 """
 
 from __future__ import annotations
