@@ -48,13 +48,13 @@ def test_ball_bound_holds_at_the_corners():
             for b in balls]
     r, E = certify.ball_octic(wide)
     parts = [(b.mid().man_exp(), b.rad().man_exp()) for b in wide]
-    e0 = min(int(e) for (m, e), (rm, re) in parts for e in (
-        [e] if m else []) + ([re] if rm else []))
+    e0 = min(int(e) for (m, e), _ in parts if m)  # ball_octic's scale
     rng = random.Random(5)
     for _ in range(8):
         pick = []
-        for (m, e), (rm, re) in parts:
-            mid, rad = int(m) << (int(e) - e0), int(rm) << (int(re) - e0)
+        for (m, e), (rm, re) in parts:  # a corner (rounded inward) of each ball
+            mid = int(m) << (int(e) - e0)
+            rad = int(rm) << (int(re) - e0) if re >= e0 else int(rm) >> (e0 - int(re))
             pick.append(flint.fmpz(mid + rng.choice((-1, 1)) * rad))
         got = [p(*pick) for p in certify._mpolys()]
         assert all(abs(g - v) <= bound for g, v, bound in zip(got, r, E, strict=True))

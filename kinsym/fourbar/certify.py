@@ -506,11 +506,12 @@ def ball_octic(balls) -> tuple[list[flint.fmpz], list[flint.fmpz]]:
         m, e = (int(t) for t in b.mid().man_exp())
         rm, re = (int(t) for t in b.rad().man_exp())
         parts.append((m, e, rm, re))
-    exps = [e for m, e, _, _ in parts if m] + [re for _, _, rm, re in parts if rm]
-    e0 = min(exps, default=0)
+    # the midpoints' scale; a radius finer than it is rounded up to it (a
+    # wider ball, smaller integers)
+    e0 = min((e for m, e, _, _ in parts if m), default=0)
     mid = [flint.fmpz(m << (e - e0)) if m else flint.fmpz(0) for m, e, _, _ in parts]
-    rad = [flint.fmpz(rm << (re - e0)) if rm else flint.fmpz(0)
-           for _, _, rm, re in parts]
+    rad = [flint.fmpz(0) if not rm else flint.fmpz(rm << (re - e0)) if re >= e0
+           else flint.fmpz(-((-rm) >> (e0 - re))) for _, _, rm, re in parts]
     r = [p(*mid) for p in _mpolys()]
     amid = [abs(v) for v in mid]
     up = [a + d for a, d in zip(amid, rad, strict=True)]

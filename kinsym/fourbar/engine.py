@@ -683,18 +683,20 @@ def proof_digits_cap(work: int, n: int) -> int:
     return max(4 * work, min(PROOF_DIGITS_MAX, PROOF_BUDGET // n))
 
 
-def _proven_data(rho, lo, hi, n, work):
+def _proven_data(ctx, rho, lo, hi, n):
     """Data, moments and the proof of the octic's real-root count for every
-    moment vector within the moments' balls: the data's precision doubles
-    until the proof holds, up to :func:`proof_digits_cap`, then refuses.
-    Returns (dps, W, M, (roots, radii, r0 == 0), notes)."""
-    dps, cap, notes = work + 10, proof_digits_cap(work + 10, n), []
+    moment vector within the moments' balls: the data's precision (the local
+    context's, raised in place) doubles until the proof holds, up to
+    :func:`proof_digits_cap`, then refuses. Returns (W, M, (roots, radii,
+    r0 == 0), notes)."""
+    dps, notes = ctx.dps, []
+    cap = proof_digits_cap(dps, n)
     while True:
-        with mp_context(dps) as ctx:
-            W, M, balls = _data_moments_hp(ctx, rho, lo, hi, n)
+        ctx.dps = dps
+        W, M, balls = _data_moments_hp(ctx, rho, lo, hi, n)
         got = certify.isolate_balls(balls, int(3.4 * dps) + 64)
         if got is not None:
-            return dps, W, M, got, notes
+            return W, M, got, notes
         if dps >= cap:
             raise NumericalError(
                 f"the octic's real-root count is not decided by the data of "
@@ -722,9 +724,9 @@ def same_tol(y_roots) -> float:
 
 def _solve_mp_once(rho, lo, hi, n, digits, work):
     k = kernels("mpctx")
-    dps, W, M, (roots, radii, r0z), notes = _proven_data(rho, lo, hi, n, work)
-    cert = certify.certify_balls(roots, radii, r0z, M)
-    with mp_context(dps) as ctx:
+    with mp_context(work + 10) as ctx:
+        W, M, (roots, radii, r0z), notes = _proven_data(ctx, rho, lo, hi, n)
+        cert = certify.certify_balls(roots, radii, r0z, M)
         real = sorted((_to_mpf(ctx, t.real) for t, _m in roots
                        if t.imag == 0))
         tol = same_tol(real)
