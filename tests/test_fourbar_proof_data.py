@@ -100,11 +100,14 @@ def test_a_data_point_at_phi1_zero_is_exact_data(cli):
 
 
 @pytest.mark.parametrize("width", [1e-20, 1e-60])
-def test_tiny_symmetric_range_is_solved(width):
+def test_tiny_symmetric_range_is_solved(width, cli):
     ref = reference_count(0.46, (-width, width), 40, dps=1200)
     for digits in (None, 50):
         res = synthesize(0.46, (-width, width), 40, digits=digits)
         assert res.certificate.n_real == ref == len(res.critical_points)
+    code, out, err = cli(["fourbar", "--rho", "0.46", "--phi1", f"{-width!r}",
+                          f"{width!r}"])
+    assert code == 0 and err == "" and "kind" in out
 
 
 def test_proof_cap_follows_the_data_size():
