@@ -303,7 +303,9 @@ def exact_discs(M, shift: np.ndarray):
     only the data shift (9,) as the coefficient box: proves counts that the
     float octic's rounding could not. None when FLINT finds a multiple root
     or a degree below 8."""
-    degree, roots, _ = isolate(M)
+    # at the caller's FLINT precision (the float route never sets it): the
+    # isolation is proven at any precision, only the centres' accuracy varies
+    degree, roots, _ = isolate(M, None)
     if degree != 8 or any(m != 1 for _, m in roots):
         return None
     z = [complex(float(t.real.mid()), 0.0) for t, _ in roots if t.imag == 0]
@@ -363,15 +365,20 @@ def exact_octic(M) -> list[flint.fmpq]:
     return [flint.fmpq(v * 2**s) if s >= 0 else flint.fmpq(v, 2**-s) for v in ints]
 
 
-def isolate(M, prec_bits: int = 128):
-    """Every root of the exact octic: (degree, [(acb, multiplicity)], r0 == 0)."""
+def isolate(M, prec_bits: int | None = 128):
+    """Every root of the exact octic: (degree, [(acb, multiplicity)], r0 == 0),
+    the roots to about ``prec_bits`` (None: FLINT's current precision, left
+    alone)."""
     ints, _ = _integer_octic(M)
     poly = flint.fmpz_poly(list(reversed(ints)))  # FLINT wants low -> high
     if poly.degree() < 1:
         raise NumericalError("the octic vanishes identically for this data set "
                              "(degenerate data: cannot certify)")
-    with flint_prec(prec_bits):
+    if prec_bits is None:
         roots = poly.complex_roots()
+    else:
+        with flint_prec(prec_bits):
+            roots = poly.complex_roots()
     return poly.degree(), roots, ints[-1] == 0
 
 
