@@ -219,18 +219,21 @@ def test_counts_of_tiny_ranges_and_near_folds_are_those_of_400_digits():
     from tests._proof_reference import reference_count
 
     k = max(12, int(os.environ.get("KINSYM_AGREEMENT_CASES", "200")) // 16)
-    for rho, rng_, n in _tiny_and_fold_problems(k):
+    cases, refused = _tiny_and_fold_problems(k), 0
+    for rho, rng_, n in cases:
         ref = reference_count(rho, rng_, n)
         for digits in (None, 50):
             try:
                 res = synthesize(rho, rng_, n, digits=digits)
             except NumericalError as exc:
                 assert "not decided" in str(exc), (rho, rng_, n, digits)
+                refused += 1
                 continue
             assert res.certificate.n_real == ref, (rho, rng_, n, digits)
             assert len(res.critical_points) == ref, (rho, rng_, n, digits)
         b = synthesize_batch([rho], rng_[0], rng_[1], n)
         assert b.n_real[0] == ref or b.reason[0] == batch_mod.UNDECIDED, (rho, rng_)
+    assert refused <= len(cases) // 4  # refusals are the exception
 
 
 def test_kinsym_leaves_flint_precision_as_it_found_it():

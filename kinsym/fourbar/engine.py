@@ -722,10 +722,11 @@ def same_tol(y_roots) -> float:
     return min([SAME_POINT] + [g / 4 for g in gaps])
 
 
-def _solve_mp_once(rho, lo, hi, n, digits, work):
+def _solve_mp_once(rho, lo, hi, n, digits, work, start=0):
     k = kernels("mpctx")
-    with mp_context(work + 10) as ctx:
+    with mp_context(max(work + 10, start)) as ctx:
         W, M, (roots, radii, r0z), notes = _proven_data(ctx, rho, lo, hi, n)
+        proven_dps = ctx.dps
         cert = certify.certify_balls(roots, radii, r0z, M)
         real = sorted((_to_mpf(ctx, t.real) for t, _m in roots
                        if t.imag == 0))
@@ -763,7 +764,7 @@ def _solve_mp_once(rho, lo, hi, n, digits, work):
         octic = [float(v) for v in certify.exact_octic(M)]
         moms = [float(v) for v in M]
         return (out, cert, octic, moms, all_ok and distinct == cert.n_real,
-                distinct, notes)
+                distinct, notes, proven_dps)
 
 
 def solve_mp(rho: float, lo: float, hi: float, n: int, digits: int):
@@ -773,7 +774,9 @@ def solve_mp(rho: float, lo: float, hi: float, n: int, digits: int):
     guard = guard_digits(rho)
     notes = []
     for attempt in range(3):
-        rows, cert, octic, moms, ok, distinct, nt = _solve_mp_once(
+        # a retry recomputes the data from the new working digits, so that
+        # the proof's own precision rises with them
+        rows, cert, octic, moms, ok, distinct, nt, _dps = _solve_mp_once(
             rho, lo, hi, n, digits, digits + guard)
         notes += [t for t in nt if t not in notes]
         if ok:
