@@ -46,7 +46,7 @@ def test_ball_bound_holds_at_the_corners():
         _W, _M, balls = engine._data_moments_hp(ctx, 0.46, -40.0, 31.1918, 40)
     wide = [flint.arb(b.mid(), b.rad() * 2**60 + abs(b.mid()) * 2.0**-30)
             for b in balls]
-    r, E = certify.ball_octic(wide)
+    r, E, _e = certify.ball_octic(wide)
     parts = [(b.mid().man_exp(), b.rad().man_exp()) for b in wide]
     e0 = min(int(e) for (m, e), _ in parts if m)  # ball_octic's scale
     rng = random.Random(5)

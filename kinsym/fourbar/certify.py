@@ -502,10 +502,10 @@ def _mpolys_abs():
             for P in _octic_terms_int()]
 
 
-def ball_octic(balls) -> tuple[list[flint.fmpz], list[flint.fmpz]]:
+def ball_octic(balls) -> tuple[list[flint.fmpz], list[flint.fmpz], int]:
     """The octic of the moment balls' midpoints and a bound on its change
-    within the balls, both exact and in one scale 2^(6 e): (r8..r0, E8..E0)
-    with |r_k(M) - r_k(mid)| <= E_k for every M in the balls. E_k is the
+    within the balls, both exact and in one scale 2^(6 e): (r8..r0, E8..E0,
+    e) with |r_k(M) - r_k(mid)| <= E_k for every M in the balls. E_k is the
     |coefficient| octic at |mid| + rad minus the same at |mid|: every
     monomial's change is at most that of its bound (rigorous to all orders)."""
     parts = []
@@ -523,7 +523,7 @@ def ball_octic(balls) -> tuple[list[flint.fmpz], list[flint.fmpz]]:
     amid = [abs(v) for v in mid]
     up = [a + d for a, d in zip(amid, rad, strict=True)]
     E = [p(*up) - p(*amid) for p in _mpolys_abs()]
-    return r, E
+    return r, E, e0
 
 
 def _disc_radii(r, E, roots, bits: int):
@@ -542,6 +542,11 @@ def _disc_radii(r, E, roots, bits: int):
         lead = abs(rc[0]) - ec[0]
         if not lead > 0:
             return None
+        m = len(z)
+        dist = [[None] * m for _ in range(m)]
+        for i in range(m):
+            for j in range(i + 1, m):
+                dist[i][j] = dist[j][i] = abs(z[i] - z[j])
         rad = []
         for i, zi in enumerate(z):
             pv, az, box = C(0), abs(zi), A(0)
@@ -549,9 +554,9 @@ def _disc_radii(r, E, roots, bits: int):
                 pv = pv * zi + rk
                 box = box * az + ek
             den = lead
-            for j, zj in enumerate(z):
+            for j in range(m):
                 if j != i:
-                    den *= abs(zi - zj)
+                    den *= dist[i][j]
             if not den > 0:
                 return None
             w = 8 * (abs(pv) + box) / den
@@ -561,8 +566,8 @@ def _disc_radii(r, E, roots, bits: int):
         for i, zi in enumerate(z):
             if roots[i].imag != 0 and not abs(zi.imag) > rad[i]:
                 return None
-            for j in range(i + 1, len(z)):
-                if not abs(zi - z[j]) > rad[i] + rad[j]:
+            for j in range(i + 1, m):
+                if not dist[i][j] > rad[i] + rad[j]:
                     return None
         return [_float_up(w) for w in rad]
 
@@ -586,10 +591,10 @@ def isolate_balls(balls, bits: int):
     ``balls`` (10): isolate the exact octic of the midpoints, then check that
     its root discs, widened by the coefficients' change within the balls,
     stay disjoint. Returns (roots [(acb, 1)] of the midpoint octic, radii,
-    r0 == 0), or None when the balls are too wide to decide (a degree that
-    may drop, a multiple root, discs that meet): the data need more
-    precision."""
-    r, E = ball_octic(balls)
+    r0 == 0, that octic r8..r0 as floats), or None when the balls are too
+    wide to decide (a degree that may drop, a multiple root, discs that
+    meet): the data need more precision."""
+    r, E, e0 = ball_octic(balls)
     poly = flint.fmpz_poly(list(reversed(r)))
     if poly.degree() != 8 or abs(r[0]) <= E[0]:
         return None
@@ -600,7 +605,10 @@ def isolate_balls(balls, bits: int):
     rad = _disc_radii(r, E, [t for t, _ in roots], bits)
     if rad is None:
         return None
-    return roots, rad, r[-1] == 0 and E[-1] == 0
+    s = 6 * e0
+    octic = [float(flint.fmpq(v * 2**s) if s >= 0 else flint.fmpq(v, 2**-s))
+             for v in r]
+    return roots, rad, r[-1] == 0 and E[-1] == 0, octic
 
 
 def certify_balls(roots, rad, r0_zero: bool, M) -> Certificate:

@@ -688,7 +688,7 @@ def _proven_data(ctx, rho, lo, hi, n):
     moment vector within the moments' balls: the data's precision (the local
     context's, raised in place) doubles until the proof holds, up to
     :func:`proof_digits_cap`, then refuses. Returns (W, M, (roots, radii,
-    r0 == 0), notes)."""
+    r0 == 0, octic floats), notes)."""
     dps, notes = ctx.dps, []
     cap = proof_digits_cap(dps, n)
     while True:
@@ -725,7 +725,7 @@ def same_tol(y_roots) -> float:
 def _solve_mp_once(rho, lo, hi, n, digits, work, start=0):
     k = kernels("mpctx")
     with mp_context(max(work + 10, start)) as ctx:
-        W, M, (roots, radii, r0z), notes = _proven_data(ctx, rho, lo, hi, n)
+        W, M, (roots, radii, r0z, octic), notes = _proven_data(ctx, rho, lo, hi, n)
         proven_dps = ctx.dps
         cert = certify.certify_balls(roots, radii, r0z, M)
         real = sorted((_to_mpf(ctx, t.real) for t, _m in roots
@@ -761,7 +761,6 @@ def _solve_mp_once(rho, lo, hi, n, digits, work, start=0):
             out.append((x, y, float(res), float(z), float(mid - rad),
                         float(mid + rad), not ok, ctx.nstr(x, digits),
                         ctx.nstr(y, digits)))
-        octic = [float(v) for v in certify.exact_octic(M)]
         moms = [float(v) for v in M]
         return (out, cert, octic, moms, all_ok and distinct == cert.n_real,
                 distinct, notes, proven_dps)
