@@ -16,12 +16,21 @@ rationals; scaled by a common power of two they are integers, and the octic,
 homogeneous of degree 6 in them, is an exact integer polynomial (``fmpz_mpoly``
 evaluation of the derived coefficients). ``arb_fmpz_poly_complex_roots``
 isolates every root in disjoint balls, the real ones with zero imaginary part.
+
+Over the moments' balls (the high-precision path from the data). The data's
+moments are Arb balls, not numbers: the count must hold for every octic within
+them. The midpoints' octic is isolated exactly; the change of each coefficient
+within the balls is bounded exactly by the |coefficient| octic (``ball_octic``);
+Weierstrass discs around the isolated roots, widened by those bounds, prove the
+count when they stay disjoint (``isolate_balls``). Otherwise the caller raises
+the data's precision.
 """
 
 from __future__ import annotations
 
 import math
 import threading
+from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import cache
 
@@ -40,8 +49,33 @@ DISCS = "inclusion discs (float64 octic with a rigorous error bound)"
 EXACT = "exact isolation (flint arb_fmpz_poly_complex_roots on the exact octic " \
     "of the high-precision moments)"
 _U = 2.0**-53
-_FLINT_LOCK = threading.Lock()  # flint.ctx.prec is process-wide: set under a lock
+_FLINT_LOCK = threading.RLock()  # flint.ctx.prec is process-wide: set under a lock
 SNAP = 1e-7  # |Im z| / (1 + |z|) below this: the disc is centred on the axis
+
+
+@contextmanager
+def flint_prec(bits: int):
+    """FLINT's arb precision at ``bits`` for the enclosed block, restored after.
+
+    python-flint (0.9) keeps one process-wide precision and no local context,
+    so kinsym sets it here only, under one lock, for the shortest blocks. A
+    block during which another thread changed it is refused (its balls stay
+    rigorous, but its midpoint arithmetic may have run at another precision).
+    """
+    bits = int(bits)
+    with _FLINT_LOCK:
+        old = flint.ctx.prec
+        flint.ctx.prec = bits
+        try:
+            yield
+            if flint.ctx.prec != bits:
+                raise NumericalError(
+                    "another thread changed FLINT's process-wide precision "
+                    f"(flint.ctx.prec) to {flint.ctx.prec} while kinsym computed "
+                    f"at {bits} bits; allowed: no FLINT precision changes during "
+                    "a kinsym call")
+        finally:
+            flint.ctx.prec = old
 
 
 # --------------------------------------------------------------------------
@@ -158,18 +192,27 @@ DATA_SAFETY = 4.0  # factor on the estimated effect of the data's rounding
 _LIFT = 2.0**20  # the moment shift is scaled up so that rounding cannot hide it
 
 
-def octic_with_bound(M: np.ndarray, dM: np.ndarray):
+def octic_with_bound(M: np.ndarray, dM: np.ndarray, box: np.ndarray | None = None):
     """The octic (9, c) from moments M (10, c), a bound E (9, c) on its
-    distance from the exact octic of M + dM, and the part S <= E of that
-    bound due to dM alone (the exact octic of M is within S of that of M + dM).
+    distance from the exact octic of the exact data, and the part S <= E of
+    that bound due to the data alone (the exact octic of M is within S of
+    that of the data).
 
     Each case is first scaled by a power of two (exact; the octic is
     homogeneous of degree 6, so its roots do not change); each coefficient's
     monomials are then evaluated with a fixed number of roundings and summed
     pairwise, so |fl(r) - r(M)| <= gamma_K times the same sum of |terms|
-    (rigorous). The shift dM (the data's rounding, estimated) moves r by
-    r(M + t dM) - r(M) over t to first order, t = 2^20; DATA_SAFETY times that
-    is added. Returns (r, E, S)."""
+    (rigorous). The data's rounding enters in one of two ways:
+
+    * ``box`` (10, c), a rigorous bound on |M - M_exact|: every monomial moves
+      by at most what the |coefficient| octic R+ (nonnegative coefficients)
+      gains from |M| to |M| + box, and R+ is convex along that ray, so
+      (R+(|M| + t box) - R+(|M|)) / t, t = 2^20, bounds it (rigorous);
+    * else ``dM``, a signed estimate of M_exact - M (extended precision):
+      r moves by r(M + t dM) - r(M) over t to first order; DATA_SAFETY times
+      that is added.
+
+    Returns (r, E, S)."""
     trip, pair, idx, coef, gamma = _monomial_table()
     with np.errstate(all="ignore"):
         big = np.max(np.abs(M), axis=0)
@@ -178,7 +221,12 @@ def octic_with_bound(M: np.ndarray, dM: np.ndarray):
         r, a1 = _octic_terms(Ms.T, trip, pair, idx, coef)
         rounding = 3 * gamma * a1 + 2.0**-1000 * np.abs(coef).sum(axis=1)
         shift = np.zeros_like(r)
-        if np.any(dMs):
+        if box is not None:
+            bs = np.ldexp(np.asarray(box, dtype=float), -e)
+            _r2, a2 = _octic_terms((np.abs(Ms) + _LIFT * bs).T, trip, pair, idx,
+                                   coef)
+            shift = (a2 - a1 + 3 * gamma * (a1 + a2)) / _LIFT
+        elif np.any(dMs):
             r1, a2 = _octic_terms((Ms + _LIFT * dMs).T, trip, pair, idx, coef)
             shift = DATA_SAFETY * (np.abs(r1 - r) + 3 * gamma * (a1 + a2)) / _LIFT
         up = 6 * e[:, None]
@@ -255,7 +303,9 @@ def exact_discs(M, shift: np.ndarray):
     only the data shift (9,) as the coefficient box: proves counts that the
     float octic's rounding could not. None when FLINT finds a multiple root
     or a degree below 8."""
-    degree, roots, _ = isolate(M)
+    # at the caller's FLINT precision (the float route never sets it): the
+    # isolation is proven at any precision, only the centres' accuracy varies
+    degree, roots, _ = isolate(M, None)
     if degree != 8 or any(m != 1 for _, m in roots):
         return None
     z = [complex(float(t.real.mid()), 0.0) for t, _ in roots if t.imag == 0]
@@ -315,20 +365,20 @@ def exact_octic(M) -> list[flint.fmpq]:
     return [flint.fmpq(v * 2**s) if s >= 0 else flint.fmpq(v, 2**-s) for v in ints]
 
 
-def isolate(M, prec_bits: int = 128):
-    """Every root of the exact octic: (degree, [(acb, multiplicity)], r0 == 0)."""
+def isolate(M, prec_bits: int | None = 128):
+    """Every root of the exact octic: (degree, [(acb, multiplicity)], r0 == 0),
+    the roots to about ``prec_bits`` (None: FLINT's current precision, left
+    alone)."""
     ints, _ = _integer_octic(M)
     poly = flint.fmpz_poly(list(reversed(ints)))  # FLINT wants low -> high
     if poly.degree() < 1:
         raise NumericalError("the octic vanishes identically for this data set "
                              "(degenerate data: cannot certify)")
-    with _FLINT_LOCK:
-        old = flint.ctx.prec
-        try:
-            flint.ctx.prec = prec_bits
+    if prec_bits is None:
+        roots = poly.complex_roots()
+    else:
+        with flint_prec(prec_bits):
             roots = poly.complex_roots()
-        finally:
-            flint.ctx.prec = old
     return poly.degree(), roots, ints[-1] == 0
 
 
@@ -433,3 +483,149 @@ def certify_octic(M, prec_bits: int = 128) -> Certificate:
     NumericalError if FLINT cannot (it raises only for a zero polynomial)."""
     degree, roots, r0_zero = isolate(M, prec_bits)
     return certify_from_roots(degree, roots, r0_zero, M)
+
+
+# --------------------------------------------------------------------------
+# exact route over balls of moments (the high-precision path from the data)
+
+BALLS = "exact isolation (flint arb_fmpz_poly_complex_roots) of the octic of " \
+    "the moment balls' midpoints, with inclusion discs that hold for every " \
+    "octic within the balls"
+
+
+@cache
+def _mpolys_abs():
+    """r8..r0 with |coefficients|: increasing in each |moment|."""
+    names = tuple(str(s) for s in moment_symbols())
+    ctx = flint.fmpz_mpoly_ctx.get(names, "lex")
+    return [ctx.from_dict({k: abs(v) for k, v in P.items()})
+            for P in _octic_terms_int()]
+
+
+def ball_octic(balls) -> tuple[list[flint.fmpz], list[flint.fmpz], int]:
+    """The octic of the moment balls' midpoints and a bound on its change
+    within the balls, both exact and in one scale 2^(6 e): (r8..r0, E8..E0,
+    e) with |r_k(M) - r_k(mid)| <= E_k for every M in the balls. E_k is the
+    |coefficient| octic at |mid| + rad minus the same at |mid|: every
+    monomial's change is at most that of its bound (rigorous to all orders)."""
+    parts = []
+    for b in balls:
+        m, e = (int(t) for t in b.mid().man_exp())
+        rm, re = (int(t) for t in b.rad().man_exp())
+        parts.append((m, e, rm, re))
+    # the midpoints' scale; a radius finer than it is rounded up to it (a
+    # wider ball, smaller integers)
+    e0 = min((e for m, e, _, _ in parts if m), default=0)
+    mid = [flint.fmpz(m << (e - e0)) if m else flint.fmpz(0) for m, e, _, _ in parts]
+    rad = [flint.fmpz(0) if not rm else flint.fmpz(rm << (re - e0)) if re >= e0
+           else flint.fmpz(-((-rm) >> (e0 - re))) for _, _, rm, re in parts]
+    r = [p(*mid) for p in _mpolys()]
+    amid = [abs(v) for v in mid]
+    up = [a + d for a, d in zip(amid, rad, strict=True)]
+    E = [p(*up) - p(*amid) for p in _mpolys_abs()]
+    return r, E, e0
+
+
+def _disc_radii(r, E, roots, bits: int):
+    """Weierstrass discs |z - z_i| <= 8 |q(z_i)| / (|q8| prod |z_i - z_j|)
+    around the centres z_i of ``roots`` for every q with |q_k - r_k| <= E_k,
+    in Arb at ``bits``: balls that hold the radii (float upper bounds), or
+    None when the discs are not certainly disjoint, or a non-real centre's
+    disc may meet the real axis. Otherwise each disc holds exactly one root
+    of every such q, real iff its centre is (a real-centred disc is its own
+    mirror image)."""
+    A, C = flint.arb, flint.acb
+    with flint_prec(bits):
+        rc = [A(v) for v in r]
+        ec = [A(v) for v in E]
+        z = [C(t.real.mid(), t.imag.mid() if t.imag != 0 else 0) for t in roots]
+        lead = abs(rc[0]) - ec[0]
+        if not lead > 0:
+            return None
+        m = len(z)
+        dist = [[None] * m for _ in range(m)]
+        for i in range(m):
+            for j in range(i + 1, m):
+                dist[i][j] = dist[j][i] = abs(z[i] - z[j])
+        rad = []
+        for i, zi in enumerate(z):
+            pv, az, box = C(0), abs(zi), A(0)
+            for rk, ek in zip(rc, ec, strict=True):
+                pv = pv * zi + rk
+                box = box * az + ek
+            den = lead
+            for j in range(m):
+                if j != i:
+                    den *= dist[i][j]
+            if not den > 0:
+                return None
+            w = 8 * (abs(pv) + box) / den
+            if not w.is_finite():
+                return None
+            rad.append(w)
+        for i, zi in enumerate(z):
+            if roots[i].imag != 0 and not abs(zi.imag) > rad[i]:
+                return None
+            for j in range(i + 1, m):
+                if not dist[i][j] > rad[i] + rad[j]:
+                    return None
+        return [_float_up(w) for w in rad]
+
+
+def _float_up(w) -> float:
+    """An upper bound of the ball w >= 0 as a float (inf if it overflows)."""
+    m, e = (int(t) for t in w.upper().man_exp())  # exact: arb_get_ubound_arf
+    if m <= 0:
+        return 0.0
+    # m has at most a few hundred bits: keep the top 53, rounded up
+    shift = max(0, m.bit_length() - 53)
+    top = -(-m >> shift) if shift else m
+    try:
+        return math.nextafter(math.ldexp(float(top), e + shift), math.inf)
+    except OverflowError:
+        return math.inf
+
+
+def isolate_balls(balls, bits: int):
+    """Prove the octic's real-root count for every moment vector in the Arb
+    ``balls`` (10): isolate the exact octic of the midpoints, then check that
+    its root discs, widened by the coefficients' change within the balls,
+    stay disjoint. Returns (roots [(acb, 1)] of the midpoint octic, radii,
+    r0 == 0, that octic r8..r0 as floats), or None when the balls are too
+    wide to decide (a degree that may drop, a multiple root, discs that
+    meet): the data need more precision."""
+    r, E, e0 = ball_octic(balls)
+    poly = flint.fmpz_poly(list(reversed(r)))
+    if poly.degree() != 8 or abs(r[0]) <= E[0]:
+        return None
+    with flint_prec(bits):
+        roots = poly.complex_roots()
+    if len(roots) != 8 or any(m != 1 for _, m in roots):
+        return None
+    rad = _disc_radii(r, E, [t for t, _ in roots], bits)
+    if rad is None:
+        return None
+    s = 6 * e0
+    octic = [float(flint.fmpq(v * 2**s) if s >= 0 else flint.fmpq(v, 2**-s))
+             for v in r]
+    return roots, rad, r[-1] == 0 and E[-1] == 0, octic
+
+
+def certify_balls(roots, rad, r0_zero: bool, M) -> Certificate:
+    """Certificate of :func:`isolate_balls`: the real roots' intervals are
+    their discs on the axis, rounded outward."""
+    real, n_complex = [], 0
+    for (root, _m), w in zip(roots, rad, strict=True):
+        if root.imag == 0:
+            c = float(root.real.mid())
+            down = math.nextafter(c - w * (1 + 2.0**-50), -math.inf)
+            up = math.nextafter(c + w * (1 + 2.0**-50), math.inf)
+            real.append((math.nextafter(down, -math.inf),
+                         math.nextafter(up, math.inf), 1))
+        else:
+            n_complex += 1
+    real.sort()
+    return Certificate(method=BALLS, degree=8, n_real=len(real),
+                       n_complex=n_complex, intervals=real, r0_is_zero=r0_zero,
+                       complex_multiplicity=n_complex,
+                       origin_simple=origin_simple(M))
