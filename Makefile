@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
 
-.PHONY: setup test test-steps figures notebooks reproduce lab bench lint clean
+.PHONY: setup test test-steps figures notebooks derived reproduce lab bench lint clean
 
 # nbval, non-lax: every committed output of an executed cell must be what the
 # current code prints (volatile parts sanitized); unexecuted cells only run.
@@ -42,6 +42,11 @@ figures: $(STAMP)
 	$(PY) scripts/notebooks.py
 
 notebooks: figures
+
+# regenerate kinsym/_derived/ (the shipped derivations) from a fresh, proven
+# derivation; a test fails while they differ from it
+derived: $(STAMP)
+	$(PY) scripts/derive_shipped.py
 
 reproduce: $(STAMP)
 	$(PY) scripts/timed.py reproduce -- $(PY) scripts/reproduce.py
