@@ -112,7 +112,7 @@ def run_all(quick: bool) -> dict:
     print("64-start BFGS ...", flush=True)
     rep["multistart"] = measure(multistart, repeats=max(3, reps // 2), min_time=0.0)
     ends = multistart()
-    gm = fast.critical_points[fast.global_minimum]
+    gm = fast.critical_points[fast.global_minimum_index]
     rep["multistart"]["found_global_minimum"] = any(
         abs(x - gm.x) < 1e-5 and abs(y - gm.y) < 1e-5 for x, y, _ in ends)
     print("synthesize(digits=50) ...", flush=True)

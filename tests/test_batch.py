@@ -28,7 +28,7 @@ def _cases(seed: int, n: int):
 def _check_against_synthesize(res, rho, lo, hi, n=40):
     for i in range(rho.size):
         s = synthesize(rho[i], (lo[i], hi[i]), n, digits=None)
-        g = s.global_minimum
+        g = s.global_minimum_index
         assert res.n_critical[i] == len(s.critical_points)
         assert res.n_minima[i] == sum(c.kind == "minimum" for c in s.critical_points)
         if g is None:
@@ -58,7 +58,8 @@ def test_random_cases_equal_synthesize():
 def test_dudita_global_minimum():
     res = synthesize_batch(0.46, -40.0, 31.1918, 40)
     s = synthesize(0.46, (-40.0, 31.1918), 40, digits=None)
-    cp = s.critical_points[s.global_minimum]
+    cp = s.critical_points[s.global_minimum_index]
+    assert s.global_minimum is cp and cp.kind == "minimum"
     assert res.n_real[0] == 4 and res.n_minima[0] == 2
     assert abs(res.x[0] - cp.x) < 1e-8 and abs(res.y[0] - cp.y) < 1e-8
 
@@ -85,7 +86,8 @@ def test_no_acceptable_minimum_is_flagged_not_nan():
     rho, lo, hi = np.array([0.46, 0.11]), np.array([-40.0, -40.8]), np.array(
         [31.1918, 78.63])
     res = synthesize_batch(rho, lo, hi, 40)
-    assert synthesize(0.11, (-40.8, 78.63), 40, digits=None).global_minimum is None
+    gm = synthesize(0.11, (-40.8, 78.63), 40, digits=None).global_minimum_index
+    assert gm is None
     assert list(res.valid) == [True, False]
     assert res.reason[1] == NO_ACCEPTABLE_MINIMUM
     assert res.x.mask[1] and np.isfinite(res.x.data).all()

@@ -64,7 +64,7 @@ def test_cells_match_synthesize(small, i, j):
     assert small.valid[i, j]
     res = synthesize(float(small.rho[i]), (float(small.lo_deg[i, j]),
                      float(small.hi_deg[i, j])), 40, digits=None)
-    cp = res.critical_points[res.global_minimum]
+    cp = res.critical_points[res.global_minimum_index]
     assert small.beta_deg[i, j] == pytest.approx(cp.beta_deg, abs=1e-6)
     assert small.a2[i, j] == pytest.approx(cp.a2, rel=1e-8)
     assert small.a3[i, j] == pytest.approx(cp.a3, rel=1e-8)
@@ -86,7 +86,7 @@ def test_masked_cell_has_reason_and_no_value():
     assert not d.valid[0, 1] and d.reason[0, 1] == "no_acceptable_minimum"
     assert d.valid[1, 0] and d.reason[1, 0] == "ok"
     res = synthesize(0.1, (-85.0, float(d.hi_deg[0, 1])), 40, digits=None)
-    assert res.global_minimum is None  # the scalar route agrees: nothing to show
+    assert res.global_minimum_index is None  # the scalar route agrees: nothing to show
     for q in QUANTITIES:
         v = d.quantity(q)
         assert v.mask[0, 1] and np.isfinite(v.data).all()

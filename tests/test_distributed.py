@@ -372,3 +372,28 @@ def test_a_peer_that_never_answers_is_one_line_error():
         for c in held:
             c.close()
         server.close()
+
+
+def test_the_readme_sweep_runs_on_the_cluster(cluster, tmp_path):
+    """The README's sweep snippet, as a reader runs it, at a small size: its
+    blocks equal the one-machine batch of the same cases, cell by cell."""
+    from kinsym.fourbar.batch import synthesize_batch
+    from tests._readme import python_block
+
+    code = python_block("synthesize_chunks")
+    for old, new in (('"tcp://HEAD:8786"', repr(cluster.address)),
+                     ("10**8, 10**6, 20_000", "40, 20, 7")):
+        assert old in code
+        code = code.replace(old, new)
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True,
+                         text=True, cwd=tmp_path, env=_env(), timeout=300)
+    assert res.returncode == 0, res.stderr
+    rng = np.random.default_rng(0)
+    for k in range(2):
+        rho = rng.uniform(0.3, 0.8, 20)
+        lo, hi = np.full(20, -40.0), rng.uniform(20.0, 45.0, 20)
+        ref = synthesize_batch(rho, lo, hi, 40)
+        got = np.load(tmp_path / "sweep" / f"{k:03d}.npz")
+        assert np.array_equal(got["valid"], ref.valid) and ref.valid.any()
+        assert np.array_equal(got["beta_deg"], ref.beta_deg.filled(0.0))
+        assert np.array_equal(got["a2"], ref.a2.filled(0.0))

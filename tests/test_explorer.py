@@ -26,12 +26,12 @@ def test_explore_is_consistent(rho, lo, hi, n):
         assert s.roots == sorted(s.roots) and len(s.roots) == len(
             {round(c.y, 9) for c in ref.critical_points})
         assert len(s.table) == 3 + len(ref.critical_points)
-        assert s.global_minimum == ref.global_minimum
+        assert s.global_minimum_index == ref.global_minimum_index
         if s.optimum is not None:
-            star = s.table[2 + s.global_minimum]
+            star = s.table[2 + s.global_minimum_index]
             assert "*" in star and f"{s.optimum.beta_deg:.3f}" in star
             assert s.optimum.beta_deg == pytest.approx(
-                ref.critical_points[ref.global_minimum].beta_deg, abs=1e-9)
+                ref.critical_points[ref.global_minimum_index].beta_deg, abs=1e-9)
             assert {"linkage", "errors", "octic"} <= set(s.figures)
             assert len(s.figures["linkage"].axes) == 2
         else:
@@ -44,7 +44,7 @@ def test_explore_is_consistent(rho, lo, hi, n):
 def test_explore_without_optimum_says_why():
     s = explore(0.1, -85.0, 79.3809722, 40)
     try:
-        assert s.global_minimum is None and s.optimum is None
+        assert s.global_minimum_index is None and s.optimum is None
         assert "no assemblable minimum" in s.note and "linkage" not in s.figures
         assert "octic" in s.figures
     finally:
@@ -66,7 +66,7 @@ def test_make_widgets_builds_and_redraws():
     with contextlib.redirect_stdout(io.StringIO()) as out:
         ex = make_widgets()
         assert ex.history == [(0.46, -40.0, 31.1918, 40)]
-        assert ex.last_state is not None and ex.last_state.global_minimum == 0
+        assert ex.last_state is not None and ex.last_state.global_minimum_index == 0
         ex.sliders["rho"].value = 0.6  # observer -> explore -> redraw
         assert ex.history[-1][0] == 0.6 and ex.last_state.rho == 0.6
         # hi follows acot(rho): acot(0.6) = 59.04 deg, less the margin

@@ -80,5 +80,5 @@ def test_hidden_real_cluster_is_found_by_every_path(rho, rng_deg, n):
     assert sorted((round(c.x, 6), round(c.y, 6)) for c in fast.critical_points) == key
     batch = synthesize_batch(rho, rng_deg[0], rng_deg[1], n=n)
     assert batch.n_real[0] == 4
-    g = ref.critical_points[ref.global_minimum]
+    g = ref.critical_points[ref.global_minimum_index]
     assert batch.valid[0] and abs(batch.x[0] - g.x) <= 1e-6 * (1 + abs(g.x))

@@ -181,10 +181,10 @@ def test_scalar_float_high_precision_and_batch_agree():
         assert fast.certificate.n_real == ref.certificate.n_real == batch.n_real[0]
         assert batch.n_critical[0] == len(ref.critical_points)
         assert batch.n_minima[0] == _kinds(ref).count("minimum")
-        assert fast.global_minimum == ref.global_minimum
-        if ref.global_minimum is not None:
-            cf = fast.critical_points[fast.global_minimum]
-            cr = ref.critical_points[ref.global_minimum]
+        assert fast.global_minimum_index == ref.global_minimum_index
+        if ref.global_minimum_index is not None:
+            cf = fast.critical_points[fast.global_minimum_index]
+            cr = ref.critical_points[ref.global_minimum_index]
             assert cf.x == pytest.approx(cr.x, rel=1e-6)
             assert batch.valid[0] and batch.x[0] == pytest.approx(cr.x, rel=1e-6)
         if batch.escalated[0]:

@@ -141,7 +141,7 @@ def test_table1_erms_ordering_and_fourth_linkage(golden_mp):
     assert "near_zero_coupler" in fourth.flags and not fourth.assemblable
     assert fourth.structural_error_rms_deg is None
     # the global minimum is linkage 3 (smallest error)
-    assert golden_mp.critical_points[golden_mp.global_minimum] is rows[2]
+    assert golden_mp.critical_points[golden_mp.global_minimum_index] is rows[2]
 
 
 def test_eq16_printed_octic_up_to_scale(golden_mp):

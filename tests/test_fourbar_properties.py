@@ -68,7 +68,7 @@ def _check_result(res, residual_tol) -> None:
         assert not (c.x == 0 and c.y == 0)
     zs = [c.z for c in res.critical_points]
     assert zs == sorted(zs)
-    g = res.global_minimum
+    g = res.global_minimum_index
     if g is not None:
         assert res.critical_points[g].kind == "minimum"
 

@@ -89,7 +89,7 @@ def _make(name, res, sb, drive):
         L = t2.linkage
         return S.plot_linkage_3d(L, L.theta0 + np.radians([-40.0, 0.0, 40.0]),
                                  name=None)[0]
-    cp = res.critical_points[res.global_minimum]
+    cp = res.critical_points[res.global_minimum_index]
     return R.plot_refined_errors(0.46, (-40.0, 31.1918), [
         ("design optimum", cp.x, cp.y), ("nearby", cp.x * 1.01, cp.y)],
         name=None)[0]

@@ -48,7 +48,7 @@ def test_cached_sensitivities_equal_fresh():
 
 
 def test_jacobian_matches_finite_differences(golden):
-    cp = golden.critical_points[golden.global_minimum]
+    cp = golden.critical_points[golden.global_minimum_index]
     phi1 = grid(*RANGE, 31)
     s = assembly_sign(cp.x, cp.y)
     e, J, _ = residual_and_jacobian([cp.x, cp.y], RHO, phi1, s)
@@ -62,7 +62,7 @@ def test_jacobian_matches_finite_differences(golden):
 
 
 def test_structural_optimum_reduces_rms_and_is_stationary(golden, refined):
-    g = golden.global_minimum
+    g = golden.global_minimum_index
     opt = refined[g]
     assert opt.converged
     assert opt.rms_after_deg < opt.rms_before_deg
@@ -85,7 +85,7 @@ def test_structural_optimum_reduces_rms_and_is_stationary(golden, refined):
 
 
 def test_every_assemblable_start_reaches_one_structural_optimum(golden, refined):
-    g = refined[golden.global_minimum]
+    g = refined[golden.global_minimum_index]
     for opt, cp in zip(refined, golden.critical_points, strict=True):
         if not cp.assemblable:
             assert opt.status == "start_not_assemblable"
@@ -117,7 +117,7 @@ def test_convergence_few_n():
 
 
 def test_minimax_lowers_max_error(golden, refined):
-    opt = refined[golden.global_minimum]
+    opt = refined[golden.global_minimum_index]
     mm = minimax(opt.x, opt.y, RHO, RANGE, n_eval=N_EVAL)
     assert mm.converged
     assert mm.max_after_deg <= opt.max_after_deg

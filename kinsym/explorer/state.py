@@ -24,14 +24,14 @@ class ExplorerState:
     result: FourBarSynthesis
     roots: list[float]  # distinct real roots y of the octic (16), ascending
     table: list[str]  # rows of FourBarSynthesis.table()
-    global_minimum: int | None  # index into result.critical_points
+    global_minimum_index: int | None  # index into result.critical_points
     figures: dict = field(default_factory=dict)  # name -> matplotlib Figure
     note: str = ""
 
     @property
     def optimum(self):
         """The global optimum's CriticalPoint, or None."""
-        i = self.global_minimum
+        i = self.global_minimum_index
         return None if i is None else self.result.critical_points[i]
 
     def close(self) -> None:
@@ -67,14 +67,14 @@ def explore(rho: float, lo: float, hi: float, n: int = 40, *,
     Raises InputError (from synthesize) for values outside those ranges.
     """
     res = synthesize(rho, (lo, hi), n, digits=digits)
-    gm = res.global_minimum
+    gm = res.global_minimum_index
     note = "" if gm is not None else ("no assemblable minimum over this range; "
                                       "no linkage drawn")
     state = ExplorerState(
         rho=res.problem.rho, lo_deg=res.problem.lo_deg, hi_deg=res.problem.hi_deg,
         n=res.problem.n, result=res,
         roots=_distinct([c.y for c in res.critical_points]),
-        table=res.table().splitlines(), global_minimum=gm, note=note)
+        table=res.table().splitlines(), global_minimum_index=gm, note=note)
     if draw:
         state.figures = _figures(state)
     return state

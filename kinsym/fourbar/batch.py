@@ -219,7 +219,7 @@ def synthesize_batch(rho, lo_deg, hi_deg, n: int = 40, *, chunk: int = CHUNK,
     Returns
     -------
     BatchResult; case i equals ``synthesize(rho[i], (lo[i], hi[i]), n,
-    digits=None).critical_points[global_minimum]`` where valid.
+    digits=None).critical_points[global_minimum_index]`` where valid.
     """
     rho, lo, hi, n = _validate(rho, lo_deg, hi_deg, n)
     chunk = check_int("chunk", chunk, 1)

@@ -267,7 +267,7 @@ def fahey_huston_readings(digits: int | None = None) -> list[dict]:
             if not c.assemblable:
                 continue
             out.append({"data": label, "index": i, "kind": c.kind,
-                        "global": i == res.global_minimum, "beta_deg": c.beta_deg,
+                        "global": i == res.global_minimum_index, "beta_deg": c.beta_deg,
                         "max_sub": max_error_over(c.x, c.y, d["rho"], lo_m, hi_m),
                         "max_full": max_error_over(c.x, c.y, d["rho"], *rng)})
     return out

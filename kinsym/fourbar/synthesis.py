@@ -88,12 +88,19 @@ class FourBarSynthesis:
     notes: list[str] = field(default_factory=list)
 
     @property
-    def global_minimum(self) -> int | None:
-        """Index of the lowest-z assemblable minimum, or None."""
+    def global_minimum_index(self) -> int | None:
+        """Index into ``critical_points`` of the lowest-z assemblable minimum,
+        or None (the JSON's ``global_minimum``)."""
         for i, cp in enumerate(self.critical_points):
             if cp.kind == "minimum" and cp.assemblable:
                 return i
         return None
+
+    @property
+    def global_minimum(self) -> CriticalPoint | None:
+        """The lowest-z assemblable minimum itself, or None."""
+        i = self.global_minimum_index
+        return None if i is None else self.critical_points[i]
 
     def to_dict(self) -> dict:
         p = self.problem
@@ -112,7 +119,7 @@ class FourBarSynthesis:
                           "root_count_method": self.root_method},
             "octic": self.octic,
             "critical_points": [cp.to_dict() for cp in self.critical_points],
-            "global_minimum": self.global_minimum,
+            "global_minimum": self.global_minimum_index,
             "notes": self.notes,
         }
         if self.certificate is not None:
@@ -135,7 +142,7 @@ class FourBarSynthesis:
             f"{'a3':>8} {'z':>10} {'e_rms':>9} {'e_max':>9}  flags",
         ]
         for i, c in enumerate(self.critical_points):
-            star = "*" if i == self.global_minimum else " "
+            star = "*" if i == self.global_minimum_index else " "
             lines.append(
                 f"{i:>2}{star}{c.kind:<10} {c.x:>9.5f} {c.y:>9.5f} "
                 f"{c.beta_deg:>8.3f} {c.a2:>8.4f} {c.a3:>8.4f} {c.z:>10.3e} "

@@ -181,7 +181,7 @@ def convergence(rho: float = DUDITA["rho"],
     rows, notes, ref = [], [], None
     for n in ns:
         res = synthesize(rho, (lo, hi), n, digits=None)
-        g = res.global_minimum
+        g = res.global_minimum_index
         if g is None:
             notes.append(f"n={n}: no assemblable minimum; row skipped")
             continue

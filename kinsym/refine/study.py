@@ -36,7 +36,7 @@ def dudita_refined() -> tuple[StructuralOptimum, ...]:
 def dudita_minimax() -> MinimaxResult:
     """Minimax refinement started from the rms optimum of the global minimum."""
     res = dudita_synthesis()
-    opt = dudita_refined()[res.global_minimum]
+    opt = dudita_refined()[res.global_minimum_index]
     return minimax(opt.x, opt.y, DUDITA["rho"], DUDITA["phi1_deg"])
 
 

@@ -188,7 +188,7 @@ def _erms_rows(a: Sec2Audit, cps, DATA: str) -> list[Comparison]:
 
 def _fahey_huston_rows(a: Sec2Audit) -> list[Comparison]:
     fh, S = a.fh, "2.4.2"
-    g = fh.global_minimum
+    g = fh.global_minimum_index
     R = [r for r in a.fh_readings if r["data"] == "n = 40"]
     glob = next(r for r in R if r["global"])
     second = next(r for r in R if r["kind"] == "minimum" and not r["global"])
@@ -323,7 +323,7 @@ def errata() -> list[Erratum]:
                 "example).", sec),
         Erratum("E11", "Sec. 2.4.2, global optimum's maximum error",
                 "0.7 deg over [-60, 0] deg",
-                f"{a.fh_max[a.fh.global_minimum]:.3f} deg for the lowest-z "
+                f"{a.fh_max[a.fh.global_minimum_index]:.3f} deg for the lowest-z "
                 "minimum (n = 40)",
                 "kinsym's structural error from exact loop closure, every critical "
                 "point certified; no minimum gives 0.7 deg under any tried data "
@@ -342,7 +342,7 @@ def figures() -> list[Figure]:
     idx = [res.critical_points.index(c) for c in a.cps[:3]]
     keys = tuple(f"#{i}" for i in idx)
     f1, _ = plot_structural_errors(res, indices=idx)
-    g = fh.global_minimum
+    g = fh.global_minimum_index
     f2, _ = plot_structural_errors(fh, indices=[g])
     f3, _ = plot_design_error(res)
     pairs = ", ".join(f"linkage {k + 1} = {key}" for k, key in enumerate(keys))

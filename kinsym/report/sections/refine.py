@@ -33,7 +33,7 @@ def errata() -> list[Erratum]:
 def tables() -> list[Table]:
     """kinsym-only results: quantity, value, unit, note."""
     res = dudita_synthesis()
-    g = res.global_minimum
+    g = res.global_minimum_index
     cp = res.critical_points[g]
     opt = dudita_refined()[g]
     mm = dudita_minimax()
@@ -79,7 +79,7 @@ def figures() -> list[Figure]:
     from kinsym.plotting.refine import plot_convergence, plot_refined_errors
 
     res = dudita_synthesis()
-    g = res.global_minimum
+    g = res.global_minimum_index
     cp, opt, mm = res.critical_points[g], dudita_refined()[g], dudita_minimax()
     f1, _ = plot_convergence(dudita_convergence(), name=None)
     lines = (("design optimum (z)", cp.x, cp.y),
