@@ -27,7 +27,7 @@ test: $(STAMP)
 
 test-steps:
 	$(PY) -m ruff check kinsym tests scripts benchmarks
-	$(PY) -m pytest tests
+	$(PY) -m pytest -n auto --dist loadfile tests
 	MPLBACKEND=$(INLINE) $(NBVAL) || { echo "notebooks: a cell failed or a" \
 	    "committed output differs from what the code prints now (after a" \
 	    "deliberate change, 'make notebooks' regenerates the outputs)" >&2; \
