@@ -19,7 +19,7 @@ def plot_curvature(vehicle=None, ax=None, name: str | None = "fig12_phi1_vs_kapp
     ax.plot(curvature(ph, vehicle), np.degrees(ph), color=COLORS[0])
     ax.set_xlabel(_L("kappa", "1/m"))
     ax.set_ylabel(_L("phi1", "deg"))
-    fit_title(ax, r"inner-wheel angle $\varphi_1$ against path curvature $\kappa$")
+    fit_title(ax, r"left-wheel angle $\varphi_1$ against path curvature $\kappa$")
     return finish(fig, ax, name)
 
 
