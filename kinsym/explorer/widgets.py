@@ -12,11 +12,13 @@ from dataclasses import dataclass, field
 from kinsym.errors import InputError
 from kinsym.explorer.state import ExplorerState, explore
 from kinsym.fourbar import phi1_upper_limit_deg
+from kinsym.fourbar.paper import DUDITA
 
 __all__ = ["Explorer", "make_widgets", "DEFAULTS", "RANGES", "hi_top"]
 
 # the paper's example (Sec. 2.4.1 with Sec. 4.1's range end)
-DEFAULTS = {"rho": 0.46, "lo": -40.0, "hi": 31.1918, "n": 40}
+DEFAULTS = {"rho": DUDITA["rho"], "lo": DUDITA["phi1_deg"][0],
+            "hi": DUDITA["phi1_deg"][1], "n": DUDITA["n"]}
 _HI_MARGIN = 0.01  # deg below acot(rho): the open end of the hi range
 # slider name -> (description, lower end, upper end); hi's upper end follows rho
 RANGES = {"rho": ("rho = b/a", 0.05, 2.0), "lo": ("lo (deg)", -85.0, -1.0),

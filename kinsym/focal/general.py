@@ -20,12 +20,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from kinsym.angles import wrap
 from kinsym.errors import NumericalError, check_finite, check_positive
 from kinsym.focal.kernels import kernels
 from kinsym.focal.position import (
     STEERING_RANGE_DEG,
     _e,
-    _wrap,
     gamma_from_phi1,
     joints,
     reference,
@@ -133,8 +133,8 @@ def general_io_check(gf: GeneralFocal, phi1_deg: tuple[float, float] | None = No
     s2, ok = fb.sigma2(fb.sigma1_0 + d1)
     if not np.all(ok):
         raise NumericalError("the four-bar cannot assemble over the general motion")
-    dev = np.abs(_wrap(d2 - (s2 - fb.sigma2_0)))
+    dev = np.abs(wrap(d2 - (s2 - fb.sigma2_0)))
     # the driving rotation is the base six-bar's: same gamma, same AP angle
     base = joints(sb, g)
-    dev1 = np.abs(_wrap(d1 - (base.theta1 - fb.sigma1_0)))
+    dev1 = np.abs(wrap(d1 - (base.theta1 - fb.sigma1_0)))
     return float(np.degrees(max(dev.max(), dev1.max())))

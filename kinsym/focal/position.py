@@ -22,6 +22,7 @@ from functools import lru_cache
 import numpy as np
 from scipy.optimize import brentq
 
+from kinsym.angles import wrap
 from kinsym.errors import InputError, NumericalError, check_interval, collect
 from kinsym.fourbar.paper import DUDITA
 from kinsym.linkage import assembly_margin, branch_through, dyad_angle
@@ -41,10 +42,6 @@ __all__ = [
 
 #: phi1 range (deg) of Sec. 2.4.1 used for every simulation, eq. (7).
 STEERING_RANGE_DEG: tuple[float, float] = tuple(DUDITA["phi1_deg"])
-
-
-def _wrap(x):
-    return (np.asarray(x) + np.pi) % (2 * np.pi) - np.pi
 
 
 def _e(th):
@@ -134,7 +131,7 @@ def gamma_from_phi1(sixbar, phi1_rad):
         bad = np.degrees(np.atleast_1d(np.asarray(phi1_rad, dtype=float)
                                        + 0 * s1)[~np.atleast_1d(ok)])
         raise NumericalError(f"the six-bar cannot assemble at phi1 = {_degs(bad)}")
-    g = _wrap(th - ref.gamma0)
+    g = wrap(th - ref.gamma0)
     return g if np.ndim(g) else float(g)
 
 
@@ -258,7 +255,7 @@ def io_check(sixbar, phi1_deg: tuple[float, float] | None = None, *, n: int = 80
     s2, ok = fourbar_sigma2(sixbar.fourbar, st.theta1)
     if not np.all(ok):
         raise NumericalError("the four-bar cannot assemble over the six-bar's motion")
-    dev = np.abs(_wrap(st.theta2 - s2))
+    dev = np.abs(wrap(st.theta2 - s2))
     phi_cov = np.degrees(np.pi / 2 - sixbar.fourbar.beta - st.theta1)
     return IOCheck(g, st.theta1, st.theta2, s2, float(np.degrees(dev.max())),
                    (float(phi_cov.min()), float(phi_cov.max())),

@@ -7,6 +7,7 @@ import math
 
 from kinsym.cli_help import HelpFormatter
 from kinsym.errors import InputError
+from kinsym.fourbar.paper import DUDITA
 from kinsym.fourbar.synthesis import DIGITS_RANGE, FourBarSynthesis, synthesize
 
 __all__ = ["register", "run", "format_table", "format_certificate"]
@@ -51,9 +52,9 @@ def register(sub) -> None:
     p.add_argument("--rho", type=_real, required=True,
                    help="b/a, kingpin track over wheelbase (dimensionless, eq. 3b)")
     p.add_argument("--phi1", type=_real, nargs=2, metavar=("LO", "HI"),
-                   default=(-40.0, 31.1918),
+                   default=DUDITA["phi1_deg"],
                    help="range of the wheel angle phi1 in degrees, LO < 0 < HI")
-    p.add_argument("--n", type=_int, default=40,
+    p.add_argument("--n", type=_int, default=DUDITA["n"],
                    help="number of data points, uniform in phi1, ends included")
     p.add_argument("--digits", type=_digits, default=50,
                    help=f"mpmath polishing precision in decimal digits "

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from kinsym.fourbar.paper import DUDITA
 from kinsym.plotting.style import COLORS, finish, fit_title, new_axes
 from kinsym.plotting.style import label as _L
 
@@ -138,7 +139,8 @@ def plot_general_focal(gf, gamma: float = 0.0, *, ax=None,
     return finish(fig, ax, name)
 
 
-def plot_focal_strip(sixbar, phi1_values_deg=(-40, -20, 0, 15, 31.1918), *,
+def plot_focal_strip(sixbar, phi1_values_deg=(DUDITA["phi1_deg"][0], -20, 0, 15,
+                                              DUDITA["phi1_deg"][1]), *,
                      name: str | None = "focal_strip"):
     """A strip of configurations across the steering range: the six-bar solid,
     its four-bar dashed; joint letters on the first panel only, one legend."""

@@ -23,6 +23,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
+from kinsym.angles import wrap
 from kinsym.errors import InputError, check_finite, check_int, check_positive, collect
 from kinsym.fourbar.data import make_problem
 from kinsym.fourbar.kernels import kernels as fourbar_kernels
@@ -36,10 +37,6 @@ __all__ = ["StructuralOptimum", "residual_and_jacobian", "structural_optimum",
 _TOL = 1e-15  # ftol = xtol = gtol for Levenberg-Marquardt
 
 
-def _wrap(a):
-    return (a + np.pi) % (2 * np.pi) - np.pi
-
-
 def grid(lo_deg: float, hi_deg: float, n_eval: int) -> np.ndarray:
     """Uniform phi1 grid (rad), ends included: the grid of structural_error."""
     return np.radians(np.linspace(lo_deg, hi_deg, n_eval))
@@ -50,7 +47,7 @@ def assembly_sign(x: float, y: float) -> int:
     straight ahead (as in :func:`kinsym.fourbar.structural.output_angle`)."""
     P, Q, R = (float(v) for v in fourbar_kernels("numpy").pqr(0.0, x, y))
     c0, h0 = math.atan2(Q, P), math.acos(max(-1.0, min(1.0, -R / math.hypot(P, Q))))
-    return 1 if abs(_wrap(c0 + h0)) <= abs(_wrap(c0 - h0)) else -1
+    return 1 if abs(wrap(c0 + h0)) <= abs(wrap(c0 - h0)) else -1
 
 
 def _phi2(phi1: np.ndarray, x: float, y: float, sign: int):
@@ -60,7 +57,7 @@ def _phi2(phi1: np.ndarray, x: float, y: float, sign: int):
     P, Q, R = (np.broadcast_to(np.asarray(v, dtype=float), phi1.shape)
                for v in fourbar_kernels("numpy").pqr(phi1, x, y))
     ratio = -R / np.hypot(P, Q)
-    return _wrap(np.arctan2(Q, P) + sign * np.arccos(np.clip(ratio, -1, 1))), \
+    return wrap(np.arctan2(Q, P) + sign * np.arccos(np.clip(ratio, -1, 1))), \
         1.0 - ratio**2
 
 
@@ -72,7 +69,7 @@ def residual_and_jacobian(xy, rho: float, phi1: np.ndarray, sign: int,
     if ideal is None:
         ideal = np.asarray(fourbar_kernels("numpy").phi2(phi1, rho), dtype=float)
     p2, margin = _phi2(phi1, x, y, sign)
-    e = _wrap(p2 - ideal)
+    e = wrap(p2 - ideal)
     J = np.column_stack([np.broadcast_to(np.asarray(v, dtype=float), phi1.shape)
                          for v in kernels().slopes(phi1, p2, x, y)])
     return e, J, margin

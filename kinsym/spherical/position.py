@@ -12,16 +12,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from kinsym.angles import wrap
 from kinsym.errors import NumericalError
 from kinsym.spherical.kernels import kernels
 
 __all__ = ["Branches", "output_angles", "input_angles", "io_residual", "track_branch",
            "wrap"]
-
-
-def wrap(x):
-    """Angle(s) wrapped to [-pi, pi)."""
-    return (np.asarray(x) + np.pi) % (2 * np.pi) - np.pi
 
 
 @dataclass(frozen=True)

@@ -22,10 +22,13 @@ V = R_y(alpha1) R_z(Gamma) R_y(alpha4) z, Theta and Gamma the total angles.
 from __future__ import annotations
 
 import math
+from functools import cache
 
 import numpy as np
 
+from kinsym.derived import kernel
 from kinsym.errors import NumericalError
+from kinsym.spherical import derive_io
 from kinsym.spherical.position import track_branch
 from kinsym.spherical.synthesis import (
     SphericalLinkage,
@@ -49,21 +52,22 @@ CONVENTIONS = {
 N_DENSE = 2001  # uniform grid over the input range for the dgamma weighting
 
 
-def _ry(t: float) -> np.ndarray:
-    c, s = math.cos(t), math.sin(t)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+@cache
+def _axes_kernel():
+    """The derived joint axes (derivation Step 1) as one kernel:
+    ((Th, Ga), alphas) -> the 12 components of T, W, U, V."""
+    d = derive_io
+    uv = d.unit_vectors()
+    return kernel(((d.Th, d.Ga), d.ALPHAS),
+                  [c for name in ("eT", "eW", "u", "v") for c in uv[name]])
 
 
 def axes(linkage: SphericalLinkage, Th, Ga) -> dict[str, np.ndarray]:
     """Unit joint axes T, U, V, W [shape (..., 3)] at total angles Th, Ga [rad]."""
     Th, Ga = np.broadcast_arrays(np.asarray(Th, float), np.asarray(Ga, float))
-    a1, a2, _, a4 = linkage.alphas
-    s2, c2, s4, c4 = math.sin(a2), math.cos(a2), math.sin(a4), math.cos(a4)
-    u = np.stack([s2 * np.cos(Th), s2 * np.sin(Th), np.full(Th.shape, c2)], -1)
-    v_local = np.stack([s4 * np.cos(Ga), s4 * np.sin(Ga), np.full(Ga.shape, c4)], -1)
-    v = v_local @ _ry(a1).T
-    w = np.broadcast_to(_ry(a1) @ np.array([0.0, 0.0, 1.0]), u.shape)
-    t = np.broadcast_to(np.array([0.0, 0.0, 1.0]), u.shape)
+    comps = [np.broadcast_to(c, Th.shape)
+             for c in _axes_kernel()((Th, Ga), tuple(linkage.alphas))]
+    t, w, u, v = (np.stack(comps[i:i + 3], -1) for i in range(0, 12, 3))
     return {"T": t, "U": u, "V": v, "W": w}
 
 

@@ -11,7 +11,7 @@ from kinsym.focal.position import io_check
 from kinsym.focal.synthesis import STEERING_RANGE_DEG, paper_example, synthesize
 from kinsym.focal.transmission import general_quality, quality, quality_curve
 from kinsym.fourbar.paper import SEC3 as P
-from kinsym.fourbar.paper import TABLE1
+from kinsym.fourbar.paper import DUDITA, TABLE1
 from kinsym.paper.sec3 import q_max  # re-exported for notebook 04
 from kinsym.report.records import Comparison, Erratum, Figure
 
@@ -125,7 +125,8 @@ def figures() -> list[Figure]:
     i = curve.argmax()
     best = f"max {curve.Q_l[i]:.4f} at s = {curve.s[i]:.3f} m"  # as the legend
     printed = f"paper {SEC3['Q']}"
-    strip = (-40, -20, 0, 15, 31.1918)  # phi1 (deg) of the strip's panels
+    lo, hi = DUDITA["phi1_deg"]
+    strip = (lo, -20, 0, 15, hi)  # phi1 (deg) of the strip's panels
     v1, v2 = math.degrees(gf.varphi1), math.degrees(gf.varphi2)
     return [
         Figure("focal_linkage", F.plot_focal_linkage(sb, name=None)[0],
