@@ -26,10 +26,12 @@ from scipy.optimize import minimize
 from scipy.stats import qmc
 
 from kinsym.fourbar import design_error_function, synthesize
+from kinsym.fourbar.paper import DUDITA as PAPER
+from kinsym.markdown_table import table
 
 ROOT = Path(__file__).resolve().parent.parent
 WORKER = Path(__file__).resolve().parent / "_worker.py"
-DUDITA = (0.46, (-40.0, 31.1918), 40)
+DUDITA = (PAPER["rho"], PAPER["phi1_deg"], PAPER["n"])
 N_STARTS = 64
 
 # the project's goals (make bench judges each measured figure against them)
@@ -209,15 +211,15 @@ def markdown(rep: dict, rows) -> str:
              f"Machine: {m['cpu_model']}, {m['usable_cores']} usable cores, load "
              f"average at start {load}; Python {m['python']}; "
              + ", ".join(f"{k} {v}" for k, v in m["versions"].items()) + ".", "",
-             "Data set: rho = 0.46, phi1 in [-40, 31.1918] deg, n = 40. The root "
-             f"count is proven on every call ({rep['fast']['root_method']}; "
-             f"{rep['fast']['n_real_proven']} real roots).", "",
-             "| goal | target | measured | met | cause of a miss |",
-             "|---|---|---|---|---|"]
-    for goal, target, got, met, cause in rows:
-        flag = "yes" if met else ("-" if met is None else "no")
-        lines.append(f"| {goal} | {target} | {got} | {flag} | "
-                     f"{'' if met else cause} |")
+             f"Data set: rho = {DUDITA[0]:g}, phi1 in [{DUDITA[1][0]:g}, "
+             f"{DUDITA[1][1]:g}] deg, n = {DUDITA[2]}. The root count is proven "
+             f"on every call ({rep['fast']['root_method']}; "
+             f"{rep['fast']['n_real_proven']} real roots).", ""]
+    lines += table(("goal", "target", "measured", "met", "cause of a miss"),
+                   [(goal, target, got,
+                     "yes" if met else ("-" if met is None else "no"),
+                     "" if met else cause)
+                    for goal, target, got, met, cause in rows])
     ms = rep["multistart"]
     lines += ["", f"64-start BFGS: median {fmt_time(ms['median_s'])}; it "
               f"{'found' if ms['found_global_minimum'] else 'missed'} the global "
@@ -225,22 +227,20 @@ def markdown(rep: dict, rows) -> str:
               "## Where the time goes: synthesize(digits=None), per call", "",
               "Cumulative time per stage under cProfile, whose overhead inflates "
               "Python-heavy stages: the shares matter, the median above is the "
-              "time.", "",
-              "| stage | time |", "|---|---|"]
-    lines += [f"| {k} | {fmt_time(v)} |" for k, v in rep["profile"]]
+              "time.", ""]
+    lines += table(("stage", "time"), [(k, fmt_time(v)) for k, v in rep["profile"]])
     lines += ["", "## Where the time goes: synthesize(digits=50), per call", "",
               "Cumulative time per stage under cProfile, whose overhead inflates "
               "Python-heavy stages: the shares matter, the median above is the "
-              "time.", "",
-              "| stage | time |", "|---|---|"]
-    lines += [f"| {k} | {fmt_time(v)} |" for k, v in rep["profile50"]]
-    lines += ["", "## Batch runs", "", "| cases | seconds | per second | escalated "
-              "| peak RSS |", "|---|---|---|---|---|"]
-    for b in rep["batch"]:
-        if "seconds" in b:
-            lines.append(f"| {b['cases']:,} | {b['seconds']:.2f} | "
-                         f"{b['syntheses_per_s']:,.0f} | {b['escalated']} | "
-                         f"{b['peak_rss_mib']:.0f} MiB |")
+              "time.", ""]
+    lines += table(("stage", "time"),
+                   [(k, fmt_time(v)) for k, v in rep["profile50"]])
+    lines += ["", "## Batch runs", ""]
+    lines += table(("cases", "seconds", "per second", "escalated", "peak RSS"),
+                   [(f"{b['cases']:,}", f"{b['seconds']:.2f}",
+                     f"{b['syntheses_per_s']:,.0f}", b["escalated"],
+                     f"{b['peak_rss_mib']:.0f} MiB")
+                    for b in rep["batch"] if "seconds" in b])
     return "\n".join(lines) + "\n"
 
 

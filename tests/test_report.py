@@ -164,7 +164,7 @@ def test_differences_link_rows_instead_of_copying_them():
 
 
 def test_table_writer():
-    from kinsym.report.tables import Raw, table
+    from kinsym.markdown_table import Raw, table
 
     L = table(("a", "b|c"), [(1, "x*y"), (Raw("[l](#t)"), "<z>")], "lr")
     assert L == ["| a | b\\|c |", "|---|---:|", "| 1 | x\\*y |",

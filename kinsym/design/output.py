@@ -14,6 +14,7 @@ import numpy as np
 from kinsym.design.built import EXPLAIN, JOINTS, explain_label, joint_states
 from kinsym.design.vehicle import VehicleDesign, rules
 from kinsym.export import atomic_folder, check_out_dir
+from kinsym.markdown_table import table
 
 __all__ = ["write_design", "markdown", "text_summary", "write_joints_csv",
            "FILES", "CSV_STEPS"]
@@ -25,24 +26,24 @@ CSV_STEPS = 81  # rows of joints.csv, uniform in phi1 over the range
 
 def _row(name, value, unit="", fmt=".4f"):
     v = f"{value:{fmt}}" if isinstance(value, float) else str(value)
-    return f"| {name} | {v} | {unit} |"
+    return (name, v, unit)
 
 
 def _built_section(b: dict) -> list[str]:
     L = ["## What gets built", "", b["mechanism"] + ".", "",
-         f"Frame: {b['frame']}.", "", "| link | length (mm) |", "|---|---|"]
-    L += [f"| {k} | {v:.1f} |" for k, v in b["link_lengths_mm"].items()]
+         f"Frame: {b['frame']}.", ""]
+    L += table(("link", "length (mm)"),
+               [(k, f"{v:.1f}") for k, v in b["link_lengths_mm"].items()])
     L += ["", "Joint coordinates (mm; B and C belong to the theoretical "
-          "four-bar):", "", "| position | phi1 (deg) | phi2 (deg) | "
-          + " | ".join(JOINTS) + " |", "|---|---|---|" + "---|" * len(JOINTS)]
-    for pos, j in b["joints_mm"].items():
-        L.append(f"| {pos.replace('_', ' ')} | {j['phi1_deg']:.2f} | "
-                 f"{j['phi2_deg']:.2f} | "
-                 + " | ".join(f"{j[k][0]:.1f}, {j[k][1]:.1f}" for k in JOINTS)
-                 + " |")
-    L += ["", "| loop | min transmission angle (deg) | max (deg) |", "|---|---|---|"]
-    L += [f"| {k} | {v['min_deg']:.1f} | {v['max_deg']:.1f} |"
-          for k, v in b["transmission_angle_extremes_deg"].items()]
+          "four-bar):", ""]
+    L += table(("position", "phi1 (deg)", "phi2 (deg)", *JOINTS),
+               [(pos.replace("_", " "), f"{j['phi1_deg']:.2f}", f"{j['phi2_deg']:.2f}",
+                 *(f"{j[k][0]:.1f}, {j[k][1]:.1f}" for k in JOINTS))
+                for pos, j in b["joints_mm"].items()])
+    L += [""]
+    L += table(("loop", "min transmission angle (deg)", "max (deg)"),
+               [(k, f"{v['min_deg']:.1f}", f"{v['max_deg']:.1f}")
+                for k, v in b["transmission_angle_extremes_deg"].items()])
     tc = b["turning_circle"]
     err = np.abs(b["ackermann_curve"]["outer_error_deg"])
     L += ["", f"Turning-circle diameter at the outer kingpin: "
@@ -67,53 +68,53 @@ def markdown(d: VehicleDesign) -> str:
          f"max inner {d.max_inner_deg:g} deg", "", "![design](design.png)", "",
          "![drawing](design.svg)", "", "![animation](design.gif)", ""]
     L += _built_section(out["built"])
-    L += ["", "## Numbers", "", "| quantity | value | unit |", "|---|---|---|",
-          _row("rho = track / wheelbase (eq. 3b)", d.rho),
-          _row("phi1 range", f"[{d.phi1_deg[0]:.4f}, {d.phi1_deg[1]:.4f}]", "deg"),
-          _row("phi2 range", f"[{-d.phi1_deg[1]:.4f}, {-d.phi1_deg[0]:.4f}]",
-               "deg"),
-          _row("data points n", d.n),
-          _row("critical points of z", len(d.synthesis.critical_points)),
-          _row("recommended", c.label),
-          _row("theoretical four-bar (not built): a1 (kingpin track)", c.a1, "m"),
-          _row("theoretical four-bar: a2 = a4", c.a2, "m"),
-          _row("theoretical four-bar: a3 (negative: crossed)", c.a3, "m"),
-          _row("theoretical four-bar: beta", c.beta_deg, "deg"),
-          _row("structural error rms", c.rms_deg, "deg", ".5f"),
-          _row("structural error max", c.max_deg, "deg", ".5f"),
-          _row("four-bar balance (incl. a1)", c.fourbar_balance)]
+    rows = [_row("rho = track / wheelbase (eq. 3b)", d.rho),
+            _row("phi1 range", f"[{d.phi1_deg[0]:.4f}, {d.phi1_deg[1]:.4f}]", "deg"),
+            _row("phi2 range", f"[{-d.phi1_deg[1]:.4f}, {-d.phi1_deg[0]:.4f}]",
+                 "deg"),
+            _row("data points n", d.n),
+            _row("critical points of z", len(d.synthesis.critical_points)),
+            _row("recommended", c.label),
+            _row("theoretical four-bar (not built): a1 (kingpin track)", c.a1, "m"),
+            _row("theoretical four-bar: a2 = a4", c.a2, "m"),
+            _row("theoretical four-bar: a3 (negative: crossed)", c.a3, "m"),
+            _row("theoretical four-bar: beta", c.beta_deg, "deg"),
+            _row("structural error rms", c.rms_deg, "deg", ".5f"),
+            _row("structural error max", c.max_deg, "deg", ".5f"),
+            _row("four-bar balance (incl. a1)", c.fourbar_balance)]
     sb = out["sixbar"]
     if sb:
-        L += [_row("six-bar lambda root", d.root),
-              _row("six-bar s", sb["s"], "m"), _row("six-bar lambda", sb["lambda"]),
-              *(_row(k, sb[k], "m") for k in "mnpqr"),
-              _row("six-bar balance (incl. ground)", sb["balance"]),
-              _row("transmission quality Q_l, Q_r (eq. 30)",
-                   f"{sb['Q_l']:.4f}, {sb['Q_r']:.4f}"),
-              _row("six-bar vs four-bar IO deviation", d.io_deviation_deg, "deg",
-                   ".2e")]
+        rows += [_row("six-bar lambda root", d.root),
+                 _row("six-bar s", sb["s"], "m"), _row("six-bar lambda", sb["lambda"]),
+                 *(_row(k, sb[k], "m") for k in "mnpqr"),
+                 _row("six-bar balance (incl. ground)", sb["balance"]),
+                 _row("transmission quality Q_l, Q_r (eq. 30)",
+                      f"{sb['Q_l']:.4f}, {sb['Q_r']:.4f}"),
+                 _row("six-bar vs four-bar IO deviation", d.io_deviation_deg, "deg",
+                      ".2e")]
     sp = out["spherical"]
     if sp:
-        L += [_row("drive k (eq. 33)", sp["k"], "1/(m rad)"),
-              _row("drive alpha1..alpha4", ", ".join(f"{sp[f'alpha{i}']:.3f}"
-                                                     for i in range(1, 5)), "deg"),
-              _row("drive theta0, gamma0", f"{sp['theta0']:.3f}, {sp['gamma0']:.3f}",
-                   "deg"),
-              _row("drive max / rms error", f"{sp['max_error_deg']:.4f} / "
-                   f"{sp['rms_error_deg']:.4f}", "deg"),
-              _row("drive transmission quality", sp["transmission_quality"])]
+        rows += [_row("drive k (eq. 33)", sp["k"], "1/(m rad)"),
+                 _row("drive alpha1..alpha4", ", ".join(f"{sp[f'alpha{i}']:.3f}"
+                                                        for i in range(1, 5)), "deg"),
+                 _row("drive theta0, gamma0", f"{sp['theta0']:.3f}, {sp['gamma0']:.3f}",
+                      "deg"),
+                 _row("drive max / rms error", f"{sp['max_error_deg']:.4f} / "
+                      f"{sp['rms_error_deg']:.4f}", "deg"),
+                 _row("drive transmission quality", sp["transmission_quality"])]
     alt = out.get("other_root")
     if alt and "error" not in alt:
-        L += [_row("other lambda root: lambda, balance, min Q",
-                   f"{alt['lambda']:.4f}, {alt['balance']:.3f}, "
-                   f"{min(alt['Q_l'], alt['Q_r']):.4f}"),
-              _row("other root: drive max error", alt["drive_max_error_deg"], "deg")]
-    L += ["", "## Candidates", "",
-          "| # | candidate | beta (deg) | a2 (m) | a3 (m) | rms (deg) | max (deg) "
-          "| built balance |", "|---|---|---|---|---|---|---|---|"]
-    for i, k in enumerate(d.candidates):
-        L.append(f"| {i} | {k.label} | {k.beta_deg:.4f} | {k.a2:.4f} | {k.a3:.4f} | "
-                 f"{k.rms_deg:.5f} | {k.max_deg:.5f} | {k.built_balance:.3f} |")
+        rows += [_row("other lambda root: lambda, balance, min Q",
+                      f"{alt['lambda']:.4f}, {alt['balance']:.3f}, "
+                      f"{min(alt['Q_l'], alt['Q_r']):.4f}"),
+                 _row("other root: drive max error", alt["drive_max_error_deg"], "deg")]
+    L += ["", "## Numbers", ""] + table(("quantity", "value", "unit"), rows)
+    L += ["", "## Candidates", ""]
+    L += table(("#", "candidate", "beta (deg)", "a2 (m)", "a3 (m)", "rms (deg)",
+                "max (deg)", "built balance"),
+               [(i, k.label, f"{k.beta_deg:.4f}", f"{k.a2:.4f}", f"{k.a3:.4f}",
+                 f"{k.rms_deg:.5f}", f"{k.max_deg:.5f}", f"{k.built_balance:.3f}")
+                for i, k in enumerate(d.candidates)])
     L += ["", "## The words", ""] + [f"- {v}" for v in EXPLAIN.values()]
     L += [f"- '{k.label}': {explain_label(k.label)}" for k in d.candidates]
     L += ["", "## Rules and assumptions", ""] + [f"- {r}" for r in rules(d.root_mode)]

@@ -2,7 +2,7 @@
 
 ``kinsym.report.reproduce.reproduce`` executes the notebooks and then calls
 :func:`write_report`; the sections live in :mod:`kinsym.report.sections`,
-every table is written by :mod:`kinsym.report.tables` and every caption is
+every table is written by :mod:`kinsym.markdown_table` and every caption is
 checked against its figure by :mod:`kinsym.report.figures`.
 """
 

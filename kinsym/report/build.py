@@ -5,7 +5,7 @@ order. Each exposes ``TITLE``, ``comparisons()``, ``errata()``,
 ``assumptions()`` and ``figures()`` (and optionally ``tables()``). This
 module only collects and formats their records; it computes nothing. A
 section whose records fail to build is reported as such, never skipped
-silently. Every table goes through :func:`kinsym.report.tables.table`;
+silently. Every table goes through :func:`kinsym.markdown_table.table`;
 Markdown is rendered to HTML by the ``markdown`` package, imported only
 when HTML is written.
 """
@@ -39,7 +39,7 @@ from kinsym.report.records import (
     half_unit,
 )
 from kinsym.report.sections import charts, design, focal, fourbar, refine, spherical
-from kinsym.report.tables import Raw, cell, table
+from kinsym.markdown_table import Raw, cell, table
 
 __all__ = [
     "SECTIONS",

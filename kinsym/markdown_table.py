@@ -1,6 +1,7 @@
-"""The report's one Markdown table writer.
+"""kinsym's one Markdown table writer.
 
-Every table of the report goes through :func:`table`: cells are escaped once
+Every Markdown table (the report, the design summary, the benchmarks) goes
+through :func:`table`: cells are escaped once
 (:func:`cell`), columns aligned by a one-letter spec, and a cell that is
 already Markdown (a link, a verdict span) is passed with :class:`Raw`.
 """
