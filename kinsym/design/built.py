@@ -15,9 +15,8 @@ import math
 
 import numpy as np
 
-from kinsym.focal.position import fourbar_sigma2, gamma_from_phi1, joints
-from kinsym.focal.transmission import transmission_angles
-from kinsym.fourbar.kernels import kernels
+from kinsym.focal import fourbar_sigma2, gamma_from_phi1, joints, transmission_angles
+from kinsym.fourbar import fourbar_kernels
 from kinsym.spherical.kernels import kernels as spherical_kernels
 
 __all__ = ["THRESHOLDS", "EXPLAIN", "explain_label", "sixbar_lengths_mm",
@@ -96,7 +95,7 @@ def linkage_states(sixbar, phi1_deg, rho: float | None = None
     out = {"phi1_deg": np.degrees(p1), "phi2_deg": np.degrees(p2),
            "gamma_deg": np.degrees(g)}
     if rho is not None:
-        ideal = np.asarray(kernels("numpy").phi2(p1, rho), dtype=float)
+        ideal = np.asarray(fourbar_kernels("numpy").phi2(p1, rho), dtype=float)
         out["phi2_ideal_deg"] = np.degrees(ideal + 0 * p1)
     for k in JOINTS:
         out[f"{k}_x_mm"] = np.real(z[k]) * MM
@@ -155,7 +154,7 @@ def ackermann_curve(design, n: int = 81) -> dict[str, list[float]]:
     inner = np.where(p1 >= 0, p2, -p1)
     outer = np.where(p1 >= 0, p1, -p2)
     # the ideal outer angle for the built inner angle (eq. 3a, mirrored)
-    k = kernels("numpy")
+    k = fourbar_kernels("numpy")
     phi2_at_inner = np.degrees(np.asarray(k.phi2(np.radians(-inner),
                                                  design.rho), dtype=float))
     outer_ideal = -phi2_at_inner

@@ -46,12 +46,21 @@ from kinsym.errors import (
     check_interval,
     collect,
 )
-from kinsym.focal import FocalSixBar, FourBar, fourbar_from_lengths, gamma_from_phi1
+from kinsym.focal import (
+    FocalSixBar,
+    FourBar,
+    fourbar_from_lengths,
+    gamma_from_phi1,
+    io_check,
+    quality,
+)
 from kinsym.focal import synthesize as focal_synthesize
-from kinsym.focal.position import io_check
-from kinsym.focal.transmission import quality
-from kinsym.fourbar import FourBarSynthesis, synthesize
-from kinsym.fourbar.structural import structural_error
+from kinsym.fourbar import (
+    FourBarSynthesis,
+    fourbar_kernels,
+    structural_error,
+    synthesize,
+)
 from kinsym.refine import minimax, structural_optimum
 from kinsym.spherical import SynthesisResult, Vehicle, curvature, io_pairs
 from kinsym.spherical import optimize_offsets as spherical_offsets
@@ -269,9 +278,7 @@ def _candidate(label, x, y, rho_v, rng, a1) -> Candidate | None:
 
 
 def _fourbar_links(x: float, y: float, a1: float) -> tuple[float, float, float]:
-    from kinsym.fourbar.kernels import kernels
-
-    _k2, beta, a2n, a3n = (float(v) for v in kernels("numpy").links(x, y))
+    _k2, beta, a2n, a3n = (float(v) for v in fourbar_kernels("numpy").links(x, y))
     return math.degrees(beta), a1 * a2n, a1 * a3n
 
 

@@ -7,7 +7,11 @@ True
 """
 
 from kinsym.fourbar.batch import BatchResult, synthesize_batch
-from kinsym.fourbar.data import phi1_upper_limit_deg
+from kinsym.fourbar.data import RHO_MAX, make_problem, phi1_upper_limit_deg
+from kinsym.fourbar.distributed import connect, synthesize_chunks
+from kinsym.fourbar.engine import newton
+from kinsym.fourbar.kernels import kernels as fourbar_kernels
+from kinsym.fourbar.structural import N_EVAL, structural_error
 from kinsym.fourbar.synthesis import (
     CriticalPoint,
     FourBarSynthesis,
@@ -15,5 +19,9 @@ from kinsym.fourbar.synthesis import (
     synthesize,
 )
 
-__all__ = ["BatchResult", "CriticalPoint", "FourBarSynthesis", "design_error_function",
-           "phi1_upper_limit_deg", "synthesize", "synthesize_batch"]
+# the public API that design, refine, charts and explorer build on;
+# fourbar_kernels is kernels.kernels (the name kernels is the submodule's)
+__all__ = ["BatchResult", "CriticalPoint", "FourBarSynthesis", "N_EVAL", "RHO_MAX",
+           "connect", "design_error_function", "fourbar_kernels", "make_problem",
+           "newton", "phi1_upper_limit_deg", "structural_error", "synthesize",
+           "synthesize_batch", "synthesize_chunks"]

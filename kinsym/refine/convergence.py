@@ -25,11 +25,15 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from kinsym.errors import InputError, NumericalError, check_int
-from kinsym.fourbar import engine, synthesize
-from kinsym.fourbar.data import make_problem
-from kinsym.fourbar.kernels import kernels as fourbar_kernels
+from kinsym.fourbar import (
+    N_EVAL,
+    fourbar_kernels,
+    make_problem,
+    newton,
+    structural_error,
+    synthesize,
+)
 from kinsym.fourbar.paper import DUDITA
-from kinsym.fourbar.structural import N_EVAL, structural_error
 from kinsym.refine.structural_opt import assembly_sign, fit, structural_optimum
 
 __all__ = ["DEFAULT_NS", "N_QUAD", "ConvergenceRow", "Convergence", "convergence",
@@ -53,7 +57,7 @@ def continuum_design_optimum(x0: float, y0: float, rho: float,
     p1, w = _gauss(*phi1_deg, n_quad)
     p2 = np.asarray(fourbar_kernels("numpy").phi2(p1, rho), dtype=float)
     M = list(_weighted_moments(p1, p2, w))
-    x, y, _res = engine.newton(np.array([float(x0)]), np.array([float(y0)]),
+    x, y, _res = newton(np.array([float(x0)]), np.array([float(y0)]),
                                [np.array([float(m)]) for m in M])
     return float(x[0]), float(y[0])
 

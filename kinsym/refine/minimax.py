@@ -20,9 +20,8 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 from scipy.optimize import minimize
 
-from kinsym.fourbar.kernels import kernels as fourbar_kernels
+from kinsym.fourbar import N_EVAL, fourbar_kernels, structural_error
 from kinsym.fourbar.paper import DUDITA
-from kinsym.fourbar.structural import N_EVAL, structural_error
 from kinsym.refine.structural_opt import (
     _check,
     _links,

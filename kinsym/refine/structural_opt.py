@@ -25,10 +25,8 @@ from scipy.optimize import least_squares
 
 from kinsym.angles import wrap
 from kinsym.errors import InputError, check_finite, check_int, check_positive, collect
-from kinsym.fourbar.data import make_problem
-from kinsym.fourbar.kernels import kernels as fourbar_kernels
+from kinsym.fourbar import N_EVAL, fourbar_kernels, make_problem, structural_error
 from kinsym.fourbar.paper import DUDITA
-from kinsym.fourbar.structural import N_EVAL, structural_error
 from kinsym.refine.kernels import kernels
 
 __all__ = ["StructuralOptimum", "residual_and_jacobian", "structural_optimum",

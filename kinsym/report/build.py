@@ -29,6 +29,7 @@ from importlib import metadata
 from pathlib import Path
 from types import ModuleType
 
+from kinsym.markdown_table import Raw, cell, table
 from kinsym.report.figures import caption_problems
 from kinsym.report.records import (
     CLOSE_REL,
@@ -39,7 +40,6 @@ from kinsym.report.records import (
     half_unit,
 )
 from kinsym.report.sections import charts, design, focal, fourbar, refine, spherical
-from kinsym.markdown_table import Raw, cell, table
 
 __all__ = [
     "SECTIONS",

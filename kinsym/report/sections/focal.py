@@ -10,8 +10,8 @@ from kinsym.focal.general import equilateral_example, general_io_check
 from kinsym.focal.position import io_check
 from kinsym.focal.synthesis import STEERING_RANGE_DEG, paper_example, synthesize
 from kinsym.focal.transmission import general_quality, quality, quality_curve
-from kinsym.fourbar.paper import SEC3 as P
 from kinsym.fourbar.paper import DUDITA, TABLE1
+from kinsym.fourbar.paper import SEC3 as P
 from kinsym.paper.sec3 import q_max  # re-exported for notebook 04
 from kinsym.report.records import Comparison, Erratum, Figure
 
