@@ -25,7 +25,6 @@ import argparse
 import os
 import re
 import sys
-import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
@@ -35,14 +34,15 @@ KERNELSPEC = {"display_name": "Python 3", "language": "python", "name": KERNEL}
 INLINE = "module://matplotlib_inline.backend_inline"
 MAX_KB = 400  # per notebook, outputs included
 CELL_TIMEOUT = 600  # s
-_NAME = re.compile(r"^\d\d-.*\.ipynb$")
 _MARKER = re.compile(r"^#\s*(?:NBVAL|PYTEST_VALIDATE)_[A-Z_]+$")
 
 
 def find(paths: list[str]) -> list[Path]:
     """The notebooks named (default: every NN-*.ipynb in notebooks/)."""
     if not paths:
-        return sorted(p for p in NOTEBOOKS.iterdir() if _NAME.match(p.name))
+        from kinsym.report.reproduce import find_notebooks
+
+        return find_notebooks(NOTEBOOKS)
     out = []
     for p in map(Path, paths):
         if p.suffix != ".ipynb" or not p.is_file():
@@ -78,36 +78,28 @@ def set_kernelspec(nb) -> bool:
     return before != KERNELSPEC
 
 
-def _current_env_kernel():
-    """A kernel manager for an IPython kernel of this very interpreter."""
-    from jupyter_client.kernelspec import KernelSpec, KernelSpecManager
-    from jupyter_client.manager import KernelManager
-
-    class CurrentEnv(KernelSpecManager):
-        def get_kernel_spec(self, kernel_name):
-            return KernelSpec(argv=[sys.executable, "-m", "ipykernel_launcher",
-                                    "-f", "{connection_file}"],
-                              display_name=KERNELSPEC["display_name"],
-                              language="python", resource_dir=str(REPO))
-
-    return KernelManager(kernel_name=KERNEL, kernel_spec_manager=CurrentEnv())
-
-
-def execute(path: Path, *, timeout: int = CELL_TIMEOUT) -> None:
-    """Run ``path`` on a kernel of this environment and write it back with
-    outputs."""
-    from nbclient import NotebookClient
-
-    nb = read(path)
-    set_kernelspec(nb)
-    client = NotebookClient(nb, km=_current_env_kernel(), timeout=timeout,
-                            resources={"metadata": {"path": str(path.parent)}},
-                            record_timing=False)
-    client.execute()
+def _before_write(nb) -> None:
     set_kernelspec(nb)  # nbclient writes the kernel's own spec back
     _drop_widget_views(nb)
     _shrink_images(nb)
-    write(nb, path)
+
+
+def execute(path: Path, *, timeout: int = CELL_TIMEOUT):
+    """Run ``path`` on a python3 kernel (jupyter_client starts it on this very
+    interpreter) and write it back with outputs, through kinsym's one runner
+    (:func:`kinsym.report.reproduce.run_notebook`). Returns its NotebookRun; a
+    failed run leaves the notebook as it was."""
+    from kinsym.report.reproduce import run_notebook
+
+    return run_notebook(path, path, None, in_place=True, kernel=KERNEL,
+                        timeout=timeout,
+                        env={"MPLBACKEND": INLINE, "KINSYM_SAVE_FIGS": None,
+                             "PYTHONHASHSEED": os.environ.get("PYTHONHASHSEED",
+                                                              "0"),
+                             # this environment's python3 spec over a user one
+                             "JUPYTER_PREFER_ENV_PATH": "1"},
+                        record_timing=False, before_write=_before_write,
+                        write=write, progress=lambda *a, **k: None)
 
 
 def shrink_png(raw: bytes) -> bytes:
@@ -218,22 +210,16 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{p.name}: kernelspec -> {KERNEL}")
         return 0
     if not args.check:
-        # the kernel inherits this process's environment: inline figures, a fixed
-        # hash seed, and no figure files written into the repository
-        os.environ["MPLBACKEND"] = INLINE
-        os.environ.setdefault("PYTHONHASHSEED", "0")
-        os.environ.pop("KINSYM_SAVE_FIGS", None)
+        # the kernel inherits (execute's env): inline figures, a fixed hash
+        # seed, and no figure files written into the repository
         failed = 0
         for p in paths:
-            t0 = time.perf_counter()
-            try:
-                execute(p, timeout=args.timeout)
-            except Exception as exc:  # one line per failing notebook, then go on
+            run = execute(p, timeout=args.timeout)
+            if not run.ok:  # one line per failing notebook, then go on
                 failed += 1
-                msg = " ".join(str(exc).split())[:300]
-                print(f"FAILED {p.name}: {type(exc).__name__}: {msg}")
+                print(f"FAILED {run.error}")
                 continue
-            print(f"{p.name}: executed in {time.perf_counter() - t0:.1f} s, "
+            print(f"{p.name}: executed in {run.seconds:.1f} s, "
                   f"{p.stat().st_size / 1024:.0f} KB")
         if failed:
             return 1

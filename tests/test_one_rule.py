@@ -1,0 +1,226 @@
+"""Each rule is written in one place: the angle wrap, Dudita's range, the
+spherical joint axes, the notebook runner, the Markdown table writer, and the
+sections' public APIs that the beyond-the-paper packages build on."""
+
+from __future__ import annotations
+
+import ast
+import importlib.util
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+PKG = REPO / "kinsym"
+SECTIONS = ("fourbar", "focal", "spherical")
+
+
+def _rel(p: Path) -> str:
+    return p.relative_to(REPO).as_posix()
+
+
+def _trees(root: Path):
+    for p in sorted(root.rglob("*.py")):
+        yield p, ast.parse(p.read_text(encoding="utf-8"), str(p))
+
+
+# --- the angle wrap -------------------------------------------------------------
+
+# fourbar/structural.py keeps its own rint form (to [-pi, pi], 3x faster than %)
+# while its engine is restaged; it is the one wrap left outside kinsym.angles.
+OTHER_WRAPS = {"kinsym/fourbar/structural.py"}
+
+
+def test_one_angle_wrap():
+    from kinsym.angles import wrap
+    from kinsym.spherical import position
+
+    defs = {_rel(p) for p, tree in _trees(PKG) for n in ast.walk(tree)
+            if isinstance(n, ast.FunctionDef) and n.name.lstrip("_") == "wrap"
+            and _rel(p) != "kinsym/plotting/style.py"}  # a text-line wrapper
+    assert defs == {"kinsym/angles.py"} | OTHER_WRAPS
+    assert position.wrap is wrap
+    x = np.array([-3 * math.pi, -math.pi, -1.0, 0.0, math.pi, 7.0, 1e3])
+    w = wrap(x)
+    assert np.all((w >= -math.pi) & (w < math.pi))
+    assert np.allclose(np.exp(1j * w), np.exp(1j * x), atol=1e-12)
+    assert wrap(math.pi) == -math.pi and wrap(0.5) == 0.5
+
+
+# --- Dudita's range ------------------------------------------------------------
+
+# synthesis.py (the engine's owner restages it) still types the default
+OTHER_DUDITA = {"kinsym/fourbar/synthesis.py"}
+
+
+def test_dudita_range_is_typed_only_in_fourbar_paper():
+    from kinsym.fourbar.paper import DUDITA
+
+    hi = DUDITA["phi1_deg"][1]
+    # a float literal is code, never a docstring: docstring examples may print it
+    typed = {_rel(p) for p, tree in _trees(PKG) for n in ast.walk(tree)
+             if isinstance(n, ast.Constant) and type(n.value) is float
+             and n.value == hi}
+    assert typed == {"kinsym/fourbar/paper.py"} | OTHER_DUDITA
+
+
+def test_dudita_defaults_read_from_the_paper():
+    from kinsym.explorer import DEFAULTS
+    from kinsym.fourbar import cli
+    from kinsym.fourbar.paper import DUDITA
+    from kinsym.plotting.focal import plot_focal_strip
+
+    assert (DEFAULTS["rho"], (DEFAULTS["lo"], DEFAULTS["hi"]), DEFAULTS["n"]) == (
+        DUDITA["rho"], DUDITA["phi1_deg"], DUDITA["n"])
+    import argparse
+
+    p = argparse.ArgumentParser()
+    cli.register(p.add_subparsers())
+    args = p.parse_args(["fourbar", "--rho", "0.5"])
+    assert tuple(args.phi1) == DUDITA["phi1_deg"] and args.n == DUDITA["n"]
+    strip = plot_focal_strip.__defaults__[0]
+    assert (strip[0], strip[-1]) == DUDITA["phi1_deg"]
+
+
+# --- the spherical joint axes ---------------------------------------------------
+
+def test_quality_axes_are_the_derived_unit_vectors():
+    """quality.axes against the sympy unit vectors of derivation Step 1,
+    evaluated by substitution (no lambdify) at a generic configuration."""
+    from kinsym.spherical import derive_io as d
+    from kinsym.spherical.quality import axes
+    from kinsym.spherical.synthesis import SphericalLinkage
+
+    L = SphericalLinkage(0.31, 0.52, 0.73, 0.44, 0.9, -1.2)
+    Th, Ga = np.array([0.1, 1.3, -2.0]), np.array([0.7, -0.4, 2.9])
+    ax = axes(L, Th, Ga)
+    uv = d.unit_vectors()
+    for i in range(Th.size):
+        at = {d.Th: Th[i], d.Ga: Ga[i], **dict(zip(d.ALPHAS, L.alphas, strict=True))}
+        for ours, theirs in (("T", "eT"), ("W", "eW"), ("U", "u"), ("V", "v")):
+            ref = np.array([float(c.evalf(subs=at)) for c in uv[theirs]])
+            assert ax[ours][i] == pytest.approx(ref, abs=1e-14), ours
+    assert np.allclose(np.linalg.norm(ax["V"], axis=-1), 1.0)
+    assert axes(L, 0.2, 0.3)["T"].shape == (3,)
+    assert axes(L, Th, 0.0)["W"].shape == (3, 3)
+
+
+# --- the notebook runner --------------------------------------------------------
+
+def _notebooks_script():
+    spec = importlib.util.spec_from_file_location(
+        "kinsym_notebooks_one_rule", REPO / "scripts" / "notebooks.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_make_notebooks_runs_through_the_one_runner(monkeypatch, tmp_path):
+    from kinsym.report import reproduce
+
+    calls = []
+
+    def fake(src, dst, fig_dir=None, **kw):
+        calls.append((src, dst, fig_dir, kw))
+        return reproduce.NotebookRun(src.name, src, dst, ok=True)
+
+    monkeypatch.setattr(reproduce, "run_notebook", fake)
+    script = _notebooks_script()
+    nb = tmp_path / "01-x.ipynb"
+    run = script.execute(nb, timeout=7)
+    assert run.ok
+    ((src, dst, fig_dir, kw),) = calls
+    assert src == dst == nb and fig_dir is None
+    assert kw["in_place"] and kw["kernel"] == script.KERNEL
+    assert kw["timeout"] == 7 and kw["record_timing"] is False
+    assert kw["write"] is script.write
+    assert kw["env"]["MPLBACKEND"] == script.INLINE
+    assert kw["env"]["KINSYM_SAVE_FIGS"] is None
+    assert script.find([]) == reproduce.find_notebooks(REPO / "notebooks")
+    assert "NotebookClient" not in (REPO / "scripts" / "notebooks.py").read_text()
+
+
+# --- the Markdown table writer --------------------------------------------------
+
+def test_one_markdown_table_writer():
+    """Every Markdown table row of kinsym and the benchmarks comes from
+    kinsym.markdown_table."""
+    files = [*PKG.rglob("*.py"), *(REPO / "benchmarks").glob("*.py")]
+    for p in files:
+        if p.name == "markdown_table.py":
+            continue
+        text = p.read_text(encoding="utf-8")
+        assert not re.search(r"""["']\|-{3}""", text), p
+        assert not re.search(r"""f?["']\| \{""", text), p
+    assert not (PKG / "report" / "tables.py").exists()
+
+
+# --- the sections' public APIs --------------------------------------------------
+
+BEYOND = ("design", "refine", "charts", "explorer")
+# (module, private section module) still reaching in: the derivation steps build
+# on fourbar's derivation object; built.py reads spherical's cos_mu kernel;
+# charts and limits.py switch to kinsym.fourbar's re-exports with their owners
+STILL_PRIVATE = {
+    ("kinsym/charts/chart.py", "kinsym.fourbar.batch"),
+    ("kinsym/charts/chart.py", "kinsym.fourbar.distributed"),
+    ("kinsym/charts/cli.py", "kinsym.fourbar.distributed"),
+    ("kinsym/charts/grid.py", "kinsym.fourbar.data"),
+    ("kinsym/design/built.py", "kinsym.spherical.kernels"),
+    ("kinsym/design/derive.py", "kinsym.fourbar.derivation"),
+    ("kinsym/design/derive.py", "kinsym.fourbar.derive_steering"),
+    ("kinsym/design/limits.py", "kinsym.fourbar.data"),
+    ("kinsym/refine/derive.py", "kinsym.fourbar.derivation"),
+    ("kinsym/refine/derive.py", "kinsym.fourbar.derive_freudenstein"),
+}
+
+
+def _private_section_imports() -> set[tuple[str, str]]:
+    """(file, module) for every import, function-level ones included, of a
+    section's module other than its package and its printed numbers (paper),
+    or of a private name or submodule through the package."""
+    out = set()
+    for pkg in BEYOND:
+        for p, tree in _trees(PKG / pkg):
+            for n in ast.walk(tree):
+                if isinstance(n, ast.Import):
+                    mods = [(a.name, None) for a in n.names]
+                elif isinstance(n, ast.ImportFrom) and n.level == 0 and n.module:
+                    mods = [(n.module, [a.name for a in n.names])]
+                else:
+                    continue
+                for mod, names in mods:
+                    parts = mod.split(".")
+                    if parts[0] != "kinsym" or len(parts) < 2 \
+                            or parts[1] not in SECTIONS:
+                        continue
+                    if len(parts) > 2 and parts[2] != "paper":
+                        out.add((_rel(p), mod))
+                    for name in (names if len(parts) == 2 else None) or ():
+                        sub = PKG / parts[1] / name
+                        if name.startswith("_") or sub.is_dir() \
+                                or sub.with_suffix(".py").is_file():
+                            out.add((_rel(p), f"{mod}.{name}"))
+    return out
+
+
+def test_beyond_the_paper_imports_only_public_section_apis():
+    found = _private_section_imports()
+    for internal in ("kinsym.fourbar.kernels", "kinsym.fourbar.structural",
+                     "kinsym.fourbar.engine", "kinsym.focal.position"):
+        assert not [f for f, m in found if m == internal], internal
+    assert found == STILL_PRIVATE  # shrink the list when one is switched
+
+
+def test_public_reexports_are_the_section_functions():
+    import kinsym.fourbar as fb
+    from kinsym.fourbar import kernels, structural
+
+    assert fb.fourbar_kernels is kernels.kernels
+    assert fb.structural_error is structural.structural_error
+    assert isinstance(fb.kernels, type(math))  # the submodule stays reachable
+    for name in fb.__all__:
+        assert hasattr(fb, name), name
