@@ -176,7 +176,8 @@ def test_table_writer():
 
 
 def test_report_has_one_table_writer():
-    """Every Markdown table row of the report package comes from tables.py."""
+    """Every Markdown table row of the report package comes from
+    kinsym.markdown_table."""
     import kinsym.report as pkg
 
     root = Path(pkg.__file__).parent

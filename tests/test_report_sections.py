@@ -164,7 +164,7 @@ def test_spherical_rows_and_erratum():
 # ------------------------------------------------------------------ layering
 
 DOMAIN = ("fourbar", "focal", "spherical", "paper")
-GROUND = ("symbols.py", "cache.py", "errors.py")
+GROUND = ("symbols.py", "cache.py", "errors.py", "angles.py", "markdown_table.py")
 
 
 def _imports(path: Path) -> set[str]:
