@@ -29,8 +29,8 @@ def _trees(root: Path):
 
 # --- the angle wrap -------------------------------------------------------------
 
-# fourbar/structural.py keeps its own rint form (to [-pi, pi], 3x faster than %)
-# while its engine is restaged; it is the one wrap left outside kinsym.angles.
+# fourbar/structural.py keeps its own rint form (to [-pi, pi], 3x faster than %):
+# the one wrap still outside kinsym.angles.
 OTHER_WRAPS = {"kinsym/fourbar/structural.py"}
 
 
@@ -52,7 +52,7 @@ def test_one_angle_wrap():
 
 # --- Dudita's range ------------------------------------------------------------
 
-# synthesis.py (the engine's owner restages it) still types the default
+# synthesis.py still types its default range
 OTHER_DUDITA = {"kinsym/fourbar/synthesis.py"}
 
 
@@ -163,7 +163,8 @@ def test_one_markdown_table_writer():
 BEYOND = ("design", "refine", "charts", "explorer")
 # (module, private section module) still reaching in: the derivation steps build
 # on fourbar's derivation object; built.py reads spherical's cos_mu kernel;
-# charts and limits.py switch to kinsym.fourbar's re-exports with their owners
+# kinsym.fourbar re-exports connect, synthesize_chunks and RHO_MAX for charts and
+# limits.py (chart.py also reads the batch status codes)
 STILL_PRIVATE = {
     ("kinsym/charts/chart.py", "kinsym.fourbar.batch"),
     ("kinsym/charts/chart.py", "kinsym.fourbar.distributed"),
