@@ -164,7 +164,7 @@ def test_differences_link_rows_instead_of_copying_them():
 
 
 def test_table_writer():
-    from kinsym.report.tables import Raw, table
+    from kinsym.markdown_table import Raw, table
 
     L = table(("a", "b|c"), [(1, "x*y"), (Raw("[l](#t)"), "<z>")], "lr")
     assert L == ["| a | b\\|c |", "|---|---:|", "| 1 | x\\*y |",
@@ -176,7 +176,8 @@ def test_table_writer():
 
 
 def test_report_has_one_table_writer():
-    """Every Markdown table row of the report package comes from tables.py."""
+    """Every Markdown table row of the report package comes from
+    kinsym.markdown_table."""
     import kinsym.report as pkg
 
     root = Path(pkg.__file__).parent
