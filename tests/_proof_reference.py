@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import flint
 
-from kinsym.fourbar import certify, engine
+from kinsym.fourbar import certify
+from kinsym.fourbar.data import moments_mpctx, phi_mpctx
 from kinsym.fourbar.kernels import mp_context
 
 FOLD = 0.5176549492678945  # rho of a fold on Dudita's range (two points merge)
@@ -34,6 +35,6 @@ def sturm_count(r) -> int:
 def reference_count(rho, phi1_deg, n, dps=400) -> int:
     """Sturm count of the exact octic of the moments at ``dps`` digits."""
     with mp_context(dps) as ctx:
-        p1, p2 = engine._phi_mp(ctx, rho, *phi1_deg, n)
-        M = engine._moments_mp(ctx, p1, p2)
+        p1, p2 = phi_mpctx(ctx, rho, *phi1_deg, n)
+        M = moments_mpctx(ctx, p1, p2)
     return sturm_count(certify.exact_octic(M))

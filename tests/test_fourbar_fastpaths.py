@@ -8,6 +8,7 @@ import pytest
 import sympy as sp
 
 from kinsym.fourbar import certify, engine
+from kinsym.fourbar.data import moments_mpctx, phi_mpctx
 from kinsym.fourbar.kernels import _octic_exprs, mp_context
 from kinsym.fourbar.structural import structural_error, structural_many
 from kinsym.symbols import moment_symbols
@@ -64,8 +65,8 @@ def test_high_precision_moments_equal_direct_mpmath(rho, lo, hi, n):
     dps = 60 + engine.guard_digits(rho)
     with mp_context(dps) as ctx:
         _W, M, _balls = engine._data_moments_hp(ctx, rho, lo, hi, n)
-        p1, p2 = engine._phi_mp(ctx, rho, lo, hi, n)
-        ref = engine._moments_mp(ctx, p1, p2)
+        p1, p2 = phi_mpctx(ctx, rho, lo, hi, n)
+        ref = moments_mpctx(ctx, p1, p2)
         for a, b in zip(M, ref, strict=True):
             scale = max(abs(v) for v in ref)
             assert abs(a - b) <= ctx.mpf(10) ** (-55) * scale

@@ -16,6 +16,7 @@ import pytest
 from kinsym.errors import NumericalError
 from kinsym.fourbar import batch as batch_mod
 from kinsym.fourbar import certify, engine, synthesize, synthesize_batch
+from kinsym.fourbar.data import moments_mpctx, phi_mpctx
 from kinsym.fourbar.kernels import mp_context
 from tests._proof_reference import FOLD, reference_count, sturm_count
 
@@ -62,7 +63,7 @@ def test_ball_bound_holds_at_the_corners():
 
 
 def test_undecided_count_is_refused_with_the_reason(monkeypatch):
-    monkeypatch.setattr(engine, "proof_digits_cap", lambda work, n: work)
+    monkeypatch.setattr(engine.precise, "proof_digits_cap", lambda work, n: work)
     with pytest.raises(NumericalError, match="not decided by the data"):
         synthesize(*TINY, digits=20)
     res = synthesize_batch([TINY[0]], TINY[1][0], TINY[1][1], TINY[2])
@@ -133,8 +134,8 @@ def test_a_priori_data_bound_covers_the_actual_rounding():
         M, _ = engine.moments_float(W)
         box = engine.data_rounding_bound(*args, p1, p2, W)[:, 0]
         with mp_context(60) as ctx:
-            q1, q2 = engine._phi_mp(ctx, rho, lo, hi, n)
-            exact = engine._moments_mp(ctx, q1, q2)
+            q1, q2 = phi_mpctx(ctx, rho, lo, hi, n)
+            exact = moments_mpctx(ctx, q1, q2)
             err = [abs(ctx.mpf(float(a)) - b) for a, b in zip(M[:, 0], exact,
                                                               strict=True)]
         assert all(e <= b for e, b in zip(err, box, strict=True)), (rho, lo, hi, n)
@@ -144,7 +145,7 @@ def test_a_priori_data_bound_covers_the_actual_rounding():
                                  FOLD * (1 + 1e-9), FOLD * (1 - 1e-9),
                                  FOLD * (1 + 1e-6), FOLD * (1 - 1e-6)])
 def test_without_long_double_counts_near_folds_agree(monkeypatch, rho):
-    monkeypatch.setattr(engine, "data_extended", lambda *a: None)
+    monkeypatch.setattr(engine.data, "data_extended", lambda *a: None)
     fast = synthesize(rho, (-40.0, 31.1918), 40, digits=None)
     ref = synthesize(rho, (-40.0, 31.1918), 40, digits=50)
     assert fast.certificate.n_real == ref.certificate.n_real
@@ -160,8 +161,8 @@ def test_without_long_double_the_bound_is_used(monkeypatch):
         calls.append(1)
         return real(*a)
 
-    monkeypatch.setattr(engine, "data_extended", lambda *a: None)
-    monkeypatch.setattr(engine, "data_rounding_bound", spy)
+    monkeypatch.setattr(engine.data, "data_extended", lambda *a: None)
+    monkeypatch.setattr(engine.moments, "data_rounding_bound", spy)
     res = synthesize(0.46, digits=None)
     assert calls and res.certificate.n_real == 4
 

@@ -1,15 +1,16 @@
 """Synthesis of many steering four-bars at once (Sec. 2.3, batched).
 
-``synthesize_batch`` runs the same staged core as
+``synthesize_batch`` validates its inputs, runs the same staged core as
 :func:`kinsym.fourbar.synthesis.synthesize` (:mod:`kinsym.fourbar.engine`)
-on chunks of cases and keeps, per case, the lowest-z minimum that is usable
-(coupler, x, y away from zero) and assembles over the whole range, with its
-structural error from exact loop closure (same grid as ``synthesize``).
-Each case's real-root count is proven: by inclusion discs in float64 (around
-the float roots, or around the exact octic's roots where rounding hides
-them), or, where float64 cannot decide, by exact isolation after the whole
-case reran from the data at 30 digits (``route``, ``escalated`` say which and
-why). A case's result depends on its own data only, never on its batch-mates.
+on chunks of cases, and shapes, per case, the engine's optimum: the lowest-z
+minimum that is usable (coupler, x, y away from zero) and assembles over the
+whole range, with its structural error from exact loop closure (same grid as
+``synthesize``). Each case's real-root count is proven by inclusion discs: in
+float64 (around the float roots, or around the exact octic's roots where
+rounding hides them), or, where float64 cannot decide, over the moments'
+Arb balls after the whole case reran from the data at 30 digits (``route``,
+``escalated`` say which and why). A case's result depends on its own data
+only, never on its batch-mates.
 
 Chunks bound memory and may run on several threads (numpy releases the GIL
 in its loops; FLINT's precision is set under a lock, mpmath works in a
@@ -28,15 +29,15 @@ import numpy as np
 from kinsym.errors import InputError, check_int, real_array
 from kinsym.fourbar import engine
 from kinsym.fourbar.data import RHO_MAX, RHO_MIN, check_n
-from kinsym.fourbar.structural import N_EVAL, structural_many
-from kinsym.fourbar.synthesis import usable
+from kinsym.fourbar.structural import N_EVAL
 
 __all__ = ["BatchResult", "synthesize_batch", "REASONS", "CHUNK", "KINDS",
            "ROUTES"]
 
 KINDS = engine.KINDS
 CHUNK = 4096  # cases per chunk: ~40 MB per (chunk x N_EVAL) float array
-ROUTES = ("inclusion discs (float64)", "exact isolation (30+ digits)")
+ROUTES = ("inclusion discs (float64)",
+          "inclusion discs over the moments' Arb balls (30+ digits)")
 
 (OK, NO_MINIMUM, NO_ACCEPTABLE_MINIMUM, CERTIFY_FAILED, ROOT_COUNT_MISMATCH,
  NON_FINITE, UNDECIDED) = range(7)
@@ -152,32 +153,17 @@ def _validate(rho, lo_deg, hi_deg, n):
 
 
 # --------------------------------------------------------------------------
-# one chunk: the engine, then the optimum of each case
+# one chunk: the engine, then the shape of each case's optimum
 
 
-def _optimum(sol: engine.Solution, rho, lo, hi, n_eval) -> dict:
-    c = rho.size
-    p = sol.points
-    _k2, beta, a2, a3 = engine.links(p.x, p.y)
+def _optimum(sol: engine.Solution) -> dict:
+    c = sol.n_real.size
+    p, lk = sol.points, sol.links
+    chosen = sol.structural.optimum
     n_crit = np.bincount(p.case, minlength=c)
     n_min = np.bincount(p.case, weights=p.kind == 0, minlength=c).astype(int)
     ill = np.bincount(p.case, weights=p.ill, minlength=c) > 0
     mismatch = sol.n_distinct != sol.n_real
-    # usable minima, tried in order of z (points are sorted by (case, z))
-    pending = np.flatnonzero((p.kind == 0) & usable(a3, p.x, p.y, True))
-    chosen = np.full(c, -1)
-    rms, mx = np.zeros(c), np.zeros(c)
-    while pending.size:
-        first = np.ones(pending.size, dtype=bool)
-        first[1:] = p.case[pending[1:]] != p.case[pending[:-1]]
-        trial = pending[first]
-        cs = p.case[trial]
-        ok, e_rms, e_max = structural_many(p.x[trial], p.y[trial], rho[cs], lo[cs],
-                                           hi[cs], n_eval)
-        chosen[cs[ok]] = trial[ok]
-        rms[cs[ok]], mx[cs[ok]] = e_rms[ok], e_max[ok]
-        rest = pending[~first]
-        pending = rest[chosen[p.case[rest]] < 0]
     reason = np.full(c, OK, dtype=np.int8)
     reason[chosen < 0] = NO_ACCEPTABLE_MINIMUM
     reason[n_min == 0] = NO_MINIMUM
@@ -190,9 +176,11 @@ def _optimum(sol: engine.Solution, rho, lo, hi, n_eval) -> dict:
     def pick(v):
         return np.where(have, v[sel], 0.0) if v.size else np.zeros(c)
 
-    return {"beta_deg": np.degrees(pick(beta)), "a2": pick(a2), "a3": pick(a3),
-            "x": pick(p.x), "y": pick(p.y), "z": pick(p.z), "error_rms_deg": rms,
-            "error_max_deg": mx, "n_real": sol.n_real.astype(int),
+    return {"beta_deg": np.degrees(pick(lk.beta)), "a2": pick(lk.a2),
+            "a3": pick(lk.a3), "x": pick(p.x), "y": pick(p.y), "z": pick(p.z),
+            "error_rms_deg": pick(sol.structural.rms_deg),
+            "error_max_deg": pick(sol.structural.max_deg),
+            "n_real": sol.n_real.astype(int),
             "n_critical": n_crit, "n_minima": n_min, "certified": ~sol.failed,
             "route": sol.route.astype(np.int8), "escalated": sol.escalated.astype(int),
             "ill_conditioned": ill, "reason": reason}
@@ -241,8 +229,9 @@ def synthesize_batch(rho, lo_deg, hi_deg, n: int = 40, *, chunk: int = CHUNK,
 
     def run(b):  # each chunk writes its own slice: no per-chunk copies kept
         s, e = b
-        sol = engine.solve(rho[s:e], lo[s:e], hi[s:e], n)
-        for k, v in _optimum(sol, rho[s:e], lo[s:e], hi[s:e], n_eval).items():
+        sol = engine.solve(rho[s:e], lo[s:e], hi[s:e], n, structural="optimum",
+                           n_eval=n_eval)
+        for k, v in _optimum(sol).items():
             out[k][s:e] = v
 
     if workers > 1 and len(bounds) > 1:

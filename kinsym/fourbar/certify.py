@@ -319,13 +319,6 @@ def exact_discs(M, shift: np.ndarray):
     return disc_roots(r, err, np.array([z]))
 
 
-def _mpf_ratio(v) -> tuple[int, int]:
-    # mpf._mpf_ = (sign, mantissa, exponent, bitcount): exact, sign included
-    sign, man, exp, _bc = v._mpf_
-    man = -int(man) if sign else int(man)
-    return (man * 2**exp, 1) if exp >= 0 else (man, 2**-exp)
-
-
 def _man_exp(v) -> tuple[int, int]:
     """v = m * 2**e exactly (float, int or any mpmath context's mpf)."""
     if isinstance(v, float | int):
@@ -488,9 +481,9 @@ def certify_octic(M, prec_bits: int = 128) -> Certificate:
 # --------------------------------------------------------------------------
 # exact route over balls of moments (the high-precision path from the data)
 
-BALLS = "exact isolation (flint arb_fmpz_poly_complex_roots) of the octic of " \
-    "the moment balls' midpoints, with inclusion discs that hold for every " \
-    "octic within the balls"
+BALLS = "inclusion discs (Arb) that hold for every octic within the moment " \
+    "balls, around the roots of the balls' midpoint octic (isolated by flint " \
+    "arb_fmpz_poly_complex_roots)"
 
 
 @cache

@@ -44,7 +44,7 @@ def register(sub) -> None:
         description="Synthesize the symmetric steering four-bar by the octic "
         "route: every real critical point of the least-squares design error, "
         "classified, polished and turned into link lengths. The number of real "
-        "roots of the octic is always proven by exact isolation; --certify "
+        "roots of the octic is always proven by inclusion discs; --certify "
         "prints that proof.",
         formatter_class=HelpFormatter,
     )
@@ -56,14 +56,14 @@ def register(sub) -> None:
     p.add_argument("--n", type=_int, default=40,
                    help="number of data points, uniform in phi1, ends included")
     p.add_argument("--digits", type=_digits, default=50,
-                   help=f"mpmath polishing precision in decimal digits "
+                   help=f"precision of the whole pipeline in decimal digits (Arb) "
                    f"({DIGITS_RANGE[0]}..{DIGITS_RANGE[1]}), or 'none' for the "
                    "float64 fast path")
     p.add_argument("--a1", type=_real, default=1.0,
                    help="kingpin distance AD in metres; the link lengths are in "
                    "its unit")
     p.add_argument("--certify", action="store_true",
-                   help="add the proof of the real-root count (exact isolation, "
+                   help="add the proof of the real-root count (inclusion discs, "
                    "always computed) to the output: a 'certificate' in JSON, "
                    "its intervals in the table")
     p.add_argument("--json", action="store_true", help="print JSON")

@@ -20,9 +20,11 @@ from kinsym.errors import (
     check_real_input,
 )
 from kinsym.fourbar import engine
+from kinsym.fourbar.kernels import kernels
 
 __all__ = ["Problem", "make_problem", "phi1_upper_limit_deg", "moments",
-           "moments_mp", "n_limit", "check_n", "RHO_MAX", "RHO_MIN", "N_MAX"]
+           "moments_mp", "phi_mpctx", "moments_mpctx", "n_limit", "check_n",
+           "RHO_MAX", "RHO_MIN", "N_MAX"]
 
 RHO_MAX = 10.0  # b/a: a kingpin track ten times the wheelbase is no vehicle
 RHO_MIN = 1e-30  # smaller: y ~ 1/rho, every linkage degenerate (verified to here)
@@ -71,7 +73,7 @@ class Problem:
 
     def phi_mp(self) -> tuple[list, list]:
         """(phi1, phi2) at the current mpmath precision, from the decimals."""
-        return engine._phi_mp(mp.mp, self.rho, self.lo_deg, self.hi_deg, self.n)
+        return phi_mpctx(mp.mp, self.rho, self.lo_deg, self.hi_deg, self.n)
 
 
 def make_problem(rho: float, phi1_deg: tuple[float, float], n: int,
@@ -130,4 +132,25 @@ def moments(p1: np.ndarray, p2: np.ndarray) -> np.ndarray:
 
 def moments_mp(p1: list, p2: list) -> list:
     """The ten moments at the current mpmath precision."""
-    return engine._moments_mp(mp.mp, p1, p2)
+    return moments_mpctx(mp.mp, p1, p2)
+
+
+# An mpmath reference of the data, independent of the engine's Arb route
+# (which the tests check against it).
+
+def phi_mpctx(ctx, rho: float, lo: float, hi: float, n: int) -> tuple[list, list]:
+    """(phi1, phi2) in rad at the mpmath context ``ctx``'s precision, from
+    the decimals: n points uniform in phi1, phi2 of (3a)."""
+    k = kernels("mpctx")
+    lo_, hi_, r = ctx.mpf(repr(lo)), ctx.mpf(repr(hi)), ctx.mpf(repr(rho))
+    step = (hi_ - lo_) / (n - 1)
+    p1 = [ctx.radians(lo_ + i * step) for i in range(n)]
+    return p1, [k.phi2(v, r) for v in p1]
+
+
+def moments_mpctx(ctx, p1: list, p2: list) -> list:
+    """The ten moments (10) of the data (9b) at ``ctx``'s precision."""
+    k = kernels("mpctx")
+    W = list(zip(*[k.data(a, b) for a, b in zip(p1, p2, strict=True)],
+                 strict=True))
+    return [ctx.fdot(W[i], W[j]) for i in range(4) for j in range(i, 4)]

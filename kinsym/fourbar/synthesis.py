@@ -1,9 +1,10 @@
 """Every critical point of the steering four-bar's design error (Sec. 2.3).
 
-``synthesize`` validates its inputs and runs the staged core of
-:mod:`kinsym.fourbar.engine` on a batch of one: moments -> octic -> proven
-real roots y -> x by back-substitution -> Newton polish -> kind from the
-Hessian; then link lengths and the structural error from exact loop closure.
+``synthesize`` validates its inputs, runs the staged core of
+:mod:`kinsym.fourbar.engine` once on a batch of one (data -> moments ->
+octic -> proven real roots y -> x by back-substitution -> Newton polish ->
+kind from the Hessian -> link lengths -> the structural error from exact
+loop closure), and shapes its result.
 """
 
 from __future__ import annotations
@@ -21,11 +22,10 @@ from kinsym.errors import (
     check_real_input,
     collect,
 )
-from kinsym.fourbar import certify as _certify
 from kinsym.fourbar import engine
 from kinsym.fourbar.certify import Certificate
 from kinsym.fourbar.data import Problem, make_problem
-from kinsym.fourbar.structural import structural_many
+from kinsym.fourbar.engine.links import COUPLER_MIN, NEAR_ZERO, usable
 from kinsym.linkage import FourBar
 
 __all__ = ["CriticalPoint", "FourBarSynthesis", "synthesize", "classify",
@@ -34,8 +34,6 @@ __all__ = ["CriticalPoint", "FourBarSynthesis", "synthesize", "classify",
 
 DIGITS_RANGE = (15, 1000)
 A1_MAX = 1e6  # metres: lengths stay finite and printable
-COUPLER_MIN = 0.01  # |a3| / a1 below this: "virtually a triangle" (Sec. 2.4.1)
-NEAR_ZERO = 1e-6  # |x| or |y| below this: a parallelogram or aligned linkage
 
 
 @dataclass
@@ -55,14 +53,15 @@ class CriticalPoint:
     residual: float  # max |dz/dx|, |dz/dy| at the polished point
     structural_error_rms_deg: float | None
     structural_error_max_deg: float | None
-    assemblable: bool
+    usable: bool  # a usable linkage (engine.links.usable); JSON key "assemblable"
     hessian_eigenvalues: tuple[float, float]
     flags: list[str] = field(default_factory=list)
     x_hp: str | None = None  # high-precision decimal strings (digits path)
     y_hp: str | None = None
 
     def to_dict(self) -> dict:
-        d = asdict(self)
+        d = {("assemblable" if k == "usable" else k): v
+             for k, v in asdict(self).items()}
         d["hessian_eigenvalues"] = list(self.hessian_eigenvalues)
         return d
 
@@ -89,16 +88,16 @@ class FourBarSynthesis:
 
     @property
     def global_minimum_index(self) -> int | None:
-        """Index into ``critical_points`` of the lowest-z assemblable minimum,
+        """Index into ``critical_points`` of the lowest-z usable minimum,
         or None (the JSON's ``global_minimum``)."""
         for i, cp in enumerate(self.critical_points):
-            if cp.kind == "minimum" and cp.assemblable:
+            if cp.kind == "minimum" and cp.usable:
                 return i
         return None
 
     @property
     def global_minimum(self) -> CriticalPoint | None:
-        """The lowest-z assemblable minimum itself, or None."""
+        """The lowest-z usable minimum itself, or None."""
         i = self.global_minimum_index
         return None if i is None else self.critical_points[i]
 
@@ -113,8 +112,9 @@ class FourBarSynthesis:
                       "ends included; phi2 from the steering condition (3a)"},
             "precision": {"digits": self.digits,
                           "route": "float64" if self.digits is None
-                          else "mpmath (local context)",
-                          "arithmetic": "mpmath" if self.digits else "float64",
+                          else "Arb balls from the data (kernels in a local "
+                          "mpmath context)",
+                          "arithmetic": "Arb" if self.digits else "float64",
                           "residual": "max(|dz/dx|, |dz/dy|) at the polished point",
                           "root_count_method": self.root_method},
             "octic": self.octic,
@@ -174,13 +174,6 @@ def relative_residual(x: float, y: float, residual: float, M) -> float:
                                           np.asarray(M, dtype=float)))
 
 
-def usable(a3, x, y, assemblable):
-    """The design rule for a usable linkage (elementwise): a coupler |a3|/a1
-    >= COUPLER_MIN, x and y away from zero, assemblable over the range."""
-    return ((np.abs(a3) >= COUPLER_MIN) & (np.abs(x) >= NEAR_ZERO)
-            & (np.abs(y) >= NEAR_ZERO) & np.asarray(assemblable, dtype=bool))
-
-
 def _check_a1(a1) -> float:
     return check_positive("a1", check_real_input("a1", a1), upper=A1_MAX,
                           upper_closed=True)
@@ -208,17 +201,6 @@ def design_error_function(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31
     k = kernels("numpy")
     return (lambda v: float(k.z(v[0], v[1], M)),
             lambda v: np.array(k.grad(v[0], v[1], M), dtype=float))
-
-
-def _disc_certificate(sol: engine.Solution) -> Certificate:
-    y, rad = sol.disc_y[0], sol.disc_radius[0]
-    real = [(math.nextafter(v - r, -math.inf), math.nextafter(v + r, math.inf), 1)
-            for v, r in zip(y, rad, strict=True) if np.isfinite(v)]
-    return Certificate(method=_certify.DISCS, degree=8, n_real=len(real),
-                       n_complex=int(sol.n_complex[0]), intervals=real,
-                       r0_is_zero=_certify.r0_is_zero(sol.moments[0]),
-                       complex_multiplicity=int(sol.n_complex[0]),
-                       origin_simple=_certify.origin_simple(sol.moments[0]))
 
 
 def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
@@ -250,35 +232,37 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
         raise NumericalError(f"{sol.notes[0][-1]}; data: rho={problem.rho:g}, phi1 "
                              f"in [{problem.lo_deg:g}, {problem.hi_deg:g}] deg, "
                              f"n={problem.n}")
-    pts = sol.points
     distinct = int(sol.n_distinct[0])
     if distinct != sol.n_real[0]:
         raise NumericalError(f"the octic has {sol.n_real[0]} proven real roots but "
                              f"{distinct} distinct y were polished")
-    cert = sol.certificates.get(0) or _disc_certificate(sol)
-    _k2, beta, a2n, a3n = engine.links(pts.x, pts.y)
-    full = np.ones_like(pts.x)
-    se_ok, rms, mx = structural_many(pts.x, pts.y, problem.rho * full,
-                                     problem.lo_deg * full, problem.hi_deg * full)
-    use = usable(a3n, pts.x, pts.y, se_ok)
+    return _shape(problem, digits, a1, sol)
+
+
+def _shape(problem: Problem, digits: int | None, a1: float,
+           sol: engine.Solution) -> FourBarSynthesis:
+    """The result of case 0 of ``sol`` as points with flags, lowest z first."""
+    pts, lk, se = sol.points, sol.links, sol.structural
+    cert = sol.certificate(0)
     cps = []
     for i in range(pts.x.size):
+        ok = se.assemblable[i]
         flags = [name for name, on in (
-            ("near_zero_coupler", abs(a3n[i]) < COUPLER_MIN),
-            ("crossed", a3n[i] < 0),
-            ("not_assemblable_over_range", not se_ok[i]),
+            ("near_zero_coupler", abs(lk.a3[i]) < COUPLER_MIN),
+            ("crossed", lk.a3[i] < 0),
+            ("not_assemblable_over_range", not ok),
             ("x_near_zero_parallelogram", abs(pts.x[i]) < NEAR_ZERO),
             ("y_near_zero_aligned", abs(pts.y[i]) < NEAR_ZERO),
             ("ill_conditioned", pts.ill[i])) if on]
         cps.append(CriticalPoint(
-            x=float(pts.x[i]), y=float(pts.y[i]), k2=float(_k2[i]),
-            beta_deg=math.degrees(beta[i]), a1=a1, a2=a1 * float(a2n[i]),
-            a3=a1 * float(a3n[i]), a4=a1 * float(a2n[i]),
+            x=float(pts.x[i]), y=float(pts.y[i]), k2=float(lk.k2[i]),
+            beta_deg=math.degrees(lk.beta[i]), a1=a1, a2=a1 * float(lk.a2[i]),
+            a3=a1 * float(lk.a3[i]), a4=a1 * float(lk.a2[i]),
             kind=engine.KINDS[int(pts.kind[i])], z=float(pts.z[i]),
             residual=float(pts.residual[i]),
-            structural_error_rms_deg=float(rms[i]) if se_ok[i] else None,
-            structural_error_max_deg=float(mx[i]) if se_ok[i] else None,
-            assemblable=bool(use[i]),
+            structural_error_rms_deg=float(se.rms_deg[i]) if ok else None,
+            structural_error_max_deg=float(se.max_deg[i]) if ok else None,
+            usable=bool(lk.shape_ok[i] and ok),
             hessian_eigenvalues=(float(pts.ev_lo[i]), float(pts.ev_hi[i])),
             flags=flags, x_hp=pts.x_hp[i], y_hp=pts.y_hp[i]))
     used = int(sol.digits[0]) or None

@@ -1,0 +1,59 @@
+"""Stage 7, the kind of each critical point from the Hessian of z: minimum,
+saddle, maximum or degenerate, and whether float64 can tell."""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from kinsym.fourbar.engine.data import cols
+from kinsym.fourbar.kernels import kernels
+
+__all__ = ["Kinds", "float_kinds", "classify", "relative_residual", "KINDS",
+           "KIND_DOUBT", "DEGENERATE"]
+
+KINDS = ("minimum", "saddle", "maximum", "degenerate")
+KIND_DOUBT = 1e-9  # |l_min| below this times max|M| (1 + |x| + |y|)^2: in doubt
+DEGENERATE = 1e-10  # ... below this: "degenerate"
+
+
+class Kinds(NamedTuple):
+    """Per point: the kind and the Hessian's eigenvalues."""
+
+    kind: np.ndarray  # index into KINDS
+    ev_lo: np.ndarray
+    ev_hi: np.ndarray
+    doubt: np.ndarray  # bool: the smaller eigenvalue is within rounding
+
+
+def classify(lo, hi) -> tuple[np.ndarray, np.ndarray]:
+    """Kind index into KINDS from the Hessian's eigenvalues lo <= hi, and
+    |l_min| / |l_max| (degenerate when that ratio is <= DEGENERATE)."""
+    lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+    big = np.maximum(np.abs(lo), np.abs(hi))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.where(big > 0, np.minimum(np.abs(lo), np.abs(hi)) / big, 0.0)
+    kind = np.where(lo > 0, 0, np.where(hi < 0, 2, 1))
+    return np.where(ratio <= DEGENERATE, 3, kind), ratio
+
+
+def relative_residual(x, y, residual, M) -> np.ndarray:
+    """|grad z| relative to the size of its terms, max|M| (1 + |x| + |y|)^3;
+    M (10, P) per point."""
+    scale = np.max(np.abs(M), axis=0) * (1 + np.abs(x) + np.abs(y)) ** 3
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(scale > 0, residual / scale, residual)
+
+
+def float_kinds(x: np.ndarray, y: np.ndarray, Mk: np.ndarray) -> Kinds:
+    """The kinds of the points (x, y) (P,), Mk (10, P) the moments of each
+    point's case. The kind is in doubt where the smaller eigenvalue is within
+    reach of the Hessian's rounding: KIND_DOUBT of the size of its terms, as
+    in the residual."""
+    hxx, hxy, hyy = cols(kernels("numpy").hess(x, y, list(Mk)), x.shape)
+    mid, rad = 0.5 * (hxx + hyy), np.hypot(0.5 * (hxx - hyy), hxy)
+    kind, _ratio = classify(mid - rad, mid + rad)
+    size = np.max(np.abs(Mk), axis=0) * (1 + np.abs(x) + np.abs(y)) ** 2
+    doubt = np.minimum(np.abs(mid - rad), np.abs(mid + rad)) < KIND_DOUBT * size
+    return Kinds(kind, mid - rad, mid + rad, doubt)

@@ -1,0 +1,55 @@
+"""Stage 4, the octic's real roots y with a proof of their count: inclusion
+discs around the float roots (or, where rounding hid them, around the exact
+octic's roots), each disc holding exactly one root of every octic within the
+coefficients' error bound."""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from kinsym.errors import NumericalError
+from kinsym.fourbar import certify
+from kinsym.fourbar.certify import Certificate
+from kinsym.fourbar.engine.octic import Octic
+
+__all__ = ["Roots", "float_roots", "disc_certificate"]
+
+
+class Roots(NamedTuple):
+    """The proven roots of c cases."""
+
+    y: np.ndarray  # (c, 8) real roots, +inf padded
+    radius: np.ndarray  # (c, 8) radii of their inclusion discs
+    n_real: np.ndarray  # (c,) proven distinct real roots
+    n_complex: np.ndarray  # (c,) proven non-real roots
+    proven: np.ndarray  # (c,) bool: the discs proved the count
+
+
+def float_roots(o: Octic, M: np.ndarray) -> Roots:
+    """Discs around the float roots of every case's octic; a case whose
+    discs overlap is retried around the exact octic of its float moments M
+    (10, c), with only the data's shift as the coefficients' box."""
+    ys, rad, n_real, n_cx, proven = certify.disc_roots(o.r, o.err)
+    for i in np.flatnonzero(~proven):  # exact centres, where rounding hid them
+        try:
+            got = certify.exact_discs(M[:, i].tolist(), o.shift[:, i])
+        except NumericalError:
+            continue
+        if got is not None and got[4][0]:
+            ys[i], rad[i], n_real[i], n_cx[i], proven[i] = (v[0] for v in got)
+    return Roots(ys, rad, n_real, n_cx, proven)
+
+
+def disc_certificate(y: np.ndarray, radius: np.ndarray, n_complex: int,
+                     M: np.ndarray) -> Certificate:
+    """The certificate of one float case's discs: y, radius (8,), M (10,)."""
+    real = [(math.nextafter(v - r, -math.inf), math.nextafter(v + r, math.inf), 1)
+            for v, r in zip(y, radius, strict=True) if np.isfinite(v)]
+    return Certificate(method=certify.DISCS, degree=8, n_real=len(real),
+                       n_complex=int(n_complex), intervals=real,
+                       r0_is_zero=certify.r0_is_zero(M),
+                       complex_multiplicity=int(n_complex),
+                       origin_simple=certify.origin_simple(M))
