@@ -135,10 +135,10 @@ def test_table1_erms_ordering_and_fourth_linkage(golden_mp):
     # paper: 0.17 > 0.08 > 0.01 deg; ours are smaller (~0.06, 0.04, 0.004)
     assert erms[0] > erms[1] > erms[2] > 0
     assert all(e < 1.5 * p for e, p in zip(erms, PAPER_ERMS, strict=True))
-    assert all(c.assemblable and "crossed" in c.flags for c in rows[:3])
+    assert all(c.usable and "crossed" in c.flags for c in rows[:3])
     # linkage 4, "virtually a triangle": flagged, no e_rms (paper's asterisk)
     fourth = rows[3]
-    assert "near_zero_coupler" in fourth.flags and not fourth.assemblable
+    assert "near_zero_coupler" in fourth.flags and not fourth.usable
     assert fourth.structural_error_rms_deg is None
     # the global minimum is linkage 3 (smallest error)
     assert golden_mp.critical_points[golden_mp.global_minimum_index] is rows[2]

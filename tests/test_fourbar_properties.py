@@ -63,8 +63,8 @@ def _check_result(res, residual_tol) -> None:
             lo, hi = c.hessian_eigenvalues
             assert c.kind == {(True, True): "minimum", (False, False): "maximum"}.get(
                 (lo > 0, hi > 0), "saddle")
-        assert c.assemblable == (c.structural_error_rms_deg is not None) or \
-            not c.assemblable
+        assert c.usable == (c.structural_error_rms_deg is not None) or \
+            not c.usable
         assert not (c.x == 0 and c.y == 0)
     zs = [c.z for c in res.critical_points]
     assert zs == sorted(zs)

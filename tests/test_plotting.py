@@ -151,7 +151,7 @@ def test_one_colour_per_critical_point_index(dudita):
     from kinsym.plotting.fourbar import plot_design_error, plot_structural_errors
 
     n = len(dudita.critical_points)
-    sub = [i for i, c in enumerate(dudita.critical_points) if c.assemblable][1:]
+    sub = [i for i, c in enumerate(dudita.critical_points) if c.usable][1:]
     fig, ax = plot_structural_errors(dudita, indices=sub)
     got = [matplotlib.colors.to_hex(line.get_color()) for line in ax.get_lines()
            if line.get_label().startswith("#")]

@@ -87,7 +87,7 @@ def test_structural_optimum_reduces_rms_and_is_stationary(golden, refined):
 def test_every_assemblable_start_reaches_one_structural_optimum(golden, refined):
     g = refined[golden.global_minimum_index]
     for opt, cp in zip(refined, golden.critical_points, strict=True):
-        if not cp.assemblable:
+        if not cp.usable:
             assert opt.status == "start_not_assemblable"
             assert opt.rms_after_deg is None
             continue

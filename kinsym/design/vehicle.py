@@ -281,7 +281,7 @@ def _fourbar_stage(rho_v, rng, n, tr, refine):
     notes: list[str] = []
     cands: list[Candidate] = []
     for i, cp in enumerate(res.critical_points):
-        if cp.kind != "minimum" or not cp.assemblable:
+        if cp.kind != "minimum" or not cp.usable:
             continue
         c = _candidate(f"z minimum #{i}", cp.x, cp.y, rho_v, rng, tr)
         if c is None:

@@ -67,7 +67,7 @@ def plot_explorer(state: ExplorerState, name: str | None = None):
         for ax in axes[:2]:
             ax.set_axis_off()
         axes[0].text(0.0, 0.5, state.note, transform=axes[0].transAxes)
-    if any(c.assemblable for c in state.result.critical_points):
+    if any(c.usable for c in state.result.critical_points):
         plot_structural_errors(state.result, ax=axes[2])
     else:
         axes[2].set_axis_off()

@@ -99,7 +99,7 @@ def _figures(state: ExplorerState) -> dict:
             plot_fourbar(cp.x, cp.y, p1, ax=ax)
             ax.title.set_fontsize(8)
         figs["linkage"] = fig
-    if any(c.assemblable for c in state.result.critical_points):
+    if any(c.usable for c in state.result.critical_points):
         figs["errors"] = plot_structural_errors(state.result)[0]
     figs["octic"] = plot_octic(state.result)[0]
     return figs

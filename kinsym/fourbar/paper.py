@@ -264,7 +264,7 @@ def fahey_huston_readings(digits: int | None = None) -> list[dict]:
                            d["n"])):
         res = synthesize(d["rho"], rng, n=n, digits=digits)
         for i, c in enumerate(res.critical_points):
-            if not c.assemblable:
+            if not c.usable:
                 continue
             out.append({"data": label, "index": i, "kind": c.kind,
                         "global": i == res.global_minimum_index, "beta_deg": c.beta_deg,

@@ -227,7 +227,7 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
     """
     problem, digits, a1 = _validate(rho, phi1_deg, n, digits, a1)
     sol = engine.solve([problem.rho], [problem.lo_deg], [problem.hi_deg],
-                       problem.n, digits)
+                       problem.n, digits, certificates=True)
     if sol.failed[0]:
         raise NumericalError(f"{sol.notes[0][-1]}; data: rho={problem.rho:g}, phi1 "
                              f"in [{problem.lo_deg:g}, {problem.hi_deg:g}] deg, "
@@ -243,7 +243,7 @@ def _shape(problem: Problem, digits: int | None, a1: float,
            sol: engine.Solution) -> FourBarSynthesis:
     """The result of case 0 of ``sol`` as points with flags, lowest z first."""
     pts, lk, se = sol.points, sol.links, sol.structural
-    cert = sol.certificate(0)
+    cert = sol.certificates[0]
     cps = []
     for i in range(pts.x.size):
         ok = se.assemblable[i]

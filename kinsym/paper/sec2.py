@@ -81,7 +81,7 @@ def audit() -> Sec2Audit:
         fh_max=[paper.max_error_over(c.x, c.y, 0.6, fh_lo, fh_hi)
                 for c in fh.critical_points],
         erms=[paper.erms_definitions(c.x, c.y, d["rho"], *d["phi1_deg"], d["n"])
-              if c.assemblable else None for c in cps],
+              if c.usable else None for c in cps],
         erms_paper_xy=[paper.erms_definitions(x, y, d["rho"], *d["phi1_deg"],
                                               d["n"])
                        for x, y in zip(paper.PRINTED_X[:3], paper.PRINTED_Y[:3],

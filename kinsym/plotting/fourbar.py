@@ -98,7 +98,7 @@ def plot_structural_errors(result, indices=None, ax=None, name: str | None = Non
     p = result.problem
     cps = result.critical_points
     idx = indices if indices is not None else [i for i, c in enumerate(cps)
-                                               if c.assemblable]
+                                               if c.usable]
     for i in idx:
         c = cps[i]
         se = structural_error(c.x, c.y, p.rho, p.lo_deg, p.hi_deg)

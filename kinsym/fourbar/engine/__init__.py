@@ -43,7 +43,7 @@ from kinsym.fourbar.engine.kind import (
     classify,
     relative_residual,
 )
-from kinsym.fourbar.engine.links import COUPLER_MIN, NEAR_ZERO, links, usable
+from kinsym.fourbar.engine.links import COUPLER_MIN, NEAR_ZERO, usable
 from kinsym.fourbar.engine.moments import design_error, moments_float
 from kinsym.fourbar.engine.polish import (
     ORIGIN,
@@ -68,7 +68,7 @@ from kinsym.fourbar.engine.xcubic import X_KEEP, x_candidates
 
 __all__ = ["Points", "Solution", "solve", "phi_float", "data_float", "data_extended",
            "data_rounding_bound", "moments_float", "design_error", "pairwise_sum",
-           "points_of_moments", "newton", "links", "usable", "classify", "KINDS",
+           "points_of_moments", "newton", "usable", "classify", "KINDS",
            "ESCALATION", "ESCALATION_DIGITS", "relative_residual", "guard_digits",
            "proof_digits_cap", "solve_mp", "x_candidates", "dedupe", "distinct_y",
            "is_origin", "same_tol", "same_tols", "COUPLER_MIN", "NEAR_ZERO",

@@ -19,7 +19,7 @@ from kinsym.fourbar.engine.octic import float_octic
 from kinsym.fourbar.engine.polish import distinct_y, polish
 from kinsym.fourbar.engine.precise import solve_mp
 from kinsym.fourbar.engine.results import Points, Solution
-from kinsym.fourbar.engine.roots import float_roots
+from kinsym.fourbar.engine.roots import disc_certificate, float_roots
 from kinsym.fourbar.engine.structural import N_EVAL, structural_all, structural_optimum
 from kinsym.fourbar.engine.xcubic import x_candidates
 
@@ -83,13 +83,15 @@ def _solve_float(rho, lo, hi, n: int) -> _Float:
 
 def solve(rho, lo, hi, n: int, digits: int | None = None, *,
           structural: Literal["all", "optimum"] = "all",
-          n_eval: int = N_EVAL) -> Solution:
+          n_eval: int = N_EVAL, certificates: bool = False) -> Solution:
     """Every real critical point of z for each case (arrays rho, lo, hi in
     degrees; validated by the caller), with its linkage (17)-(18) and
     structural error on ``n_eval`` points: of every point (``"all"``) or of
     the usable minima only until each case's optimum (``"optimum"``).
     ``digits=None``: float64, with each undecided case rerun at
-    ESCALATION_DIGITS on the Arb route; else every case there at ``digits``."""
+    ESCALATION_DIGITS on the Arb route; else every case there at ``digits``.
+    ``certificates``: also build the proof of every float case that did not
+    fail (the Arb route's are always kept)."""
     rho, lo, hi = (np.asarray(v, dtype=float).reshape(-1) for v in (rho, lo, hi))
     c = rho.size
     route = np.zeros(c, dtype=np.int8)
@@ -137,6 +139,9 @@ def solve(rho, lo, hi, n: int, digits: int | None = None, *,
         if nt:
             notes[int(i)] = nt
     dy[todo], drad[todo] = np.inf, np.inf
+    if certificates:
+        for i in np.flatnonzero(~failed & (route == 0)):
+            certs[int(i)] = disc_certificate(dy[i], drad[i], int(n_cx[i]), moms[i])
     pts = Points.cat(parts)
     lk = point_links(pts.x, pts.y)
     tail = structural_all if structural == "all" else structural_optimum

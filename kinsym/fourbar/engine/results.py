@@ -7,9 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from kinsym.fourbar.certify import Certificate
 from kinsym.fourbar.engine.links import Links
-from kinsym.fourbar.engine.roots import disc_certificate
 from kinsym.fourbar.engine.structural import Structural
 
 __all__ = ["Points", "Solution"]
@@ -77,12 +75,7 @@ class Solution:
     undecided: np.ndarray  # bool: failed for a reason other than an octic
     # that vanishes identically (e.g. no precision up to the cap proved the
     # count); notes say which
-    certificates: dict = field(default_factory=dict)  # case -> Certificate
+    certificates: dict = field(default_factory=dict)  # case -> Certificate (the
+    # Arb route's; every case's with solve(certificates=True))
     notes: dict = field(default_factory=dict)  # case -> list[str]
 
-    def certificate(self, i: int) -> Certificate:
-        """The proof of case i's count: the Arb route's, or one built from
-        the float route's discs."""
-        return self.certificates.get(i) or disc_certificate(
-            self.disc_y[i], self.disc_radius[i], int(self.n_complex[i]),
-            self.moments[i])
