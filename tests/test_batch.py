@@ -12,6 +12,7 @@ from kinsym.fourbar import certify, synthesize
 from kinsym.fourbar.batch import (
     NO_ACCEPTABLE_MINIMUM,
     OK,
+    ROUTES,
     synthesize_batch,
 )
 
@@ -64,9 +65,10 @@ def test_dudita_global_minimum():
     assert abs(res.x[0] - cp.x) < 1e-8 and abs(res.y[0] - cp.y) < 1e-8
 
 
-def test_every_case_through_exact_isolation(monkeypatch):
-    """No disc proves anything: every case reruns at 30 digits and is proven
-    by exact isolation, with the same answers as synthesize."""
+def test_every_case_through_the_arb_route(monkeypatch):
+    """No float disc proves anything: every case reruns at 30 digits and is
+    proven by inclusion discs over the moments' Arb balls, with the same
+    answers as synthesize."""
     real = certify.disc_roots
 
     def undecided(r, err, centres=None):
@@ -77,6 +79,7 @@ def test_every_case_through_exact_isolation(monkeypatch):
     rho, lo, hi = _cases(11, 6)
     res = synthesize_batch(rho, lo, hi, 40)
     assert res.certified.all() and (res.route == 1).all()
+    assert "Arb balls" in ROUTES[1] and "exact" not in ROUTES[1]
     assert (res.escalated == 1).all() and "discs" in res.escalation_text(0)
     _check_against_synthesize(res, rho, lo, hi)
 

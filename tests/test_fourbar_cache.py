@@ -106,7 +106,7 @@ def test_cached_bundle_equals_fresh_derivation(tmp_path, monkeypatch):
 
 
 _WARM = ("from kinsym.fourbar import synthesize; "
-         "synthesize(0.46, digits=50, certify=True); "
+         "synthesize(0.46, digits=50); "
          "from kinsym.fourbar.kernels import kernels; kernels('numpy').octic")
 
 _NO_DERIVATION = textwrap.dedent("""
@@ -122,7 +122,7 @@ _NO_DERIVATION = textwrap.dedent("""
     kernels._derive_octic_cse = boom
     from kinsym.fourbar import synthesize
     first = synthesize(0.46, digits=None)
-    synthesize(0.46, digits=50, certify=True)  # builds the mpmath/exact kernels
+    synthesize(0.46, digits=50)  # builds the mpmath/exact kernels
     kernels.kernels("numpy").octic  # built on first use, from the cached CSE
 
     import sympy
@@ -131,7 +131,7 @@ _NO_DERIVATION = textwrap.dedent("""
     for name in names:
         setattr(sympy, name, boom)
     again = synthesize(0.46, digits=None)
-    synthesize(0.46, digits=50, certify=True)
+    synthesize(0.46, digits=50)
     synthesize(0.6, phi1_deg=(-61.0, 41.0), n=25, digits=None)
     assert [c.y for c in again.critical_points] == [c.y for c in first.critical_points]
     print("OK", len(first.critical_points))

@@ -74,7 +74,7 @@ def test_hidden_real_cluster_is_found_by_every_path(rho, rng_deg, n):
     from kinsym.fourbar.batch import synthesize_batch
 
     fast = synthesize(rho, rng_deg, n, digits=None)
-    ref = synthesize(rho, rng_deg, n, digits=30, certify=True)
+    ref = synthesize(rho, rng_deg, n, digits=30)
     assert ref.certificate.n_real == 4
     key = sorted((round(c.x, 6), round(c.y, 6)) for c in ref.critical_points)
     assert sorted((round(c.x, 6), round(c.y, 6)) for c in fast.critical_points) == key

@@ -89,7 +89,7 @@ def test_hp_strings_round_to_floats(golden_mp):
 
 @pytest.mark.parametrize("digits", [None, 50])
 def test_certificate_counts_four_real_roots(digits):
-    res = synthesize(0.46, (-40.0, 31.1918), 40, digits=digits, certify=True)
+    res = synthesize(0.46, (-40.0, 31.1918), 40, digits=digits)
     cert = res.certificate
     assert cert is not None and cert.degree == 8
     assert cert.n_real == 4 and cert.n_complex == 4
@@ -106,7 +106,7 @@ def test_certificate_counts_four_real_roots(digits):
 def test_certificate_intervals_contain_hp_roots():
     """Regression: with digits set, the certificate was of
     the float64-rounded moments and its intervals excluded the hp roots."""
-    res = synthesize(0.46, (-40.0, 31.1918), 40, digits=50, certify=True)
+    res = synthesize(0.46, (-40.0, 31.1918), 40, digits=50)
     for c in res.critical_points:
         yv = mp.mpf(c.y_hp)
         assert sum(lo <= yv <= hi for lo, hi, _ in res.certificate.intervals) == 1

@@ -69,7 +69,7 @@ def test_clustered_roots_counts_agree(merge_rho, side, rel):
     Mc = np.array(M)[:, None]
     _y, _rad, n_real, _nc, proven = disc_roots(*octic_with_bound(Mc, 0 * Mc)[:2])
     assert not proven[0] or n_real[0] == cert.n_real  # a proof is never wrong
-    res = synthesize(rho, RANGE, N, digits=None, certify=True)
+    res = synthesize(rho, RANGE, N, digits=None)
     # synthesize may raise precision next to the merge (its float residuals
     # stall there); it then solves the high-precision data set, whose own
     # certificate it must match -- and the float one when it stays in float64
@@ -87,7 +87,7 @@ def test_clustered_roots_decided_by_the_data(merge_rho):
     """At the float moments' merge the data's own count decides: float64
     reruns the case from the data and agrees with digits=50, with a note."""
     a, _ = merge_rho
-    res = synthesize(a, RANGE, N, digits=None, certify=True)
+    res = synthesize(a, RANGE, N, digits=None)
     ref = synthesize(a, RANGE, N, digits=50)
     assert res.certificate.n_real == ref.certificate.n_real == len(
         {round(c.y, 9) for c in res.critical_points})

@@ -149,3 +149,17 @@ def test_one_x_rule_and_one_merge_rule_for_both_routes():
     assert polish.same_point(mpmath.mpf(1), 2, mpmath.mpf(1) + 1e-9, 2, 1e-7)
     assert not polish.new_y(mpmath.mpf(1) + 1e-9, 1, 1e-7)
     assert bool(polish.new_y(np.array([2.0]), np.array([1.0]), 1e-7)[0])
+
+
+def test_words_name_what_proved_and_what_computed():
+    from kinsym.fourbar import certify
+
+    hp = synthesize(0.46, (-40.0, 31.1918), 40, digits=20)
+    prec = hp.to_dict()["precision"]
+    assert prec["arithmetic"] == "Arb" and prec["route"].startswith("Arb")
+    assert hp.root_method == certify.BALLS
+    assert certify.BALLS.startswith("inclusion discs")
+    fast = synthesize(0.46, (-40.0, 31.1918), 40, digits=None)
+    assert fast.root_method.startswith("inclusion discs")
+    gm = fast.global_minimum
+    assert gm.usable and fast.to_dict()["critical_points"][0]["assemblable"]

@@ -77,7 +77,7 @@ def run(args) -> dict | str:
                if not math.isfinite(v)]
         raise InputError(f"{', '.join(bad)} not finite; allowed: finite reals")
     res = synthesize(args.rho, phi1_deg=tuple(args.phi1), n=args.n,
-                     digits=args.digits, a1=args.a1, certify=args.certify)
+                     digits=args.digits, a1=args.a1)
     if args.json:
         out = res.to_dict()
         if not args.certify:

@@ -204,8 +204,8 @@ def design_error_function(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31
 
 
 def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
-               n: int = 40, digits: int | None = 50, a1: float = 1.0,
-               certify: bool = False) -> FourBarSynthesis:
+               n: int = 40, digits: int | None = 50,
+               a1: float = 1.0) -> FourBarSynthesis:
     """All real critical points of the design error z (eq. 10a).
 
     Parameters
@@ -218,8 +218,6 @@ def synthesize(rho: float, phi1_deg: tuple[float, float] = (-40.0, 31.1918),
         float64, which reruns the case at 30 digits by itself (and says so in
         ``notes``) when float64 cannot decide it.
     a1 : kingpin distance AD in metres (> 0); link lengths scale with it.
-    certify : kept for compatibility: the real-root count is proven on every
-        call and the certificate always attached.
 
     Returns
     -------

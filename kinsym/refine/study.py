@@ -22,8 +22,7 @@ __all__ = ["DUDITA", "dudita_synthesis", "dudita_refined", "dudita_minimax",
 @cache
 def dudita_synthesis() -> FourBarSynthesis:
     d = DUDITA
-    return synthesize(d["rho"], phi1_deg=d["phi1_deg"], n=d["n"], digits=None,
-                      certify=True)
+    return synthesize(d["rho"], phi1_deg=d["phi1_deg"], n=d["n"], digits=None)
 
 
 @cache
