@@ -272,8 +272,22 @@ def _proven_data(ctx, rho, lo, hi, n):
         dps = nxt
 
 
+class _Row(NamedTuple):
+    """One polished point of the Arb route (floats, and decimal strings)."""
+
+    x: float
+    y: float
+    residual: float
+    z: float
+    ev_lo: float
+    ev_hi: float
+    ill: bool
+    x_hp: str
+    y_hp: str
+
+
 class _Once(NamedTuple):
-    rows: list
+    rows: list  # of _Row
     certificate: Certificate
     octic: list
     moments: list
@@ -316,23 +330,25 @@ def _solve_mp_once(rho, lo, hi, n, digits, work) -> _Once:
             mid = (hxx + hyy) / 2
             rad = ctx.sqrt(((hxx - hyy) / 2) ** 2 + hxy ** 2)
             z = _z_hp(ctx, W, k.fc(x, y))
-            out.append((x, y, float(res), float(z), float(mid - rad),
-                        float(mid + rad), not ok, ctx.nstr(x, digits),
-                        ctx.nstr(y, digits)))
+            out.append(_Row(x=x, y=y, residual=float(res), z=float(z),
+                            ev_lo=float(mid - rad), ev_hi=float(mid + rad),
+                            ill=not ok, x_hp=ctx.nstr(x, digits),
+                            y_hp=ctx.nstr(y, digits)))
         moms = [float(v) for v in M]
         return _Once(out, cert, octic, moms, all_ok and distinct == cert.n_real,
                      distinct, notes)
 
 
-def _points(rows) -> Points:
-    cols = list(zip(*rows, strict=True)) if rows else [()] * 9
-    x, y, res, z, lo, hi, ill, xh, yh = cols
-    kind, _ = classify(np.array(lo, float), np.array(hi, float))
-    return Points(case=np.zeros(len(rows), dtype=int), x=np.array(x, float),
-                  y=np.array(y, float), residual=np.array(res, float),
-                  z=np.array(z, float), kind=kind.astype(int),
-                  ev_lo=np.array(lo, float), ev_hi=np.array(hi, float),
-                  ill=np.array(ill, bool), x_hp=list(xh), y_hp=list(yh))
+def _points(rows: list[_Row]) -> Points:
+    def col(name, dtype=float):
+        return np.array([getattr(r, name) for r in rows], dtype=dtype)
+
+    lo, hi = col("ev_lo"), col("ev_hi")
+    kind, _ = classify(lo, hi)
+    return Points(case=np.zeros(len(rows), dtype=int), x=col("x"), y=col("y"),
+                  residual=col("residual"), z=col("z"), kind=kind.astype(int),
+                  ev_lo=lo, ev_hi=hi, ill=col("ill", bool),
+                  x_hp=[r.x_hp for r in rows], y_hp=[r.y_hp for r in rows])
 
 
 def solve_mp(rho: float, lo: float, hi: float, n: int, digits: int) -> Precise:
