@@ -18,60 +18,30 @@ arb precision is process-wide in python-flint: kinsym sets it only inside
 """
 
 from kinsym.fourbar.engine.core import (
-    COUNT,
-    DISCS,
     ESCALATION,
     ESCALATION_DIGITS,
-    FLOAT_REL_TOL,
-    KIND,
-    RESIDUAL,
     points_of_moments,
     solve,
 )
 from kinsym.fourbar.engine.data import (
-    DATA_BOUND,
     data_extended,
     data_float,
     data_rounding_bound,
-    pairwise_sum,
     phi_float,
 )
-from kinsym.fourbar.engine.kind import (
-    DEGENERATE,
-    KIND_DOUBT,
-    KINDS,
-    classify,
-    relative_residual,
-)
-from kinsym.fourbar.engine.links import COUPLER_MIN, NEAR_ZERO, usable
-from kinsym.fourbar.engine.moments import design_error, moments_float
-from kinsym.fourbar.engine.polish import (
-    ORIGIN,
-    SAME_POINT,
-    dedupe,
-    distinct_y,
-    is_origin,
-    newton,
-    same_tol,
-    same_tols,
-)
+from kinsym.fourbar.engine.kind import KINDS, classify, relative_residual
+from kinsym.fourbar.engine.moments import moments_float
+from kinsym.fourbar.engine.polish import newton
 from kinsym.fourbar.engine.precise import (
-    PROOF_BUDGET,
     PROOF_DIGITS_MAX,
     _data_moments_hp,
     guard_digits,
     proof_digits_cap,
-    solve_mp,
 )
 from kinsym.fourbar.engine.results import Points, Solution
-from kinsym.fourbar.engine.xcubic import X_KEEP, x_candidates
 
 __all__ = ["Points", "Solution", "solve", "phi_float", "data_float", "data_extended",
-           "data_rounding_bound", "moments_float", "design_error", "pairwise_sum",
-           "points_of_moments", "newton", "usable", "classify", "KINDS",
-           "ESCALATION", "ESCALATION_DIGITS", "relative_residual", "guard_digits",
-           "proof_digits_cap", "solve_mp", "x_candidates", "dedupe", "distinct_y",
-           "is_origin", "same_tol", "same_tols", "COUPLER_MIN", "NEAR_ZERO",
-           "DISCS", "RESIDUAL", "COUNT", "KIND", "FLOAT_REL_TOL", "KIND_DOUBT",
-           "DEGENERATE", "SAME_POINT", "ORIGIN", "X_KEEP", "DATA_BOUND",
-           "PROOF_DIGITS_MAX", "PROOF_BUDGET", "_data_moments_hp"]
+           "data_rounding_bound", "moments_float", "points_of_moments", "newton",
+           "classify", "KINDS", "ESCALATION", "ESCALATION_DIGITS",
+           "relative_residual", "guard_digits", "proof_digits_cap",
+           "PROOF_DIGITS_MAX", "_data_moments_hp"]
