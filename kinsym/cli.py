@@ -6,7 +6,7 @@ on stderr and exits 1. With stderr closed, warnings are dropped (never mixed
 into a result) and a failed run's one line goes to stdout, which then holds no
 result. Warnings appear as single lines, numpy's floating-point warnings not at
 all (every result is checked for finiteness before it is printed).
-Each subcommand lives beside its capability and registers itself here.
+Each subcommand is a module with register() and run(); _subcommand imports them.
 """
 
 from __future__ import annotations
@@ -14,7 +14,6 @@ from __future__ import annotations
 import argparse
 import difflib
 import errno
-import importlib
 import json
 import math
 import os
@@ -22,6 +21,7 @@ import re
 import sys
 import warnings
 from collections.abc import Sequence
+from types import ModuleType
 
 from kinsym.cache import CacheWarning
 from kinsym.errors import (
@@ -31,15 +31,9 @@ from kinsym.errors import (
     OutputWriteError,
 )
 
-# name -> module exposing register(subparsers) and run(args) -> dict | str
-SUBCOMMANDS = {
-    "fourbar": "kinsym.fourbar.cli",
-    "focal": "kinsym.focal.cli",
-    "spherical": "kinsym.spherical.cli",
-    "design": "kinsym.design.cli",
-    "chart": "kinsym.charts.cli",
-    "reproduce": "kinsym.report.cli",
-}
+# each subcommand is a module exposing register(subparsers), run(args) -> dict |
+# str and optionally UNITS; _subcommand imports it
+SUBCOMMANDS = ("fourbar", "focal", "spherical", "design", "chart", "reproduce")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -107,8 +101,29 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
-def _modules(only: str | None = None) -> dict:
-    return {name: importlib.import_module(path) for name, path in SUBCOMMANDS.items()
+def _subcommand(name: str) -> ModuleType:
+    """The module of subcommand ``name``. The imports are plain but inside this
+    function: each pulls in its section (sympy, numpy, ...), so a run pays only
+    for its own subcommand and ``kinsym --help`` for all."""
+    if name == "fourbar":
+        from kinsym.fourbar import cli as mod
+    elif name == "focal":
+        from kinsym.focal import cli as mod
+    elif name == "spherical":
+        from kinsym.spherical import cli as mod
+    elif name == "design":
+        from kinsym.exports import design_cli as mod
+    elif name == "chart":
+        from kinsym.exports import chart_cli as mod
+    elif name == "reproduce":
+        from kinsym.report import cli as mod
+    else:
+        raise KeyError(name)
+    return mod
+
+
+def _modules(only: str | None = None) -> dict[str, ModuleType]:
+    return {name: _subcommand(name) for name in SUBCOMMANDS
             if only is None or name == only}
 
 
@@ -280,8 +295,7 @@ def _with_units(message: str, command: str) -> str:
     ``a1=-1.0 is out of range; allowed: a1 > 0, in metres``. Units come from
     the subcommand module's ``UNITS`` (parameter name -> "in metres", ...)."""
     name = command.removeprefix("kinsym").strip()
-    path = SUBCOMMANDS.get(name)
-    mod = sys.modules.get(path) if path else None
+    mod = _subcommand(name) if name in SUBCOMMANDS else None
     for param, unit in getattr(mod, "UNITS", {}).items():
         pat = re.compile(rf"(?<![\w-]){re.escape(param)}(?:\[\d+\])?(?: \([^)]*\))?="
                          r"\S+ is out of range; allowed: [^;]*")

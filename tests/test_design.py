@@ -15,7 +15,7 @@ import sympy as sp
 from kinsym.cli import main
 from kinsym.design import STAGES, DesignRefusal, design_vehicle, phi1_range_deg
 from kinsym.design.derive import derive_range, symmetry_residual
-from kinsym.design.output import FILES
+from kinsym.exports.design import FILES
 from kinsym.errors import InputError
 from kinsym.fourbar.derive_steering import steering_condition
 from kinsym.symbols import phi1, phi2, rho
@@ -185,7 +185,7 @@ def test_rules_state_the_rule_that_was_applied(car45):
 def test_built_lengths_in_mm_and_rigid_links(car45, tmp_path):
     import csv
 
-    from kinsym.design.output import write_joints_csv
+    from kinsym.exports.design import write_joints_csv
 
     sb = car45.sixbar
     b = car45.to_dict()["built"]
@@ -314,7 +314,7 @@ def test_help_shows_defaults_and_units(capsys):
 
 
 def test_write_design_is_all_or_nothing(car45, tmp_path, monkeypatch):
-    from kinsym.design import output
+    from kinsym.exports import design as output
     from kinsym.errors import OutputWriteError
     from kinsym.plotting import design as plotting_design
 

@@ -85,6 +85,11 @@ class ChartData:
                              f"{', '.join(QUANTITIES)}")
         return getattr(self, QUANTITIES[name][0])
 
+    def label(self, name: str) -> str:
+        """The axis label of quantity ``name``, with its unit and equation."""
+        self.quantity(name)  # raises InputError for unknown names
+        return QUANTITIES[name][1]
+
     def masked_counts(self) -> dict[str, int]:
         slugs, counts = np.unique(self.reason[~self.valid], return_counts=True)
         return {str(s): int(c) for s, c in zip(slugs, counts, strict=True)}

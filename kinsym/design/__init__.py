@@ -6,7 +6,6 @@
 (-40.0, 31.1914)
 """
 
-from kinsym.design.output import markdown, text_summary, write_design
 from kinsym.design.steering_range import phi1_range_deg, range_for_max_inner
 from kinsym.design.vehicle import (
     BALANCE_MAX,
@@ -19,6 +18,8 @@ from kinsym.design.vehicle import (
     rules,
 )
 
+# the files a design is written to (write_design, markdown, text_summary) are a
+# face above plotting: kinsym.exports.design
 __all__ = ["BALANCE_MAX", "RULES", "STAGES", "Candidate", "DesignRefusal",
-           "VehicleDesign", "design_vehicle", "markdown", "phi1_range_deg",
-           "range_for_max_inner", "rules", "text_summary", "write_design"]
+           "VehicleDesign", "design_vehicle", "phi1_range_deg",
+           "range_for_max_inner", "rules"]

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from kinsym.cli_help import HelpFormatter
-from kinsym.design.output import FILES, text_summary, write_design
+from kinsym.exports.design import FILES, text_summary, write_design
 from kinsym.design.vehicle import (
     LENGTH_RANGE_M,
     MAX_INNER_RANGE,

@@ -1,0 +1,88 @@
+"""The layers of kinsym, read from the real imports (module- and
+function-level alike): no cycle between modules or between packages, and no
+import that goes up a layer."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from tests import _imports as imp
+
+# bottom to top; a package or top-level module imports only its own layer or
+# lower ones. Within a layer the package-cycle test orders them.
+LAYERS = (
+    ("ground", ("kinsym", "kinsym.symbols", "kinsym.errors", "kinsym.cache",
+                "kinsym._exprdata", "kinsym.fmt", "kinsym.export",
+                "kinsym.jsoninput", "kinsym.progress", "kinsym.cli_help")),
+    ("derivations", ("kinsym.derived", "kinsym.linkage")),
+    ("sections", ("kinsym.fourbar", "kinsym.focal", "kinsym.spherical")),
+    ("beyond the paper", ("kinsym.design", "kinsym.refine", "kinsym.charts",
+                          "kinsym.paper")),
+    ("plotting", ("kinsym.plotting",)),
+    ("faces", ("kinsym.exports", "kinsym.explorer", "kinsym.report",
+               "kinsym.cli", "kinsym.__main__")),
+)
+LAYER_OF = {pkg: i for i, (_, pkgs) in enumerate(LAYERS) for pkg in pkgs}
+
+
+def test_every_package_has_a_layer():
+    assert set(imp.package_graph()) == set(LAYER_OF)
+
+
+def test_no_upward_import():
+    up = sorted(f"{m} -> {t}" for m, deps in imp.module_graph().items() for t in deps
+                if LAYER_OF[imp.package_of(t)] > LAYER_OF[imp.package_of(m)])
+    assert up == []
+
+
+def test_no_package_cycle():
+    assert imp.cycles(imp.package_graph()) == []
+
+
+@pytest.mark.parametrize("prefix", ["kinsym.focal", "kinsym.spherical",
+                                    "kinsym.linkage", "kinsym.derived",
+                                    "kinsym"])
+def test_no_import_cycle(prefix):
+    bad = [c for c in imp.cycles(imp.module_graph())
+           if any(m.startswith(prefix) for m in c)]
+    assert bad == []
+
+
+def test_the_checks_can_fail(tmp_path):
+    """A planted cycle and a planted upward import are seen, including a
+    relative import inside a function."""
+    pkg = tmp_path / "kinsym"
+    for d in ("fourbar", "plotting"):
+        (pkg / d).mkdir(parents=True)
+        (pkg / d / "__init__.py").write_text("")
+    (pkg / "__init__.py").write_text("")
+    (pkg / "fourbar" / "a.py").write_text("def f():\n    from ..plotting import b\n")
+    (pkg / "plotting" / "b.py").write_text("from kinsym.fourbar.a import f\n")
+    g = imp.module_graph(pkg)
+    assert g["kinsym.fourbar.a"] == {"kinsym.plotting.b"}
+    assert imp.cycles(imp.module_graph(pkg)) == [{"kinsym.fourbar.a",
+                                                  "kinsym.plotting.b"}]
+    assert imp.cycles(imp.package_graph(pkg)) == [{"kinsym.fourbar",
+                                                   "kinsym.plotting"}]
+    (pkg / "plotting" / "b.py").write_text("")  # only the upward import is left
+    g = imp.module_graph(pkg)
+    assert imp.cycles(imp.package_graph(pkg)) == []
+    assert [(m, t) for m, deps in g.items() for t in deps
+            if LAYER_OF[imp.package_of(t)] > LAYER_OF[imp.package_of(m)]] == [
+        ("kinsym.fourbar.a", "kinsym.plotting.b")]
+
+
+def test_readme_layout_lists_every_package():
+    """The README's Layout block names every package and top-level module that
+    ``scripts/layers.py`` finds (its output is what the block is pasted from)."""
+    readme = (Path(imp.ROOT).parent / "README.md").read_text(encoding="utf-8")
+    block = re.search(r"## Layout\n.*?```\n(.*?)```", readme, re.S).group(1)
+    words = set(re.findall(r"[\w.]+", block.replace("/", " ")))
+    missing = sorted(p for p in imp.package_graph()
+                     if p.removeprefix("kinsym.") not in words
+                     and p.removeprefix("kinsym.") + ".py" not in words
+                     and p != "kinsym")
+    assert missing == []
