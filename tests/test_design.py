@@ -15,8 +15,8 @@ import sympy as sp
 from kinsym.cli import main
 from kinsym.design import STAGES, DesignRefusal, design_vehicle, phi1_range_deg
 from kinsym.design.derive import derive_range, symmetry_residual
-from kinsym.exports.design import FILES
 from kinsym.errors import InputError
+from kinsym.exports.design import FILES
 from kinsym.fourbar.derive_steering import steering_condition
 from kinsym.symbols import phi1, phi2, rho
 
@@ -87,7 +87,8 @@ def test_bad_inputs_raise(kw, name):
 
 @pytest.fixture(scope="module")
 def exported(tmp_path_factory):
-    """The acceptance example written with --out and printed with --json."""
+    """The ordinary car (wheelbase 2.6, track 1.2, 45 deg) written with --out
+    and printed with --json."""
     out_dir = tmp_path_factory.mktemp("design")
     buf = io.StringIO()
     with contextlib.redirect_stdout(buf):
@@ -141,7 +142,7 @@ def test_cli_subprocess_writes_files(tmp_path):
 
 @pytest.fixture(scope="module")
 def car45():
-    """The ordinary car of the acceptance example: its long root's drive
+    """The ordinary car (wheelbase 2.6, track 1.2, 45 deg): its long root's drive
     cannot assemble, the chain skips it."""
     return design_vehicle(2.6, 1.2, 45.0)
 
@@ -249,7 +250,7 @@ def test_warnings_below_stated_thresholds(car45):
                for x in warnings(weak))
 
 
-def test_exports_of_the_acceptance_example(exported):
+def test_exports_of_the_ordinary_car(exported):
     import xml.etree.ElementTree as ET
 
     from PIL import Image
@@ -314,8 +315,8 @@ def test_help_shows_defaults_and_units(capsys):
 
 
 def test_write_design_is_all_or_nothing(car45, tmp_path, monkeypatch):
-    from kinsym.exports import design as output
     from kinsym.errors import OutputWriteError
+    from kinsym.exports import design as output
     from kinsym.plotting import design as plotting_design
 
     out = tmp_path / "out"

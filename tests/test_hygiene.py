@@ -14,8 +14,9 @@ FILES = sorted(
                       "scripts/*.py", "notebooks/*.ipynb", "*.md", "Makefile")
     for p in ROOT.glob(pattern))
 HASH = r"(?=[0-9a-f]*[a-f])(?=[0-9a-f]*\d)[0-9a-f]{7,40}"  # letters and digits
+# split so that this file does not match itself
 WORDS = re.compile(
-    r"\bissues?\s*#?\d|\bthe issue\b|issue" + "'s"
+    r"\bissues?\s*#?\d|\biss" + r"ue\b|\baccept" + r"ance\b"
     + rf"|\bfixed in {HASH}|\(\s*{HASH}\s*\)|\bsince {HASH}\b|\bdesign card\b",
     re.IGNORECASE)
 
@@ -29,3 +30,11 @@ def test_no_process_words(path):
 
 def test_the_check_sees_files():
     assert len(FILES) > 50
+    assert ROOT / "kinsym" / "report" / "build.py" in FILES
+
+
+@pytest.mark.parametrize("text", [
+    "see iss" + "ue 12", "the iss" + "ue's fix", "as the iss" + "ue says",
+    "fixed in 1a2b3c" + "4d", "the accept" + "ance example", "(deadbe" + "e1)"])
+def test_the_check_can_fail(text):
+    assert WORDS.search(text)

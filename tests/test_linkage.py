@@ -1,15 +1,12 @@
 """The shared four-bar type, the dyad kernel and the module graph around them."""
 
-import ast
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import kinsym
 from kinsym.errors import InputError
 from kinsym.linkage import FourBar, branch_through, dyad, dyad_angle
 
@@ -58,52 +55,7 @@ def test_one_four_bar_two_vocabularies():
         FourBar(1.0, 1.0, 5.0, 1.0, beta)
 
 
-def _imports() -> dict[str, set[str]]:
-    """kinsym's module graph, function-level imports included."""
-    root = Path(kinsym.__file__).parent
-    mods = {}
-    for p in root.rglob("*.py"):
-        parts = ("kinsym",) + p.relative_to(root).with_suffix("").parts
-        mods[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = p
-    graph = {m: set() for m in mods}
-    for m, p in mods.items():
-        pkg = m if p.name == "__init__.py" else m.rsplit(".", 1)[0]
-        for node in ast.walk(ast.parse(p.read_text())):
-            if isinstance(node, ast.Import):
-                names = [a.name for a in node.names]
-            elif isinstance(node, ast.ImportFrom):
-                base = node.module or ""
-                if node.level:
-                    up = pkg.split(".")[: len(pkg.split(".")) - node.level + 1]
-                    base = ".".join(up + ([base] if base else []))
-                names = [f"{base}.{a.name}" if f"{base}.{a.name}" in mods else base
-                         for a in node.names]
-            else:
-                continue
-            graph[m] |= {t for t in names if t in mods and t != m}
-    return graph
-
-
-def _cycles(graph: dict[str, set[str]]) -> list[set[str]]:
-    """Strongly connected components with more than one module."""
-    reach = {}
-    for m in graph:
-        seen, todo = set(), [m]
-        while todo:
-            for t in graph[todo.pop()] - seen:
-                seen.add(t)
-                todo.append(t)
-        reach[m] = seen
-    comps = {frozenset({m} | {t for t in reach[m] if m in reach[t]}) for m in graph}
-    return [set(c) for c in comps if len(c) > 1]
-
-
-@pytest.mark.parametrize("prefix", ["kinsym.focal", "kinsym.spherical",
-                                    "kinsym.linkage", "kinsym.derived",
-                                    "kinsym"])
-def test_no_import_cycle(prefix):
-    bad = [c for c in _cycles(_imports()) if any(m.startswith(prefix) for m in c)]
-    assert bad == []
+# the module- and package-cycle tests: tests/test_layers.py
 
 
 def test_critical_point_linkage_is_the_shared_four_bar():

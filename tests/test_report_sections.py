@@ -3,7 +3,6 @@ Sec. 4's transmission quality, and the layering around them."""
 
 from __future__ import annotations
 
-import ast
 import json
 import math
 import re
@@ -18,6 +17,7 @@ from kinsym.fourbar import paper
 from kinsym.fourbar.structural import structural_error
 from kinsym.spherical import io_pairs, quality, synthesize
 from kinsym.spherical.synthesis import SphericalLinkage, transmission_quality
+from tests import _imports as imp
 
 ROOT = Path(kinsym.__file__).parent
 D = paper.DUDITA
@@ -168,15 +168,9 @@ GROUND = ("symbols.py", "cache.py", "errors.py")
 
 
 def _imports(path: Path) -> set[str]:
-    tree = ast.parse(path.read_text(encoding="utf-8"))
-    out = set()
-    for node in ast.walk(tree):  # module- and function-level imports alike
-        if isinstance(node, ast.ImportFrom) and node.module:
-            out.add(node.module)
-            out |= {f"{node.module}.{a.name}" for a in node.names}
-        elif isinstance(node, ast.Import):
-            out |= {a.name for a in node.names}
-    return out
+    """What the module at ``path`` imports (the one walker: tests/_imports.py)."""
+    mods = {p: m for m, p in imp.modules().items()}
+    return imp.imported(path, mods[path])
 
 
 def test_domain_imports_neither_report_nor_plotting():
@@ -185,13 +179,6 @@ def test_domain_imports_neither_report_nor_plotting():
     bad = {str(p.relative_to(ROOT)): sorted(m for m in _imports(p) if m.startswith(
         ("kinsym.report", "kinsym.plotting"))) for p in files}
     assert {k: v for k, v in bad.items() if v} == {}
-
-
-def test_no_process_words_in_report_package():
-    files = [*(ROOT / "report").rglob("*.py"), ROOT / "spherical" / "quality.py"]
-    for p in files:
-        text = p.read_text(encoding="utf-8").lower()
-        assert not re.search(r"\bissue\b|acceptance", text), p
 
 
 def test_alternatives_without_a_full_motion(table2):

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from kinsym.cli_help import HelpFormatter
-from kinsym.exports.design import FILES, text_summary, write_design
 from kinsym.design.vehicle import (
     LENGTH_RANGE_M,
     MAX_INNER_RANGE,
@@ -13,6 +12,7 @@ from kinsym.design.vehicle import (
     design_vehicle,
 )
 from kinsym.export import check_out_dir
+from kinsym.exports.design import FILES, text_summary, write_design
 from kinsym.progress import Progress
 
 __all__ = ["register", "run"]

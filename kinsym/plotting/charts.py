@@ -51,10 +51,11 @@ def plot_design_chart(data, quantity: str, ax=None, name: str | None = None,
                       levels: int = 6):
     """Heat map + contours of ``quantity`` ('beta', 'a2', 'max_err',
     'rms_err'; see kinsym.charts.QUANTITIES, labelled by ``data.label``)
-    against rho (x axis) and the maximum inner-wheel angle in degrees (y axis). The colour scale is
-    logarithmic for a quantity spanning decades, else robust (2nd-98th
-    percentile); at most ``levels`` contour lines, labelled inline in two
-    significant digits, with labels dropped where they would crowd."""
+    against rho (x axis) and the maximum inner-wheel angle in degrees (y
+    axis). The colour scale is logarithmic for a quantity spanning decades,
+    else robust (2nd-98th percentile); at most ``levels`` contour lines,
+    labelled inline in two significant digits, with labels dropped where
+    they would crowd."""
     from matplotlib.colors import LogNorm
     from matplotlib.ticker import LogLocator, MaxNLocator
 
