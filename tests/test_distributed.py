@@ -172,12 +172,14 @@ def cluster():
         c.close()
 
 
+@pytest.mark.cluster
 def test_no_default_client_in_the_test_process(cluster):
     from distributed.client import _get_global_client
 
     assert _get_global_client() is None
 
 
+@pytest.mark.cluster
 def test_workers_are_named_by_their_address(cluster):
     info = cluster.client.scheduler_info()["workers"]
     assert len(info) == 2
@@ -192,6 +194,7 @@ def _chunk_workers(client, since: float) -> dict[str, str]:
             if str(t["key"]).startswith("kinsym-chunk-")}
 
 
+@pytest.mark.cluster
 def test_chart_on_the_cluster_equals_local_and_uses_both_workers(cluster):
     client = cluster.client
     client.get_task_stream()  # the scheduler records tasks from here on
@@ -207,6 +210,7 @@ def test_chart_on_the_cluster_equals_local_and_uses_both_workers(cluster):
     assert remote.valid.sum() > 0
 
 
+@pytest.mark.cluster
 def test_options_reach_synthesize_batch_on_the_cluster(cluster):
     rho = np.linspace(0.3, 0.9, 9)
     remote = synthesize_chunks(rho, -35.0, 25.0, 20, client=cluster.client,
@@ -218,6 +222,7 @@ def test_options_reach_synthesize_batch_on_the_cluster(cluster):
                            rtol=1e-12, atol=0)  # n_eval=101 was used there
 
 
+@pytest.mark.cluster
 def test_batch_on_cluster_by_address(cluster):
     rho = np.linspace(0.3, 0.9, 9)
     _same(synthesize_chunks(rho, -35.0, 25.0, 20, client=cluster.address,
@@ -238,6 +243,7 @@ def _kinsym(args, timeout=300):
                           timeout=timeout)
 
 
+@pytest.mark.cluster
 def test_chart_cli_with_scheduler_equals_local(cluster, tmp_path):
     from kinsym.charts import parse_spec, write_csv
 
@@ -310,6 +316,7 @@ def _sweep(cluster, progress):
                                   chunk=6, progress=progress)
 
 
+@pytest.mark.cluster
 def test_a_worker_killed_mid_sweep_costs_no_cell(doomed):
     victim = doomed.worker_addresses()[0]
     bar = _KillOnFirst(doomed, victim)
@@ -320,6 +327,7 @@ def test_a_worker_killed_mid_sweep_costs_no_cell(doomed):
     _same(got, synthesize_chunks(rho, -40.0, 25.0, 60, chunk=6))
 
 
+@pytest.mark.cluster
 def test_a_chunk_lost_beyond_the_retries_fails_in_one_line(doomed):
     def _allowed_failures(value, dask_scheduler=None):  # local: pickled by value
         old = dask_scheduler.allowed_failures
@@ -374,6 +382,7 @@ def test_a_peer_that_never_answers_is_one_line_error():
         server.close()
 
 
+@pytest.mark.cluster
 def test_the_readme_sweep_runs_on_the_cluster(cluster, tmp_path):
     """The README's sweep snippet, as a reader runs it, at a small size: its
     blocks equal the one-machine batch of the same cases, cell by cell."""

@@ -23,6 +23,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.lab
+
 REPO = Path(__file__).resolve().parents[1]
 VENV = REPO / ".venv"
 JUPYTER = VENV / "bin" / "jupyter"
