@@ -10,6 +10,21 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1] / "kinsym"
 
+# bottom to top; a package or top-level module imports only its own layer or
+# lower ones. Within a layer the package-cycle test orders them.
+LAYERS = (
+    ("ground", ("kinsym", "kinsym.symbols", "kinsym.errors", "kinsym.cache",
+                "kinsym._exprdata", "kinsym.fmt", "kinsym.export",
+                "kinsym.jsoninput", "kinsym.progress", "kinsym.cli_help")),
+    ("derivations", ("kinsym.derived", "kinsym.linkage")),
+    ("sections", ("kinsym.fourbar", "kinsym.focal", "kinsym.spherical")),
+    ("beyond the paper", ("kinsym.design", "kinsym.refine", "kinsym.charts",
+                          "kinsym.paper")),
+    ("plotting", ("kinsym.plotting",)),
+    ("faces", ("kinsym.exports", "kinsym.explorer", "kinsym.report",
+               "kinsym.cli", "kinsym.__main__")),
+)
+
 
 @functools.cache
 def modules(root: Path = ROOT) -> dict[str, Path]:

@@ -5,27 +5,15 @@ import that goes up a layer."""
 from __future__ import annotations
 
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 
 from tests import _imports as imp
 
-# bottom to top; a package or top-level module imports only its own layer or
-# lower ones. Within a layer the package-cycle test orders them.
-LAYERS = (
-    ("ground", ("kinsym", "kinsym.symbols", "kinsym.errors", "kinsym.cache",
-                "kinsym._exprdata", "kinsym.fmt", "kinsym.export",
-                "kinsym.jsoninput", "kinsym.progress", "kinsym.cli_help")),
-    ("derivations", ("kinsym.derived", "kinsym.linkage")),
-    ("sections", ("kinsym.fourbar", "kinsym.focal", "kinsym.spherical")),
-    ("beyond the paper", ("kinsym.design", "kinsym.refine", "kinsym.charts",
-                          "kinsym.paper")),
-    ("plotting", ("kinsym.plotting",)),
-    ("faces", ("kinsym.exports", "kinsym.explorer", "kinsym.report",
-               "kinsym.cli", "kinsym.__main__")),
-)
-LAYER_OF = {pkg: i for i, (_, pkgs) in enumerate(LAYERS) for pkg in pkgs}
+LAYER_OF = {pkg: i for i, (_, pkgs) in enumerate(imp.LAYERS) for pkg in pkgs}
 
 
 def test_every_package_has_a_layer():
@@ -51,28 +39,46 @@ def test_no_import_cycle(prefix):
     assert bad == []
 
 
-def test_the_checks_can_fail(tmp_path):
-    """A planted cycle and a planted upward import are seen, including a
-    relative import inside a function."""
-    pkg = tmp_path / "kinsym"
+def _plant(root: Path, upper: str) -> Path:
+    """A two-package kinsym whose fourbar imports plotting inside a function,
+    relatively; plotting/b.py holds ``upper``."""
+    pkg = root / "kinsym"
     for d in ("fourbar", "plotting"):
         (pkg / d).mkdir(parents=True)
         (pkg / d / "__init__.py").write_text("")
     (pkg / "__init__.py").write_text("")
     (pkg / "fourbar" / "a.py").write_text("def f():\n    from ..plotting import b\n")
-    (pkg / "plotting" / "b.py").write_text("from kinsym.fourbar.a import f\n")
-    g = imp.module_graph(pkg)
-    assert g["kinsym.fourbar.a"] == {"kinsym.plotting.b"}
+    (pkg / "plotting" / "b.py").write_text(upper)
+    return pkg
+
+
+def test_the_checks_can_fail(tmp_path):
+    """A planted cycle and a planted upward import are seen, including a
+    relative import inside a function."""
+    pkg = _plant(tmp_path / "cycle", "from kinsym.fourbar.a import f\n")
+    assert imp.module_graph(pkg)["kinsym.fourbar.a"] == {"kinsym.plotting.b"}
     assert imp.cycles(imp.module_graph(pkg)) == [{"kinsym.fourbar.a",
                                                   "kinsym.plotting.b"}]
     assert imp.cycles(imp.package_graph(pkg)) == [{"kinsym.fourbar",
                                                    "kinsym.plotting"}]
-    (pkg / "plotting" / "b.py").write_text("")  # only the upward import is left
+    pkg = _plant(tmp_path / "up", "")  # only the upward import is left
     g = imp.module_graph(pkg)
     assert imp.cycles(imp.package_graph(pkg)) == []
     assert [(m, t) for m, deps in g.items() for t in deps
             if LAYER_OF[imp.package_of(t)] > LAYER_OF[imp.package_of(m)]] == [
         ("kinsym.fourbar.a", "kinsym.plotting.b")]
+
+
+def test_the_layer_script_prints_every_package():
+    res = subprocess.run([sys.executable, str(imp.ROOT.parent / "scripts" /
+                                              "layers.py")],
+                         capture_output=True, text=True, check=True)
+    names = set(res.stdout.split())
+    assert "not in a layer:" not in res.stdout
+    for p in imp.package_graph():
+        short = p.removeprefix("kinsym.")
+        assert {f"{short}/", f"{short}.py", "kinsym/__init__.py"} & names, p
+    assert "cli.py" in names and "plotting/" in names
 
 
 def test_readme_layout_lists_every_package():
