@@ -15,7 +15,7 @@ ROOT = Path(__file__).resolve().parents[1] / "kinsym"
 LAYERS = (
     ("ground", ("kinsym", "kinsym.symbols", "kinsym.errors", "kinsym.cache",
                 "kinsym._exprdata", "kinsym.fmt", "kinsym.export",
-                "kinsym.jsoninput", "kinsym.progress", "kinsym.cli_help")),
+                "kinsym.jsoninput", "kinsym.progress")),
     ("derivations", ("kinsym.derived", "kinsym.linkage")),
     ("sections", ("kinsym.fourbar", "kinsym.focal", "kinsym.spherical")),
     ("beyond the paper", ("kinsym.design", "kinsym.refine", "kinsym.charts",

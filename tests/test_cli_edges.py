@@ -184,8 +184,8 @@ def test_in_process_closed_stderr(monkeypatch, capsys):
 
 
 def test_keyboard_interrupt_is_one_line(monkeypatch, capsys):
+    from kinsym.cli import fourbar as fourbar_cli
     from kinsym.cli import main
-    from kinsym.fourbar import cli as fourbar_cli
 
     def interrupted(args):
         raise KeyboardInterrupt
@@ -198,8 +198,8 @@ def test_keyboard_interrupt_is_one_line(monkeypatch, capsys):
 def test_other_warnings_are_one_line(monkeypatch, capsys):
     import warnings
 
+    from kinsym.cli import fourbar as fourbar_cli
     from kinsym.cli import main
-    from kinsym.fourbar import cli as fourbar_cli
 
     def warns(args):
         warnings.warn("something odd\nacross lines", UserWarning, stacklevel=1)
@@ -394,7 +394,7 @@ def test_a_failed_export_leaves_the_old_folder_untouched(tmp_path, cmd):
 
 
 def test_no_space_left_while_writing_a_chart_in_process(tmp_path, cli, monkeypatch):
-    from kinsym.charts import cli as chart_cli
+    from kinsym.cli import chart as chart_cli
 
     def full(data, out):
         (out / "chart_beta.png").write_bytes(b"\x89PNG half")

@@ -78,7 +78,7 @@ def test_the_layer_script_prints_every_package():
     for p in imp.package_graph():
         short = p.removeprefix("kinsym.")
         assert {f"{short}/", f"{short}.py", "kinsym/__init__.py"} & names, p
-    assert "cli.py" in names and "plotting/" in names
+    assert "cli/" in names and "plotting/" in names
 
 
 def test_readme_layout_lists_every_package():
@@ -92,3 +92,31 @@ def test_readme_layout_lists_every_package():
                      and p.removeprefix("kinsym.") + ".py" not in words
                      and p != "kinsym")
     assert missing == []
+
+
+def test_the_cli_imports_every_subcommand_plainly():
+    """kinsym.cli names each subcommand module in an import statement (so the
+    graph above sees the CLI stand over every section) and each of those
+    imports is cheap: no section, sympy, numpy or matplotlib until a
+    subcommand's parser is built, and then only that subcommand's section."""
+    from kinsym.cli import SUBCOMMANDS
+
+    assert {m.__name__ for m in SUBCOMMANDS.values()} <= imp.module_graph()[
+        "kinsym.cli"]
+    code = (
+        "import sys, contextlib, io\n"
+        "import kinsym.cli as c\n"
+        "heavy = ('sympy', 'numpy', 'matplotlib', 'kinsym.fourbar', "
+        "'kinsym.focal', 'kinsym.spherical', 'kinsym.design', 'kinsym.charts', "
+        "'kinsym.report', 'kinsym.plotting')\n"
+        "print(sorted(m for m in heavy if m in sys.modules))\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    c.main(['fourbar', '--help'])\n"
+        "print(sorted(m for m in heavy if m in sys.modules))\n")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True,
+                         text=True, check=True)
+    before, after = res.stdout.splitlines()
+    assert before == "[]"
+    assert "'kinsym.fourbar'" in after
+    for other in ("focal", "spherical", "design", "charts", "report", "plotting"):
+        assert f"'kinsym.{other}'" not in after, after

@@ -1,8 +1,6 @@
-"""The file faces of the domain: the ``kinsym design`` and ``kinsym chart``
-subcommands and the files they write (Markdown, JSON, CSV, PNG, SVG, GIF).
-
-They sit above plotting, which draws their figures; the domain below never
-imports them.
+"""The files a design is written to (Markdown, JSON, CSV, PNG, SVG, GIF): a
+face above plotting, which draws the figures; the domain below never imports
+it. ``kinsym design --out`` writes them.
 
 >>> from kinsym.exports.design import FILES
 >>> FILES[0]

@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import argparse
 import math
+from typing import TYPE_CHECKING
 
-from kinsym.cli_help import HelpFormatter
+from kinsym.cli.help import HelpFormatter
 from kinsym.errors import InputError
-from kinsym.fourbar.synthesis import DIGITS_RANGE, FourBarSynthesis, synthesize
+
+if TYPE_CHECKING:
+    from kinsym.fourbar.synthesis import FourBarSynthesis
 
 __all__ = ["register", "run", "format_table", "format_certificate"]
 
@@ -38,6 +41,8 @@ def _digits(text: str) -> int | None:
 
 
 def register(sub) -> None:
+    from kinsym.fourbar.synthesis import DIGITS_RANGE  # the section: imported here
+
     p = sub.add_parser(
         "fourbar",
         help="all critical points of the steering four-bar (paper Sec. 2)",
@@ -71,6 +76,8 @@ def register(sub) -> None:
 
 
 def run(args) -> dict | str:
+    from kinsym.fourbar.synthesis import synthesize
+
     if not all(math.isfinite(v) for v in (*args.phi1, args.rho, args.a1)):
         bad = [f"{n}={v!r}" for n, v in (("rho", args.rho), ("a1", args.a1),
                ("phi1[0]", args.phi1[0]), ("phi1[1]", args.phi1[1]))

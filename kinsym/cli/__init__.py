@@ -6,7 +6,7 @@ on stderr and exits 1. With stderr closed, warnings are dropped (never mixed
 into a result) and a failed run's one line goes to stdout, which then holds no
 result. Warnings appear as single lines, numpy's floating-point warnings not at
 all (every result is checked for finiteness before it is printed).
-Each subcommand is a module with register() and run(); _subcommand imports them.
+Each subcommand is a module of this package with register() and run().
 """
 
 from __future__ import annotations
@@ -24,6 +24,7 @@ from collections.abc import Sequence
 from types import ModuleType
 
 from kinsym.cache import CacheWarning
+from kinsym.cli import chart, design, focal, fourbar, reproduce, spherical
 from kinsym.errors import (
     ClusterError,
     InputError,
@@ -31,9 +32,12 @@ from kinsym.errors import (
     OutputWriteError,
 )
 
-# each subcommand is a module exposing register(subparsers), run(args) -> dict |
-# str and optionally UNITS; _subcommand imports it
-SUBCOMMANDS = ("fourbar", "focal", "spherical", "design", "chart", "reproduce")
+# each subcommand is a module with register(subparsers), run(args) -> dict | str
+# and optionally UNITS; importing one is cheap (its section is imported inside
+# register and run), so a run pays only for its own subcommand's section
+SUBCOMMANDS: dict[str, ModuleType] = {
+    "fourbar": fourbar, "focal": focal, "spherical": spherical,
+    "design": design, "chart": chart, "reproduce": reproduce}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -101,29 +105,8 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
-def _subcommand(name: str) -> ModuleType:
-    """The module of subcommand ``name``. The imports are plain but inside this
-    function: each pulls in its section (sympy, numpy, ...), so a run pays only
-    for its own subcommand and ``kinsym --help`` for all."""
-    if name == "fourbar":
-        from kinsym.fourbar import cli as mod
-    elif name == "focal":
-        from kinsym.focal import cli as mod
-    elif name == "spherical":
-        from kinsym.spherical import cli as mod
-    elif name == "design":
-        from kinsym.exports import design_cli as mod
-    elif name == "chart":
-        from kinsym.exports import chart_cli as mod
-    elif name == "reproduce":
-        from kinsym.report import cli as mod
-    else:
-        raise KeyError(name)
-    return mod
-
-
 def _modules(only: str | None = None) -> dict[str, ModuleType]:
-    return {name: _subcommand(name) for name in SUBCOMMANDS
+    return {name: mod for name, mod in SUBCOMMANDS.items()
             if only is None or name == only}
 
 
@@ -295,7 +278,7 @@ def _with_units(message: str, command: str) -> str:
     ``a1=-1.0 is out of range; allowed: a1 > 0, in metres``. Units come from
     the subcommand module's ``UNITS`` (parameter name -> "in metres", ...)."""
     name = command.removeprefix("kinsym").strip()
-    mod = _subcommand(name) if name in SUBCOMMANDS else None
+    mod = SUBCOMMANDS.get(name)
     for param, unit in getattr(mod, "UNITS", {}).items():
         pat = re.compile(rf"(?<![\w-]){re.escape(param)}(?:\[\d+\])?(?: \([^)]*\))?="
                          r"\S+ is out of range; allowed: [^;]*")
@@ -312,7 +295,3 @@ def _one_line(exc: BaseException) -> str:
     text = str(exc)
     return " ".join(text.split()) if len(text) < 2000 else \
         " ".join(text[:2000].split()) + " ..."
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

@@ -4,10 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from kinsym.charts.chart import N_RANGE, QUANTITIES, design_chart, write_csv
-from kinsym.charts.grid import COUNT_MAX, check_values, parse_spec
-from kinsym.cli_help import HelpFormatter
-from kinsym.design.limits import RHO_RANGE
+from kinsym.cli.help import HelpFormatter
 from kinsym.errors import InputError, check_int, collect
 from kinsym.export import atomic_folder, check_out_dir
 
@@ -15,6 +12,11 @@ __all__ = ["register", "run", "summary"]
 
 
 def register(sub) -> None:
+    # the domain: imported here, so that importing kinsym.cli stays cheap
+    from kinsym.charts.chart import N_RANGE
+    from kinsym.charts.grid import COUNT_MAX
+    from kinsym.design.limits import RHO_RANGE
+
     p = sub.add_parser(
         "chart",
         help="design charts of the optimum four-bar over (rho, max inner angle)",
@@ -54,6 +56,8 @@ def register(sub) -> None:
 
 
 def _n(text: str) -> int:
+    from kinsym.charts.chart import N_RANGE
+
     try:
         return int(text)
     except ValueError:
@@ -62,6 +66,9 @@ def _n(text: str) -> int:
 
 
 def run(args) -> dict | str:
+    from kinsym.charts.chart import N_RANGE, QUANTITIES, design_chart, write_csv
+    from kinsym.charts.grid import check_values, parse_spec
+
     rho, max_inner, n = collect([(parse_spec, "--rho", args.rho),
                                  (parse_spec, "--max-inner", args.max_inner),
                                  (_n, args.n)])
@@ -101,6 +108,7 @@ def run(args) -> dict | str:
 def _write_figures(data, out: Path) -> dict[str, Path]:
     import matplotlib.pyplot as plt
 
+    from kinsym.charts.chart import QUANTITIES
     from kinsym.plotting.charts import plot_design_chart
 
     paths = {}
@@ -113,6 +121,8 @@ def _write_figures(data, out: Path) -> dict[str, Path]:
 
 
 def summary(data, info: dict) -> str:
+    from kinsym.charts.chart import QUANTITIES
+
     """A few lines: grid, valid cells, value ranges over valid cells, paths."""
     R, M = data.shape
     lines = [f"design chart: {R} rho x {M} max-inner = {R * M} cells, n = {data.n}; "

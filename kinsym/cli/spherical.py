@@ -2,12 +2,8 @@
 
 from __future__ import annotations
 
-from kinsym.cli_help import HelpFormatter
+from kinsym.cli.help import HelpFormatter
 from kinsym.errors import check_int, check_positive
-from kinsym.spherical.offsets import optimize_offsets
-from kinsym.spherical.pairs import K_PAPER, io_pairs
-from kinsym.spherical.quality import alternatives
-from kinsym.spherical.synthesis import synthesize
 
 __all__ = ["register", "run", "format_table"]
 
@@ -17,6 +13,8 @@ UNITS = {"theta0": "in degrees", "gamma0": "in degrees", "alpha1": "in degrees",
 
 
 def register(subparsers) -> None:
+    from kinsym.spherical.pairs import K_PAPER  # the section: imported here
+
     p = subparsers.add_parser(
         "spherical", help="synthesise the spherical four-bar drive (Sec. 4)",
         formatter_class=HelpFormatter,
@@ -48,6 +46,11 @@ def register(subparsers) -> None:
 
 
 def run(args) -> dict | str:
+    from kinsym.spherical.offsets import optimize_offsets
+    from kinsym.spherical.pairs import io_pairs
+    from kinsym.spherical.quality import alternatives
+    from kinsym.spherical.synthesis import synthesize
+
     n = check_int("n", args.n, 4, 10000)
     k = check_positive("k", args.k)
     pairs = io_pairs(n, k, spacing=args.spacing)

@@ -5,8 +5,6 @@ from __future__ import annotations
 import math
 
 from kinsym.errors import InputError
-from kinsym.focal.api import focal, fourbar_from_json, summarize
-from kinsym.focal.synthesis import PAPER_EXAMPLE, STEERING_RANGE_DEG, synthesize
 from kinsym.jsoninput import LongNumber, read_json
 
 __all__ = ["register", "run"]
@@ -21,6 +19,8 @@ def register(subparsers) -> None:
         "focal", help="focal six-bar equivalent of a four-bar (Sec. 3)",
         description="Synthesize the focal six-bar APFSDQF (eqs. 19a-20), simulate "
         "it against the four-bar and report transmission quality (eq. 30).")
+    from kinsym.focal.synthesis import PAPER_EXAMPLE, STEERING_RANGE_DEG
+
     e = PAPER_EXAMPLE
     p.add_argument("--a", type=float, default=e["a"], help="AB length (m)")
     p.add_argument("--b", type=float, default=e["b"], help="DC length (m)")
@@ -124,6 +124,9 @@ def _from_fourbar(args) -> tuple[object, tuple[float, float], dict]:
     document without ``input`` gets ``--phi1`` or the paper's range). The
     four-bar is ``critical_points[--index]``, default ``global_minimum``.
     """
+    from kinsym.focal.api import fourbar_from_json
+    from kinsym.focal.synthesis import STEERING_RANGE_DEG
+
     doc = read_json(args.from_fourbar)
     source: dict = {}
     if not isinstance(doc, dict) or "input" in doc:  # the four-bar's own record
@@ -176,6 +179,9 @@ def _from_fourbar(args) -> tuple[object, tuple[float, float], dict]:
 
 
 def run(args) -> dict | str:
+    from kinsym.focal.api import focal, summarize
+    from kinsym.focal.synthesis import STEERING_RANGE_DEG, synthesize
+
     if args.index is not None and args.from_fourbar is None:
         raise InputError(f"--index={args.index} needs --from-fourbar; allowed: both")
     if args.from_fourbar is not None:

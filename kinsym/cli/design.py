@@ -2,23 +2,25 @@
 
 from __future__ import annotations
 
-from kinsym.cli_help import HelpFormatter
-from kinsym.design.vehicle import (
-    LENGTH_RANGE_M,
-    MAX_INNER_RANGE,
-    N_RANGE,
-    RHO_RANGE,
-    ROOTS,
-    design_vehicle,
-)
+from kinsym.cli.help import HelpFormatter
 from kinsym.export import check_out_dir
-from kinsym.exports.design import FILES, text_summary, write_design
 from kinsym.progress import Progress
 
 __all__ = ["register", "run"]
 
 
 def register(subparsers) -> None:
+    # the domain and the writer: imported here, so that importing kinsym.cli
+    # stays cheap
+    from kinsym.design.vehicle import (
+        LENGTH_RANGE_M,
+        MAX_INNER_RANGE,
+        N_RANGE,
+        RHO_RANGE,
+        ROOTS,
+    )
+    from kinsym.exports.design import FILES
+
     p = subparsers.add_parser(
         "design", help="steering six-bar and drive for a vehicle, in mm",
         formatter_class=HelpFormatter,
@@ -64,6 +66,9 @@ def register(subparsers) -> None:
 
 
 def run(args) -> dict | str:
+    from kinsym.design.vehicle import design_vehicle
+    from kinsym.exports.design import text_summary, write_design
+
     roots = 2 if args.root == "chain" else 1
     writes = args.out is not None
     if writes:  # refused before the computation, not after it

@@ -6,12 +6,13 @@ import sys
 
 from kinsym.errors import require_extra
 from kinsym.export import check_out_dir
-from kinsym.report.reproduce import add_arguments, reproduce
 
 __all__ = ["register", "run"]
 
 
 def register(subparsers) -> None:
+    from kinsym.report.reproduce import add_arguments  # imported here: kept cheap
+
     p = subparsers.add_parser(
         "reproduce", help="execute the notebooks and write the reproduction report",
         description="Execute notebooks/NN-*.ipynb in order (copies in OUT/notebooks, "
@@ -32,6 +33,8 @@ def run(args) -> str:
                                                       *REPORT_MODULES)
     require_extra("kinsym reproduce", "notebooks", *needed)  # one line, exit 2
     check_out_dir("--out", args.out)
+    from kinsym.report.reproduce import reproduce
+
     res = reproduce(args.out, args.notebooks, report_only=args.report_only,
                     progress=lambda *a, **k: print(*a, **k, file=sys.stderr))
     if not res.ok:  # the summary is the whole answer; the exit code says it failed
