@@ -169,12 +169,12 @@ GROUND = ("symbols.py", "cache.py", "errors.py")
 
 def _imports(path: Path) -> set[str]:
     """What the module at ``path`` imports (the one walker: tests/_imports.py)."""
-    mods = {p: m for m, p in imp.modules().items()}
-    return imp.imported(path, mods[path])
+    mods = imp.modules(ROOT)
+    return imp.imported(path, next(m for m, p in mods.items() if p == path), mods)
 
 
 def test_domain_imports_neither_report_nor_plotting():
-    files = [p for d in DOMAIN for p in (ROOT / d).glob("*.py") if p.name != "cli.py"]
+    files = [p for d in DOMAIN for p in (ROOT / d).glob("*.py")]  # CLI: kinsym/cli/
     files += [ROOT / g for g in GROUND]
     bad = {str(p.relative_to(ROOT)): sorted(m for m in _imports(p) if m.startswith(
         ("kinsym.report", "kinsym.plotting"))) for p in files}
