@@ -15,7 +15,8 @@ ROOT = Path(__file__).resolve().parents[1] / "kinsym"
 LAYERS = (
     ("ground", ("kinsym", "kinsym.symbols", "kinsym.errors", "kinsym.cache",
                 "kinsym._exprdata", "kinsym.fmt", "kinsym.export",
-                "kinsym.jsoninput", "kinsym.progress")),
+                "kinsym.jsoninput", "kinsym.progress", "kinsym.angles",
+                "kinsym.markdown_table")),
     ("derivations", ("kinsym.derived", "kinsym.linkage")),
     ("sections", ("kinsym.fourbar", "kinsym.focal", "kinsym.spherical")),
     ("beyond the paper", ("kinsym.design", "kinsym.refine", "kinsym.charts",

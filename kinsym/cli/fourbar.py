@@ -41,7 +41,9 @@ def _digits(text: str) -> int | None:
 
 
 def register(sub) -> None:
-    from kinsym.fourbar.synthesis import DIGITS_RANGE  # the section: imported here
+    # the section: imported here, so that importing kinsym.cli stays cheap
+    from kinsym.fourbar.paper import DUDITA
+    from kinsym.fourbar.synthesis import DIGITS_RANGE
 
     p = sub.add_parser(
         "fourbar",
@@ -56,9 +58,9 @@ def register(sub) -> None:
     p.add_argument("--rho", type=_real, required=True,
                    help="b/a, kingpin track over wheelbase (dimensionless, eq. 3b)")
     p.add_argument("--phi1", type=_real, nargs=2, metavar=("LO", "HI"),
-                   default=(-40.0, 31.1918),
+                   default=DUDITA["phi1_deg"],
                    help="range of the wheel angle phi1 in degrees, LO < 0 < HI")
-    p.add_argument("--n", type=_int, default=40,
+    p.add_argument("--n", type=_int, default=DUDITA["n"],
                    help="number of data points, uniform in phi1, ends included")
     p.add_argument("--digits", type=_digits, default=50,
                    help=f"mpmath polishing precision in decimal digits "
