@@ -68,8 +68,8 @@ def test_dudita_range_is_typed_only_in_fourbar_paper():
 
 
 def test_dudita_defaults_read_from_the_paper():
+    from kinsym.cli import fourbar as cli
     from kinsym.explorer import DEFAULTS
-    from kinsym.fourbar import cli
     from kinsym.fourbar.paper import DUDITA
     from kinsym.plotting.focal import plot_focal_strip
 
