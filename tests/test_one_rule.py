@@ -68,8 +68,8 @@ def test_dudita_range_is_typed_only_in_fourbar_paper():
 
 
 def test_dudita_defaults_read_from_the_paper():
+    from kinsym.cli import fourbar as cli
     from kinsym.explorer import DEFAULTS
-    from kinsym.fourbar import cli
     from kinsym.fourbar.paper import DUDITA
     from kinsym.plotting.focal import plot_focal_strip
 
@@ -168,7 +168,6 @@ BEYOND = ("design", "refine", "charts", "explorer")
 STILL_PRIVATE = {
     ("kinsym/charts/chart.py", "kinsym.fourbar.batch"),
     ("kinsym/charts/chart.py", "kinsym.fourbar.distributed"),
-    ("kinsym/charts/cli.py", "kinsym.fourbar.distributed"),
     ("kinsym/charts/grid.py", "kinsym.fourbar.data"),
     ("kinsym/design/built.py", "kinsym.spherical.kernels"),
     ("kinsym/design/derive.py", "kinsym.fourbar.derivation"),

@@ -6,7 +6,7 @@ on stderr and exits 1. With stderr closed, warnings are dropped (never mixed
 into a result) and a failed run's one line goes to stdout, which then holds no
 result. Warnings appear as single lines, numpy's floating-point warnings not at
 all (every result is checked for finiteness before it is printed).
-Each subcommand lives beside its capability and registers itself here.
+Each subcommand is a module of this package with register() and run().
 """
 
 from __future__ import annotations
@@ -14,7 +14,6 @@ from __future__ import annotations
 import argparse
 import difflib
 import errno
-import importlib
 import json
 import math
 import os
@@ -22,8 +21,10 @@ import re
 import sys
 import warnings
 from collections.abc import Sequence
+from types import ModuleType
 
 from kinsym.cache import CacheWarning
+from kinsym.cli import chart, design, focal, fourbar, reproduce, spherical
 from kinsym.errors import (
     ClusterError,
     InputError,
@@ -31,15 +32,12 @@ from kinsym.errors import (
     OutputWriteError,
 )
 
-# name -> module exposing register(subparsers) and run(args) -> dict | str
-SUBCOMMANDS = {
-    "fourbar": "kinsym.fourbar.cli",
-    "focal": "kinsym.focal.cli",
-    "spherical": "kinsym.spherical.cli",
-    "design": "kinsym.design.cli",
-    "chart": "kinsym.charts.cli",
-    "reproduce": "kinsym.report.cli",
-}
+# each subcommand is a module with register(subparsers), run(args) -> dict | str
+# and optionally UNITS; importing one is cheap (its section is imported inside
+# register and run), so a run pays only for its own subcommand's section
+SUBCOMMANDS: dict[str, ModuleType] = {
+    "fourbar": fourbar, "focal": focal, "spherical": spherical,
+    "design": design, "chart": chart, "reproduce": reproduce}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -107,8 +105,8 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
-def _modules(only: str | None = None) -> dict:
-    return {name: importlib.import_module(path) for name, path in SUBCOMMANDS.items()
+def _modules(only: str | None = None) -> dict[str, ModuleType]:
+    return {name: mod for name, mod in SUBCOMMANDS.items()
             if only is None or name == only}
 
 
@@ -280,8 +278,7 @@ def _with_units(message: str, command: str) -> str:
     ``a1=-1.0 is out of range; allowed: a1 > 0, in metres``. Units come from
     the subcommand module's ``UNITS`` (parameter name -> "in metres", ...)."""
     name = command.removeprefix("kinsym").strip()
-    path = SUBCOMMANDS.get(name)
-    mod = sys.modules.get(path) if path else None
+    mod = SUBCOMMANDS.get(name)
     for param, unit in getattr(mod, "UNITS", {}).items():
         pat = re.compile(rf"(?<![\w-]){re.escape(param)}(?:\[\d+\])?(?: \([^)]*\))?="
                          r"\S+ is out of range; allowed: [^;]*")
@@ -298,7 +295,3 @@ def _one_line(exc: BaseException) -> str:
     text = str(exc)
     return " ".join(text.split()) if len(text) < 2000 else \
         " ".join(text[:2000].split()) + " ..."
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
