@@ -26,7 +26,12 @@ import sympy as sp
 
 from kinsym.cache import cached_expressions
 
-__all__ = ["Derivation", "check_form", "is_zero", "kernel", "load"]
+__all__ = ["Derivation", "PointCheck", "check_form", "is_zero", "kernel", "load"]
+
+#: a residual decided at random rational points, exactly in its arithmetic:
+#: for identities too large to prove symbolically in every process (Sec. 2's
+#: octic against the resultant); called with the random source of the check
+PointCheck = Callable[[random.Random], bool]
 
 _TRIG = (sp.sin, sp.cos, sp.tan, sp.cot, sp.exp)
 
@@ -103,8 +108,9 @@ class Derivation:
 
     SYMBOLS: ClassVar[tuple[sp.Symbol, ...]] = ()
 
-    def residuals(self) -> dict[str, sp.Expr | bool]:
-        """Named identities of the step: expressions equal to 0, or booleans."""
+    def residuals(self) -> dict[str, sp.Expr | bool | PointCheck]:
+        """Named identities of the step: expressions equal to 0, booleans, or
+        :data:`PointCheck` s."""
         return {}
 
     def spot_residuals(self) -> dict[str, sp.Expr | bool]:
@@ -114,14 +120,20 @@ class Derivation:
         return self.residuals()
 
     def failures(self, rng: random.Random | None = None,
-                 points: int = 2) -> list[str]:
-        """Names of the identities (here and in nested steps) that do not hold:
-        proved exactly, or with ``rng`` checked at ``points`` random rational
-        points each (either sign of every real symbol)."""
+                 points: int = 2, nested: bool = True) -> list[str]:
+        """Names of the identities (here and, unless ``nested`` is False, in
+        nested steps) that do not hold: proved exactly, or with ``rng``
+        checked at ``points`` random rational points each (either sign of
+        every real symbol)."""
         def holds(r):
             if isinstance(r, bool):
                 return r is True
-            return is_zero(r) if rng is None else _near_zero(r, rng, points)
+            try:  # an identity that cannot be evaluated does not hold
+                if callable(r) and not isinstance(r, sp.Basic):
+                    return r(rng or random.Random()) is True
+                return is_zero(r) if rng is None else _near_zero(r, rng, points)
+            except Exception:
+                return False
 
         found = self.residuals() if rng is None else self.spot_residuals()
         bad = [f"{type(self).__name__}.{name}" for name, r in found.items()
@@ -130,7 +142,7 @@ class Derivation:
         for f in dataclasses.fields(self):
             sub = getattr(self, f.name)
             if isinstance(sub, Derivation):
-                bad += sub.failures(rng, points)
+                bad += sub.failures(rng, points) if nested else []
                 continue
             free = set().union(*(sp.sympify(e).free_symbols for e in (
                 sub if isinstance(sub, tuple) else (sub,))))
@@ -215,6 +227,9 @@ def load(cls: type[D], name: str, derive: Callable[[], D],
     return fresh[-1] if fresh else cls.from_exprs(data)
 
 
-def kernel(args, expr, modules: str = "numpy") -> Callable:
-    """``lambdify(args, expr, modules, cse=True)``: unknowns first, then parameters."""
-    return sp.lambdify(args, expr, modules=modules, cse=True)
+def kernel(args, expr, modules="numpy", *, cse=True, **options) -> Callable:
+    """``lambdify(args, expr, modules, cse=True)``: unknowns first, then
+    parameters. ``cse=False`` keeps the expression's own evaluation order (a
+    rounding bound counts its operations); ``options`` go to lambdify (a
+    printer)."""
+    return sp.lambdify(args, expr, modules=modules, cse=cse, **options)

@@ -15,6 +15,12 @@ import sympy as sp
 from kinsym import _exprdata, cache
 from kinsym.fourbar import derivation
 
+
+def _derive_fourbar() -> dict:
+    """The fresh Sec. 2 derivation in the cache's form."""
+    return derivation.derive().exprs()
+
+
 MARK = "kinsym-planted-code-ran"
 
 
@@ -152,12 +158,12 @@ def _tamper_number(payload: dict, predicate) -> dict:
 
 @pytest.fixture(scope="module")
 def fresh_fourbar():
-    return derivation.derive_all()
+    return derivation.derive().exprs()
 
 
 @pytest.mark.parametrize("which", ["octic", "cubic", "small"])
 def test_tampered_fourbar_coefficient_is_caught(cdir, fresh_fourbar, which):
-    cache.cached_expressions("fourbar", derivation.derive_all, derivation._MODULES)
+    cache.cached_expressions("fourbar", _derive_fourbar, derivation._MODULES)
     (path,) = cdir.glob("fourbar-*.json")
     payload = json.loads(path.read_text())["payload"]
     sizes = {"octic": lambda t: len(t[0]) == 10 and sum(t[0]) == 6,
@@ -166,8 +172,8 @@ def test_tampered_fourbar_coefficient_is_caught(cdir, fresh_fourbar, which):
     _plant(path, _tamper_number(payload, sizes[which]))
     with pytest.warns(cache.CacheWarning, match="spot check failed"):
         got = cache.cached_expressions(
-            "fourbar", derivation.derive_all, derivation._MODULES,
-            validate=derivation._validate_equations)
+            "fourbar", _derive_fourbar, derivation._MODULES,
+            validate=derivation.check_equations)
     assert set(got) == set(fresh_fourbar)
     assert all(got[k] == fresh_fourbar[k] for k in fresh_fourbar)
 
@@ -197,11 +203,11 @@ def test_validate_catches_any_changed_equation(fresh_fourbar, key):
     eqs[key] = eqs[key] * sp.Rational(1001, 1000) + (sp.Rational(1, 7) if key in (
         "beta", "phi2") else 0)
     with pytest.raises(ArithmeticError):
-        derivation.FourBarDerivation.from_equations(eqs).validate(seed=11)
+        derivation.FourBarDerivation.from_exprs(eqs).validate(seed=11)
 
 
 def test_validate_passes_on_fresh_at_many_points(fresh_fourbar):
-    d = derivation.FourBarDerivation.from_equations(fresh_fourbar)
+    d = derivation.FourBarDerivation.from_exprs(fresh_fourbar)
     for seed in range(3):
         d.validate(seed=seed)
 
@@ -262,7 +268,8 @@ def test_every_kinsym_cache_entry_is_storable():
     from kinsym.design import derive as design_derive
     from kinsym.refine import derive as refine_derive
 
-    for exprs in (design_derive.derive_range(), refine_derive.derive_sensitivities()):
+    for d in (design_derive.derive_range(), refine_derive.derive_sensitivities()):
+        exprs = d.exprs()
         assert _exprdata.load(json.loads(json.dumps(_exprdata.dump(exprs)))) == exprs
 
 
@@ -419,7 +426,7 @@ def test_deeply_nested_file_is_damage(cdir):
 
 @pytest.mark.parametrize("payload", ["sympify", "string_argument", "symbol_name"])
 def test_code_planted_in_the_fourbar_file(cdir, tmp_path, fresh_fourbar, payload):
-    cache.cached_expressions("fourbar", derivation.derive_all, derivation._MODULES)
+    cache.cached_expressions("fourbar", _derive_fourbar, derivation._MODULES)
     (path,) = cdir.glob("fourbar-*.json")
     good = json.loads(path.read_text())["payload"]
     nodes = [*good["nodes"], *PAYLOADS[payload]["nodes"]]
@@ -427,8 +434,8 @@ def test_code_planted_in_the_fourbar_file(cdir, tmp_path, fresh_fourbar, payload
     _plant(path, {"nodes": nodes, "exprs": dict.fromkeys(good["exprs"], planted)})
     with pytest.warns(cache.CacheWarning, match="damaged"):
         got = cache.cached_expressions(
-            "fourbar", derivation.derive_all, derivation._MODULES,
-            validate=derivation._validate_equations)
+            "fourbar", _derive_fourbar, derivation._MODULES,
+            validate=derivation.check_equations)
     assert not (tmp_path / MARK).exists()
     assert all(got[k] == fresh_fourbar[k] for k in fresh_fourbar)
 

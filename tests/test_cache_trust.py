@@ -27,6 +27,16 @@ from kinsym.fourbar import derivation
 from kinsym.symbols import max_inner as delta
 from kinsym.symbols import phi1, phi2, rho
 
+
+def _derive_fourbar() -> dict:
+    """The fresh Sec. 2 derivation in the cache's form."""
+    return derivation.derive().exprs()
+
+
+def _derive_range() -> dict:
+    return design.derive_range().exprs()
+
+
 ROOT = Path(__file__).resolve().parents[1]
 FOURBAR = ("fourbar", "--rho", "0.46", "--json", "--digits", "none")
 DESIGN = ("design", "--wheelbase", "2.6", "--track", "1.2", "--max-inner", "40",
@@ -69,12 +79,12 @@ def _forge(directory: Path, name: str, modules, exprs: dict) -> Path:
 
 @pytest.fixture(scope="module")
 def fresh_fourbar():
-    return derivation.derive_all()
+    return derivation.derive().exprs()
 
 
 @pytest.fixture(scope="module")
 def fresh_range():
-    return design.derive_range()
+    return design.derive_range().exprs()
 
 
 def _switch(g):
@@ -149,8 +159,8 @@ def test_lying_fourbar_file_is_refused_and_replaced(user_cache, fresh_fourbar, l
     path = _forge(user_cache, "fourbar", derivation._MODULES,
                   _lying_fourbar(fresh_fourbar, lie))
     _replaced_once(path, lambda: cache.cached_expressions(
-        "fourbar", derivation.derive_all, derivation._MODULES,
-        validate=derivation._validate_equations), fresh_fourbar)
+        "fourbar", _derive_fourbar, derivation._MODULES,
+        validate=derivation.check_equations), fresh_fourbar)
 
 
 @pytest.mark.parametrize("lie", RANGE_LIES)
@@ -159,19 +169,20 @@ def test_lying_range_file_is_refused_and_replaced(user_cache, fresh_range, lie):
     path = _forge(user_cache, "design-range", modules,
                   _lying_range(fresh_range, lie))
     _replaced_once(path, lambda: cache.cached_expressions(
-        "design-range", design.derive_range, modules,
+        "design-range", _derive_range, modules,
         validate=design.check_range), fresh_range)
 
 
 def test_lying_refine_file_is_refused_and_replaced(user_cache):
     from kinsym.refine import derive as refine
 
-    fresh = refine.derive_sensitivities()
+    fresh = refine.derive_sensitivities().exprs()
     modules = (derivation.symbols, refine.derive_freudenstein, refine)
     lie = {**fresh, "dphi2_dx": -fresh["dphi2_dx"]}
     path = _forge(user_cache, "refine-sensitivities", modules, lie)
     _replaced_once(path, lambda: cache.cached_expressions(
-        "refine-sensitivities", refine.derive_sensitivities, modules,
+        "refine-sensitivities", lambda: refine.derive_sensitivities().exprs(),
+        modules,
         validate=refine.check_sensitivities), fresh)
 
 
@@ -228,10 +239,10 @@ def test_lying_files_are_never_read_beside_the_shipped_data(tmp_path, monkeypatc
     _forge(tmp_path, "design-range", modules, _lying_range(fresh_range, "hi"))
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        got = cache.cached_expressions("fourbar", derivation.derive_all,
+        got = cache.cached_expressions("fourbar", _derive_fourbar,
                                        derivation._MODULES,
-                                       validate=derivation._validate_equations)
-        rng = cache.cached_expressions("design-range", design.derive_range,
+                                       validate=derivation.check_equations)
+        rng = cache.cached_expressions("design-range", _derive_range,
                                        modules, validate=design.check_range)
     assert all(got[k] == fresh_fourbar[k] for k in fresh_fourbar)
     assert rng == fresh_range
@@ -364,7 +375,7 @@ def test_hanging_fourbar_file_is_replaced_with_one_warning(tmp_path):
     code = ("import sys; from pathlib import Path; import kinsym.cache as c; "
             "c.SHIPPED_DIR = Path(sys.argv[1]); "
             "from kinsym.fourbar import derivation; "
-            "print(len(derivation.fourbar_derivation().equations))")
+            "print(len(derivation.fourbar_derivation().exprs()))")
     env = {"KINSYM_CACHE_DIR": str(tmp_path)}
     first = _run(["-c", code, str(tmp_path / "none")], env, timeout=120)
     assert first.returncode == 0, first.stderr
@@ -409,7 +420,7 @@ def _copy_shipped(tmp_path, monkeypatch, edit) -> Path:
 
 def _range():
     modules = (derivation.symbols, design.derive_steering, design)
-    return cache.cached_expressions("design-range", design.derive_range, modules,
+    return cache.cached_expressions("design-range", _derive_range, modules,
                                     validate=design.check_range)
 
 
@@ -537,7 +548,7 @@ def test_no_cache_derives_afresh_past_the_shipped_data(tmp_path, monkeypatch,
 
     def derive():
         calls.append(1)
-        return design.derive_range()
+        return design.derive_range().exprs()
 
     modules = (derivation.symbols, design.derive_steering, design)
     assert (cache.SHIPPED_DIR / "design-range.json").is_file()

@@ -28,7 +28,7 @@ def test_symmetry_of_the_steering_condition():
 
 
 def test_phi1_of_phi2_solves_eq_3a():
-    t = derive_range()["tan_phi1"]
+    t = derive_range().tan_phi1
     S = sp.expand_trig(steering_condition())
     # substitute tan(phi1) = t: S / cos(phi1) must vanish identically
     check = sp.expand(S.subs(sp.sin(phi1), t * sp.cos(phi1)) / sp.cos(phi1))
@@ -38,7 +38,8 @@ def test_phi1_of_phi2_solves_eq_3a():
 def test_cached_range_equals_fresh():
     from kinsym.design.derive import range_expressions
 
-    fresh, cached = derive_range(), range_expressions()
+    fresh, cached = derive_range().exprs(), range_expressions().exprs()
+    assert set(fresh) == set(cached)
     assert all(sp.simplify(fresh[k] - cached[k]) == 0 for k in fresh)
 
 

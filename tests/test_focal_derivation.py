@@ -7,6 +7,7 @@ import _derivation_paths as paths
 import pytest
 import sympy as sp
 
+from kinsym.derived import is_zero
 from kinsym.focal import derivation as der
 from kinsym.focal import derive_focal
 
@@ -32,7 +33,7 @@ def test_a_broken_identity_is_named(fresh):
 
 
 def test_19a_is_the_coefficient_matching():
-    derived = [sp.expand(e) for e in der.conditions_19a().values()]
+    derived = [sp.expand(e) for e in der.derivation().equivalent.conditions]
     printed = [sp.expand(e) for e in der.printed_19a()]
     # each printed ratio is one derived coefficient up to a nonzero factor in d
     for pe in printed:
@@ -41,14 +42,19 @@ def test_19a_is_the_coefficient_matching():
 
 
 def test_19b_and_20_follow_from_constant_SF():
-    sol = der.sf_conditions()
-    s_ = sol["s"]
+    eq = der.derivation().equivalent
+    s_ = eq.s
     assert sp.simplify(s_ / (der.d - s_) - der.m * der.p / (der.n * der.q)) == 0
-    assert sp.simplify(sol["r2"] - der.printed_20()) == 0
+    assert sp.simplify(eq.r2 - der.printed_20()) == 0
+    # |SF| = r at every harmonic with Step 4's s, kappa, r2: derived residuals
+    sf = {k: r for k, r in eq.residuals().items() if k.startswith("|SF| = r")}
+    assert len(sf) >= 3 and all(is_zero(r) for r in sf.values())
+    wrong = dataclasses.replace(eq, r2=eq.r2 * 2).residuals()  # they can fail
+    assert not all(is_zero(wrong[k]) for k in sf)
 
 
 def test_quadratic_in_lambda():
-    poly = der.lambda_quadratic()
+    poly = sp.Poly(der.derivation().equivalent.quadratic, der.lambda_)
     a, b, c, d, mu, lam = der.a, der.b, der.c, der.d, der.mu, der.lambda_
     E = a**2 + b**2 - c**2 + d**2
     expected = (d**2 * lam**2 - (E + mu * b**2 + a**2 / mu) * lam
@@ -74,9 +80,9 @@ def test_lengths_satisfy_printed_19a_19b(fresh):
 
 
 def test_equilateral_condition():
-    e = der.equilateral_condition()
-    assert e["varphi1"] == sp.pi / 6
-    assert sp.simplify(e["mu_g_value"] - 2 / sp.sqrt(3)) == 0
+    g = der.derivation().general
+    assert g.varphi1_eq == sp.pi / 6
+    assert sp.simplify(g.mu_g_eq - 2 / sp.sqrt(3)) == 0
 
 
 def test_eq6_matches_section_2():

@@ -24,7 +24,7 @@ def test_focal_point_closed_form_agrees_with_simulation():
     sb = f.paper_example()
     fb = sb.fourbar
     Fk = sp.lambdify((der.u, der.v, der.m, der.n, der.p, der.q, der.d),
-                     der.focal_point())
+                     der.derivation().equivalent.F)
     phis = np.radians(np.linspace(-40, 31.1918, 9))
     s1 = np.pi / 2 - (fb.beta + phis)
     s2, _ = f.fourbar_sigma2(fb, s1)

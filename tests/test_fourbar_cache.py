@@ -14,6 +14,12 @@ from kinsym import cache
 from kinsym.fourbar import derivation
 
 
+def _derive_fourbar() -> dict:
+    """The fresh Sec. 2 derivation in the cache's form."""
+    return derivation.derive().exprs()
+
+
+
 def _tiny_derive(counter: list):
     def derive():
         counter.append(1)
@@ -84,25 +90,26 @@ def test_cache_key_depends_on_name_source_and_versions(monkeypatch):
     assert k1 != cache.cache_key("fourbar", derivation._MODULES)
 
 
-def test_cached_bundle_equals_fresh_derivation(tmp_path, monkeypatch):
+def test_cached_derivation_equals_fresh_derivation(tmp_path, monkeypatch):
     monkeypatch.setenv("KINSYM_CACHE_DIR", str(tmp_path))
     monkeypatch.delenv("KINSYM_NO_CACHE", raising=False)
     monkeypatch.setattr(cache, "SHIPPED_DIR", tmp_path / "none")  # the user cache
-    cache.cached_expressions("fourbar", derivation.derive_all, derivation._MODULES)
+    cache.cached_expressions("fourbar", _derive_fourbar, derivation._MODULES)
 
     def boom():
         raise AssertionError("should load from disk")
 
     loaded = cache.cached_expressions("fourbar", boom, derivation._MODULES)
-    derivation.FourBarDerivation.from_equations(loaded).validate(seed=3)
+    derivation.FourBarDerivation.from_exprs(loaded).validate(seed=3)
     monkeypatch.setenv("KINSYM_NO_CACHE", "1")
-    fresh = derivation.derive_all()
+    fresh = _derive_fourbar()
     assert set(loaded) == set(fresh)
     for key, expr in fresh.items():
         assert loaded[key] == expr or sp.simplify(loaded[key] - expr) == 0, key
-    # the in-process bundle (whatever its origin) is the same too
-    assert set(derivation.bundle()) == set(fresh)
-    assert all(derivation.bundle()[k] == fresh[k] for k in ("r0", "r8", "z", "a3"))
+    # the in-process derivation (whatever its origin) is the same too
+    obj = derivation.fourbar_derivation().exprs()
+    assert set(obj) == set(fresh)
+    assert all(obj[k] == fresh[k] for k in ("r0", "r8", "z", "a3"))
 
 
 _WARM = ("from kinsym.fourbar import synthesize; "
@@ -118,7 +125,7 @@ _NO_DERIVATION = textwrap.dedent("""
     def boom(*args, **kwargs):
         raise AssertionError("derivation called with a warm cache")
 
-    derivation.derive_all = boom
+    derivation.derive = boom
     kernels._derive_octic_cse = boom
     from kinsym.fourbar import synthesize
     first = synthesize(0.46, digits=None)

@@ -10,7 +10,7 @@ import pytest
 import sympy as sp
 
 from kinsym.fourbar.certify import certify_octic, disc_roots, octic_with_bound
-from kinsym.fourbar.derivation import bundle
+from kinsym.fourbar.derivation import fourbar_derivation
 from kinsym.fourbar.kernels import kernels
 from kinsym.fourbar.paper import points_from_moments
 from kinsym.symbols import moment_symbols
@@ -28,7 +28,7 @@ def test_leading_coefficient_is_never_positive():
     the data (or 4 M_AA = M_DD with M_AD = 0)."""
     MAA, _, _, MAD, _, _, _, _, _, MDD = moment_symbols()
     claim = -4 * (MAA * MDD - MAD**2) ** 2 * ((4 * MAA - MDD) ** 2 + 16 * MAD**2)
-    assert sp.expand(bundle()["r8"] - claim) == 0
+    assert sp.expand(fourbar_derivation().r8 - claim) == 0
 
 
 def test_roots_at_infinity_are_certified_and_counted():

@@ -187,7 +187,7 @@ def test_exact_octic_equals_sympy_evaluation():
     M = _moments(0.46)
     sub = {s: sp.Rational(Fraction(m)) for s, m in zip(moment_symbols(), M,
                                                        strict=True)}
-    ref = [derivation.bundle()[f"r{k}"].subs(sub) for k in range(8, -1, -1)]
+    ref = [rk.subs(sub) for rk in derivation.fourbar_derivation().octic]
     got = exact_octic(M)
     assert all(isinstance(q, flint.fmpq) for q in got)
     assert [sp.Rational(int(q.p), int(q.q)) for q in got] == ref

@@ -310,22 +310,23 @@ def test_output_angle_form_reassembles_f():
 
 
 def test_derivation_object_validates_on_the_fresh_path(monkeypatch):
+    import dataclasses
+
     from kinsym.fourbar import derivation
 
     monkeypatch.setenv("KINSYM_NO_CACHE", "1")
-    d = derivation.FourBarDerivation.from_equations(derivation.derive_all())
+    d = derivation.derive()
     d.validate()
     d.validate(seed=1)
-    assert set(d.residuals) == {"freudenstein", "normality_x", "normality_y",
-                                "octic", "output_angle"}
-    assert d.symbols["unknowns"] == (x, y)
-    assert d.symbols["moments"] == moment_symbols()
-    assert d["r8"] == d.equations["r8"]
-    # the residuals are the derived equations' own combinations
-    assert sp.Poly(d.residuals["octic"], y).degree() == 8
-    assert d.residuals["normality_x"] == d.equations["gx"]
-    with pytest.raises(TypeError):
-        d.equations["r8"] = 0  # read-only
+    res = d.residuals()
+    names = [f.name for f in dataclasses.fields(d)]
+    # every field has its form checked; the identities are named by equation
+    assert {f"form of {n}" for n in names} <= set(res)
+    assert any("eqs. 14-16" in k for k in res)
+    assert d.octic[0] == d.r8 and len(d.octic) == 9
+    assert set(d.SYMBOLS) == {x, y, *moment_symbols(), phi1, phi2, rho, a1}
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        d.r8 = 0  # read-only
 
 
 def test_derivation_object_validates_on_the_cached_path(tmp_path, monkeypatch):
@@ -334,7 +335,8 @@ def test_derivation_object_validates_on_the_cached_path(tmp_path, monkeypatch):
 
     monkeypatch.setenv("KINSYM_CACHE_DIR", str(tmp_path))
     monkeypatch.delenv("KINSYM_NO_CACHE", raising=False)
-    cache.cached_expressions("fourbar", derivation.derive_all, derivation._MODULES)
+    cache.cached_expressions("fourbar", lambda: derivation.derive().exprs(),
+                             derivation._MODULES)
 
     def no_derivation():
         raise AssertionError("the warm cache must be used")
@@ -342,10 +344,10 @@ def test_derivation_object_validates_on_the_cached_path(tmp_path, monkeypatch):
     checked = []
     loaded = cache.cached_expressions(
         "fourbar", no_derivation, derivation._MODULES,
-        validate=lambda e: checked.append(derivation._validate_equations(e)))
+        validate=lambda e: checked.append(derivation.check_equations(e)))
     assert checked == [None]  # validated once, on load
-    derivation.FourBarDerivation.from_equations(loaded).validate(seed=2)
+    derivation.FourBarDerivation.from_exprs(loaded).validate(seed=2)
     # the process-wide object (whatever its origin) is validated and complete
     obj = derivation.fourbar_derivation()
     obj.validate()
-    assert dict(derivation.bundle()) == dict(obj.equations)
+    assert obj.exprs() == loaded

@@ -42,7 +42,8 @@ def test_implicit_slopes_are_derived_identities():
 
 
 def test_cached_sensitivities_equal_fresh():
-    fresh, cached = derive_sensitivities(), sensitivities()
+    fresh, cached = derive_sensitivities().exprs(), sensitivities().exprs()
+    assert set(fresh) == set(cached)
     for k in fresh:
         assert sp.simplify(fresh[k] - cached[k]) == 0
 

@@ -23,20 +23,21 @@ wheelbase, eq. 3b), with the vehicle symbols of :mod:`kinsym.symbols`.
 
 from __future__ import annotations
 
+import functools
 import random
+from dataclasses import dataclass
 from functools import cache
 
 import sympy as sp
 
-from kinsym import cache as _cache
 from kinsym import symbols
-from kinsym.derived import check_form
+from kinsym.derived import Derivation, PointCheck, check_form, load
 from kinsym.fourbar import derive_steering
 from kinsym.fourbar.derivation import steering_reference
 from kinsym.symbols import kingpin_track, max_inner, phi1, phi2, rho, wheelbase
 
-__all__ = ["derive_range", "range_expressions", "range_ends", "symmetry_residual",
-           "delta", "check_range"]
+__all__ = ["SteeringRange", "derive_range", "range_expressions", "range_ends",
+           "symmetry_residual", "delta", "check_range"]
 
 delta = max_inner  # maximum inner-wheel angle (rad)
 
@@ -48,7 +49,85 @@ def symmetry_residual() -> sp.Expr:
     return sp.simplify(sp.expand_trig(mirrored - S))
 
 
-def derive_range() -> dict[str, sp.Expr]:
+_FORMS = {"phi1_of_phi2": ({phi2, rho}, (sp.atan2, sp.sin, sp.cos)),
+          "tan_phi1": ({phi2, rho}, (sp.sin, sp.cos)),
+          "hi": ({delta, rho}, (sp.atan2, sp.sin, sp.cos)),
+          "lo": ({delta}, ()), "rho_of_vehicle": ({kingpin_track, wheelbase}, ())}
+_TOL = 1e-30
+
+
+@dataclass(frozen=True)
+class SteeringRange(Derivation):
+    """Steps 3-4: ``phi1_of_phi2`` (3a solved for phi1), ``tan_phi1`` its
+    tangent, the range ends ``hi`` = phi1(delta) and ``lo`` = -delta, and
+    ``rho_of_vehicle`` = b_k / l_w (eq. 3b)."""
+
+    SYMBOLS = (phi2, rho, delta, kingpin_track, wheelbase)
+
+    phi1_of_phi2: sp.Expr
+    tan_phi1: sp.Expr
+    hi: sp.Expr
+    lo: sp.Expr
+    rho_of_vehicle: sp.Expr
+
+    def residuals(self) -> dict[str, bool | PointCheck]:
+        """Each expression held to its derived form (arithmetic and the
+        functions it needs, so no branch can hide between the points), then
+        its defining identity at random points, phi2 of both signs:
+        phi1(phi2) on the steering condition (3a) and on its branch (phi1 in
+        (-pi, pi], on the side of phi2); tan_phi1 its tangent; hi =
+        phi1(delta); lo = -delta; rho = b_k / l_w (40 digits)."""
+        e = {n: getattr(self, n) for n in _FORMS}
+        out: dict[str, bool | PointCheck] = {
+            f"form of {n}": _form_holds(n, e[n]) for n in _FORMS}
+        out.update({n: functools.partial(_holds, n, e) for n in (
+            "phi1(phi2) on (3a)", "phi1(phi2) on its branch", "tan_phi1",
+            "hi = phi1(delta)", "lo = -delta", "rho = b_k / l_w")})
+        return out
+
+
+def _form_holds(name: str, ex: sp.Expr) -> bool:
+    syms, funcs = _FORMS[name]
+    try:
+        check_form(name, ex, syms, funcs)
+    except ArithmeticError:
+        return False
+    return True
+
+
+def _holds(name: str, e: dict[str, sp.Expr], rng: random.Random) -> bool:
+    """The identity ``name`` of :meth:`SteeringRange.residuals` at two random
+    points (phi2 of either sign)."""
+    S = steering_reference()  # eq. (2), expr = 0
+    for sign in (1, -1):
+        p2 = sign * sp.Rational(rng.randint(1, 1560), 1000)
+        d = sp.Rational(rng.randint(1, 1560), 1000)
+        r = sp.Rational(rng.randint(1, 10_000), 1000)
+        v = sp.N(e["phi1_of_phi2"].xreplace({phi2: p2, rho: r}), 40)
+        if name == "phi1(phi2) on its branch":
+            if not (v.is_number and v.is_real and abs(v) <= sp.pi
+                    and sp.sign(v) == sign):
+                return False
+            continue
+        if name == "phi1(phi2) on (3a)":
+            c = S.xreplace({symbols.theta_e: v, symbols.theta_i: p2,
+                            symbols.b: r * symbols.a})
+        elif name == "tan_phi1":
+            c = sp.tan(v) - e["tan_phi1"].xreplace({phi2: p2, rho: r})
+        elif name == "hi = phi1(delta)":
+            c = (e["hi"].xreplace({delta: d, rho: r})
+                 - e["phi1_of_phi2"].xreplace({phi2: d, rho: r}))
+        elif name == "lo = -delta":
+            c = e["lo"].xreplace({delta: d}) + d
+        else:  # rho = b_k / l_w
+            c = e["rho_of_vehicle"].xreplace({kingpin_track: d, wheelbase: r}) - d / r
+        c = sp.N(c, 40)
+        if not (c.is_number and abs(c) <= _TOL):
+            return False
+    return True
+
+
+def derive_range() -> SteeringRange:
     """Steps 3-4 (no cache): phi1 of phi2, and the range ends for delta."""
     S = sp.expand_trig(derive_steering.steering_condition())
     T = sp.Symbol("T", real=True)  # tan(phi1)
@@ -58,65 +137,32 @@ def derive_range() -> dict[str, sp.Expr]:
     if sp.simplify(den.subs(phi2, 0)) < 0:  # keep phi1 = 0 at phi2 = 0
         num, den = -num, -den
     phi1_of_phi2 = sp.atan2(num, den)
-    return {"phi1_of_phi2": phi1_of_phi2, "tan_phi1": t_sol,
-            "hi": phi1_of_phi2.subs(phi2, delta), "lo": -delta,
-            "rho_of_vehicle": kingpin_track / wheelbase}
-
-
-_FORMS = {"phi1_of_phi2": ({phi2, rho}, (sp.atan2, sp.sin, sp.cos)),
-          "tan_phi1": ({phi2, rho}, (sp.sin, sp.cos)),
-          "hi": ({delta, rho}, (sp.atan2, sp.sin, sp.cos)),
-          "lo": ({delta}, ()), "rho_of_vehicle": ({kingpin_track, wheelbase}, ())}
-_TOL = 1e-30
+    return SteeringRange(phi1_of_phi2=phi1_of_phi2, tan_phi1=t_sol,
+                         hi=phi1_of_phi2.subs(phi2, delta), lo=-delta,
+                         rho_of_vehicle=kingpin_track / wheelbase)
 
 
 def check_range(e: dict[str, sp.Expr], seed: int | None = None) -> None:
-    """Every range expression against its defining identity at random points,
-    phi2 of both signs (raise ArithmeticError): phi1(phi2) on the steering
-    condition (3a) and on its branch (phi1 in (-pi, pi], on the side of
-    phi2); tan_phi1 its tangent; hi = phi1(delta); lo = -delta;
-    rho = b_k / l_w. Each is first held to its derived form
-    (:func:`kinsym.derived.check_form`), so no branch can hide between the
-    points. A fresh point per call unless ``seed`` is given."""
+    """The check of loaded data (``{field: expression}``, the cache's form):
+    exactly the fields of :class:`SteeringRange`, and every residual at a
+    fresh point (``seed`` fixes it); raise ArithmeticError naming each
+    identity that fails."""
     if set(e) != set(_FORMS):
         raise ArithmeticError("the range expressions are not the derived set")
-    for name, (syms, funcs) in _FORMS.items():
-        check_form(name, e[name], syms, funcs)
-    rng = random.Random(seed)
-    S = steering_reference()  # eq. (2), expr = 0
-    for sign in (1, -1):
-        p2 = sign * sp.Rational(rng.randint(1, 1560), 1000)
-        d = sp.Rational(rng.randint(1, 1560), 1000)
-        r = sp.Rational(rng.randint(1, 10_000), 1000)
-        v = sp.N(e["phi1_of_phi2"].xreplace({phi2: p2, rho: r}), 40)
-        checks = {
-            "phi1(phi2) on (3a)": S.xreplace({symbols.theta_e: v, symbols.theta_i: p2,
-                                              symbols.b: r * symbols.a}),
-            "tan_phi1": sp.tan(v) - e["tan_phi1"].xreplace({phi2: p2, rho: r}),
-            "hi = phi1(delta)": e["hi"].xreplace({delta: d, rho: r})
-            - e["phi1_of_phi2"].xreplace({phi2: d, rho: r}),
-            "lo = -delta": e["lo"].xreplace({delta: d}) + d,
-            "rho = b_k / l_w": e["rho_of_vehicle"].xreplace(
-                {kingpin_track: d, wheelbase: r}) - d / r}
-        bad = [k for k, c in checks.items() if not abs(sp.N(c, 40)) <= _TOL]
-        if not (v.is_real and abs(v) <= sp.pi and sp.sign(v) == sign):
-            bad.append("phi1(phi2) on its branch")
-        if bad:
-            raise ArithmeticError("range expressions fail: " + ", ".join(bad))
+    SteeringRange.from_exprs(e).spot_check(seed)
 
 
 @cache
-def range_expressions() -> dict[str, sp.Expr]:
+def range_expressions() -> SteeringRange:
     """:func:`derive_range`, through the derivation cache (keyed by the
-    deriving source; loaded data pass :func:`check_range`)."""
+    deriving source; a loaded file is checked at a random point)."""
     from kinsym.design import derive as this
 
-    return _cache.cached_expressions("design-range", derive_range,
-                                     (symbols, derive_steering, this),
-                                     validate=check_range)
+    return load(SteeringRange, "design-range", derive_range,
+                (symbols, derive_steering, this))
 
 
 def range_ends() -> tuple[sp.Expr, sp.Expr]:
     """(lo, hi) of the phi1 range (rad) for the maximum inner angle delta."""
     e = range_expressions()
-    return e["lo"], e["hi"]
+    return e.lo, e.hi

@@ -4,8 +4,9 @@
 (Sec. 3.1, :mod:`kinsym.focal.derive_focal`), ``general`` (Sec. 3.2,
 :mod:`kinsym.focal.derive_general`) and ``sin_beta`` (eq. 6 of Sec. 2 solved
 for sin(beta) in the link names of Fig. 7).  It is validated once, whether it
-was derived or loaded.  The functions below it keep the names the notebooks
-read; the printed forms are references for comparison only.
+was derived or loaded; its results are read by name, e.g.
+``derivation().equivalent.r2`` (eq. 20).  The printed forms are references
+for comparison only.
 """
 
 from __future__ import annotations
@@ -20,7 +21,6 @@ from kinsym import symbols
 from kinsym.derived import Derivation, load
 from kinsym.focal import derive_focal, derive_general
 from kinsym.focal.derive_focal import (
-    HARMONICS,
     a,
     b,
     c,
@@ -42,9 +42,7 @@ from kinsym.fourbar import derive_freudenstein
 
 __all__ = [
     "a", "b", "c", "d", "s", "m", "n", "p", "q", "lambda_", "mu", "kappa", "u", "v",
-    "a3", "FocalDerivation", "derivation", "focal_point", "conditions_19a",
-    "sf_conditions", "lambda_quadratic", "equilateral_condition",
-    "printed_19a", "printed_20",
+    "a3", "FocalDerivation", "derivation", "printed_19a", "printed_20",
 ]
 
 a3 = sp.Symbol("a3", real=True)  # signed coupler (Sec. 2): -c crossed, +c open
@@ -94,30 +92,3 @@ def derivation() -> FocalDerivation:
                 (symbols, derive_freudenstein, derive_focal, derive_general,
                  sys.modules[__name__]))
 
-
-def focal_point() -> sp.Expr:
-    """F(u, v) of Step 2 (complex)."""
-    return derivation().equivalent.F
-
-
-def conditions_19a() -> dict[tuple[int, int], sp.Expr]:
-    """Eq. (19a) as derived: {harmonic (i, j): residual of u^i v^j}."""
-    return dict(zip(HARMONICS, derivation().equivalent.conditions, strict=True))
-
-
-def sf_conditions() -> dict[str, sp.Expr]:
-    """Step 4: s, kappa, r2 (eq. 20 as derived) and the proved-zero residual."""
-    e = derivation().equivalent
-    return {"s": e.s, "kappa": e.kappa, "r2": e.r2, "residual": sp.Integer(0)}
-
-
-def lambda_quadratic() -> sp.Poly:
-    """Step 5: the quadratic in lambda (coefficients in a, b, c, d, mu)."""
-    return sp.Poly(derivation().equivalent.quadratic, lambda_)
-
-
-def equilateral_condition() -> dict[str, sp.Expr]:
-    """Sec. 3.2's equilateral example: mu_g(varphi1), nu, phi2 and varphi1."""
-    g = derivation().general
-    return {"mu_g": g.mu_eq, "nu": g.nu_eq, "phi2": g.phi2_eq,
-            "varphi1": g.varphi1_eq, "mu_g_value": g.mu_g_eq}

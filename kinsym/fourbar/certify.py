@@ -425,14 +425,14 @@ class Certificate:
 
 @cache
 def _origin_hessian():
-    from kinsym.fourbar.derivation import bundle
+    from kinsym.fourbar.derivation import fourbar_derivation
     from kinsym.symbols import x, y
 
-    b = bundle()
+    d = fourbar_derivation()
     ctx = flint.fmpz_mpoly_ctx.get(tuple(str(s) for s in moment_symbols()), "lex")
     out = []
-    for key in ("hxx", "hxy", "hyy"):
-        P = sp.Poly(b[key].subs({x: 0, y: 0}), *moment_symbols())
+    for h in (d.hxx, d.hxy, d.hyy):
+        P = sp.Poly(h.subs({x: 0, y: 0}), *moment_symbols())
         if any(not c.is_Integer for c in P.coeffs()):
             P = sp.Poly(2 * P.as_expr(), *moment_symbols())  # a common factor only
         out.append(ctx.from_dict({tuple(int(t) for t in k): int(v)

@@ -1,4 +1,4 @@
-"""Numeric kernels lambdified from the derived bundle (the only sympy use
+"""Numeric kernels lambdified from the derived FourBarDerivation (the only sympy use
 on the numeric side, done once per process at first use, never at import).
 
 Argument order puts the unknowns first: ``kernel(x, y, M)`` with ``M`` the
@@ -21,6 +21,7 @@ from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.pycode import MpmathPrinter
 
 from kinsym import cache as _cache
+from kinsym.derived import kernel
 from kinsym.fourbar import derivation
 from kinsym.symbols import a1, moment_symbols, phi1, phi2, rho, x, y
 
@@ -30,8 +31,7 @@ _MOD = "numpy"
 
 
 def _octic_exprs() -> list[sp.Expr]:
-    b = derivation.bundle()
-    return [b[f"r{k}"] for k in range(8, -1, -1)]
+    return list(derivation.fourbar_derivation().octic)
 
 
 def _derive_octic_cse() -> dict[str, sp.Expr]:
@@ -108,11 +108,9 @@ def data_error_constants() -> dict[str, Any]:
     over its sin/cos arguments t of hat(dJ/dt) |t|, hat(dJ/dphi1) + F
     hat(dJ/dphi2), hat(dJ/dphi2)]`` (F = d phi2 / d phi1; hat: the evaluation
     on absolute values), and S2, a bound of every second derivative."""
-    b = derivation.bundle()
     F = sp.Symbol("F", real=True)
     out, N, S2 = [], [], 0.0
-    for j in "ABCD":
-        ex = b[j]
+    for ex in derivation.fourbar_derivation().data:
         args = _trig_args(ex)
         ts = sp.symbols(f"t0:{len(args)}", real=True)
         ext = ex.xreplace(dict(zip(args, ts, strict=True)))
@@ -126,7 +124,7 @@ def data_error_constants() -> dict[str, Any]:
         N.append(int(sp.count_ops(ex)))
         S2 = max([S2] + [_abs_bound(sp.diff(ex, v, w)) for v in (phi1, phi2)
                          for w in (phi1, phi2)])
-    fn = sp.lambdify((phi1, phi2, F), out, modules="numpy")
+    fn = kernel((phi1, phi2, F), out, cse=False)
     return {"N": N, "S2": S2, "kernel": fn}
 
 
@@ -223,7 +221,7 @@ def kernels(backend: str = "numpy") -> Kernels:
     ``"mpctx"``: mpmath kernels that compute in the context of the enclosing
     :func:`mp_context` of the calling thread.
     """
-    b = derivation.bundle()
+    d = derivation.fourbar_derivation()
     M = moment_symbols()
     mods = ([{n: _dispatch(n) for n in _MP_NAMES}, "mpmath"] if backend == "mpctx"
             else backend)
@@ -237,13 +235,15 @@ def kernels(backend: str = "numpy") -> Kernels:
     else:
         printer = {}
 
-    def lam(args, ex, **kw):
-        return lambda: sp.lambdify(args, ex() if callable(ex) else ex, modules=mods,
-                                   **printer, **kw)
+    def lam(args, ex, cse=False):
+        # cse only where it was measured to pay; elsewhere the expression's
+        # own evaluation order (the data's rounding bound counts it)
+        return lambda: kernel(args, ex() if callable(ex) else ex, mods, cse=cse,
+                              **printer)
 
     cs = sp.symbols("c_phi1 s_phi1", real=True)
     on_cs = {sp.cos(phi1): cs[0], sp.sin(phi1): cs[1]}
-    if b["phi2"].func != sp.atan2:
+    if d.phi2.func != sp.atan2:
         raise TypeError("phi2 of eq. (3a) is expected as atan2(v, u)")
     half = sp.symbols("t_phi1 t_phi2", real=True)
     hcs = sp.symbols("c_half1 s_half1 c_half2 s_half2", real=True)
@@ -251,34 +251,31 @@ def kernels(backend: str = "numpy") -> Kernels:
                sp.cos(half[1]): hcs[2], sp.sin(half[1]): hcs[3]}
 
     def data_half():
-        out = [sp.expand_trig(b[j].xreplace({phi1: 2 * half[0], phi2: 2 * half[1]}))
-               .xreplace(on_half) for j in "ABCD"]
+        out = [sp.expand_trig(j.xreplace({phi1: 2 * half[0], phi2: 2 * half[1]}))
+               .xreplace(on_half) for j in d.data]
         if any(ex.has(sp.sin, sp.cos) for ex in out):
             raise TypeError("A..D of eq. (9b) are expected as trigonometric "
                             "polynomials of phi1/2, phi2/2")
         return out
 
-    fxy = sum(b[f"c{j}"] * b[j] for j in "ABCD")
+    fxy = sum(c * j for c, j in zip(d.f_coefficients, d.data, strict=True))
     return Kernels(dict(
-        data=lam((phi1, phi2), [b[j] for j in "ABCD"]),
+        data=lam((phi1, phi2), list(d.data)),
         data_half=lam(hcs, data_half),
-        phi2=lam((phi1, rho), b["phi2"]),
-        octic=lambda: sp.lambdify([M], _octic_exprs(), modules=mods,
-                                  cse=lambda _e: octic_cse()),
-        cubics=lam((y, M), [b[f"p{i}"] for i in range(1, 5)]
-                   + [b[f"q{i}"] for i in range(1, 5)]),
-        grad=lam((x, y, M), [b["gx"], b["gy"]], cse=True),
-        hess=lam((x, y, M), [b["hxx"], b["hxy"], b["hyy"]], cse=True),
-        newton=lam((x, y, M), [b["gx"], b["gy"], b["hxx"], b["hxy"], b["hyy"]],
-                   cse=True),
-        z=lam((x, y, M), b["z"], cse=True),
-        links=lam((x, y), [b["k2"], b["beta"], b["a2"].subs(a1, 1),
-                           b["a3"].subs(a1, 1)]),
-        pqr=lam((phi1, x, y), [b["P"], b["Q"], b["R"]], cse=True),
-        pqr_lin=lam((x, y), lambda: [t for k in "PQR"
-                                     for t in _linear(b[k].xreplace(on_cs), cs)]),
-        phi2_dir=lam((*cs, rho), [a.xreplace(on_cs) for a in b["phi2"].args]),
-        dphi2=lam((phi1, rho), lambda: sp.simplify(sp.diff(b["phi2"], phi1))),
+        phi2=lam((phi1, rho), d.phi2),
+        octic=lambda: kernel([M], _octic_exprs(), mods,
+                             cse=lambda _e: octic_cse()),
+        cubics=lam((y, M), [d.p1, d.p2, d.p3, d.p4, d.q1, d.q2, d.q3, d.q4]),
+        grad=lam((x, y, M), [d.gx, d.gy], cse=True),
+        hess=lam((x, y, M), [d.hxx, d.hxy, d.hyy], cse=True),
+        newton=lam((x, y, M), [d.gx, d.gy, d.hxx, d.hxy, d.hyy], cse=True),
+        z=lam((x, y, M), d.z, cse=True),
+        links=lam((x, y), [d.k2, d.beta, d.a2.subs(a1, 1), d.a3.subs(a1, 1)]),
+        pqr=lam((phi1, x, y), [d.P, d.Q, d.R], cse=True),
+        pqr_lin=lam((x, y), lambda: [t for k in (d.P, d.Q, d.R)
+                                     for t in _linear(k.xreplace(on_cs), cs)]),
+        phi2_dir=lam((*cs, rho), [a.xreplace(on_cs) for a in d.phi2.args]),
+        dphi2=lam((phi1, rho), lambda: sp.simplify(sp.diff(d.phi2, phi1))),
         f=lam((phi1, phi2, x, y), fxy),
-        fc=lam((x, y), [b[f"c{j}"] for j in "ABCD"]),
+        fc=lam((x, y), list(d.f_coefficients)),
     ))

@@ -11,8 +11,7 @@ from dataclasses import dataclass
 from functools import cache
 from typing import Any
 
-import sympy as sp
-
+from kinsym.derived import kernel
 from kinsym.refine.derive import sensitivities
 from kinsym.symbols import phi1, phi2, x, y
 
@@ -30,7 +29,6 @@ def kernels() -> RefineKernels:
     s = sensitivities()
     args = (phi1, phi2, x, y)
     return RefineKernels(
-        slopes=sp.lambdify(args, [s["dphi2_dx"], s["dphi2_dy"]], modules="numpy",
-                           cse=True),
-        weight=sp.lambdify(args, s["f_phi2"], modules="numpy", cse=True),
+        slopes=kernel(args, [s.dphi2_dx, s.dphi2_dy]),
+        weight=kernel(args, s.f_phi2),
     )

@@ -5,8 +5,9 @@ from :mod:`~kinsym.spherical.derive_vehicle` (eqs. 31-32),
 :mod:`~kinsym.spherical.derive_io` (eq. 34 from the unit vectors, its planar
 limit, position form, mobility, inversion and regressors of eqs. 35-36) and
 :mod:`~kinsym.spherical.derive_transmission`.  It is validated once, whether
-it was derived or loaded.  The functions below it keep the names the
-notebooks read; the printed forms are references for comparison only.
+it was derived or loaded; its results are read by name, e.g.
+``derivation().io.k`` (k1..k4 of eq. 34).  The printed forms are references
+for comparison only.
 """
 
 from __future__ import annotations
@@ -41,8 +42,8 @@ from kinsym.spherical.derive_vehicle import kappa
 
 __all__ = [
     "alpha1", "alpha2", "alpha3", "alpha4", "k1", "k2", "k3", "k4", "Th", "Ga",
-    "kappa", "eps", "x_", "SphericalDerivation", "derivation", "vehicle",
-    "k_definitions", "planar_limit", "mobility", "printed_k", "printed_34",
+    "kappa", "eps", "x_", "SphericalDerivation", "derivation", "printed_k",
+    "printed_34",
 ]
 
 
@@ -81,33 +82,3 @@ def derivation() -> SphericalDerivation:
                 (symbols, derive_steering, derive_freudenstein, derive_vehicle,
                  derive_io, derive_transmission, sys.modules[__name__]))
 
-
-def vehicle() -> dict[str, sp.Expr]:
-    """Eqs. (31)-(32) as derived (the printed forms, references only, are
-    :func:`kinsym.spherical.derive_vehicle.printed_31` and ``printed_32``)."""
-    v = derivation().vehicle
-    return {"R": v.R, "kappa": v.kappa, "cot_phi2": v.cot_phi2,
-            "phi1_of_kappa": v.phi1_of_kappa, "rho": symbols.rho}
-
-
-def k_definitions() -> dict[str, sp.Expr]:
-    """k1..k4 as derived from the unit vectors."""
-    return dict(zip(("k1", "k2", "k3", "k4"), derivation().io.k, strict=True))
-
-
-def planar_limit() -> dict[str, sp.Expr]:
-    """k1..k4 and F as alpha_i = eps a_i -> 0, and Freudenstein's eq. (4)
-    of Sec. 2 with sigma1 = Th, sigma2 = Ga (their sum is proved zero)."""
-    io = derivation().io
-    return {**dict(zip(("k1", "k2", "k3", "k4"), io.planar_k, strict=True)),
-            "F0": io.F0, "freudenstein": derive_io._freudenstein()}
-
-
-def mobility() -> dict[str, sp.Expr]:
-    """Crank conditions g(+-1) <= 0 as derived (the printed ones, references
-    only: :func:`kinsym.spherical.derive_io.printed_mobility`)."""
-    m = derivation().mobility
-    return {"g_in": m.g_in, "g_out": m.g_out, "lead_in": m.lead_in,
-            "lead_out": m.lead_out,
-            **dict(zip(("in_plus", "in_minus", "out_plus", "out_minus"), m.ends,
-                       strict=True))}

@@ -71,7 +71,7 @@ def _dot(p: sp.Matrix, q: sp.Matrix) -> sp.Expr:
 
 
 @cache  # sympy expressions are immutable: one derivation per process
-def _freudenstein() -> sp.Expr:
+def planar_freudenstein() -> sp.Expr:
     """Eq. (4)-(5) of Sec. 2 in the link lengths, sigma1 = Th, sigma2 = Ga."""
     fr = derive_freudenstein.freudenstein().subs(derive_freudenstein.freudenstein_k())
     return fr.subs({symbols.sigma1: Th, symbols.sigma2: Ga})
@@ -110,7 +110,7 @@ class IOEquation(Derivation):
                 c.is_number for mon, c in poly.terms() if mon not in K_OF_MONOMIAL),
             "planar F0": self.F.subs(dict(zip(KS, self.planar_k, strict=True)))
             - self.F0,
-            "planar limit = -Freudenstein (eq. 4)": self.F0 + _freudenstein(),
+            "planar limit = -Freudenstein (eq. 4)": self.F0 + planar_freudenstein(),
         }
 
 

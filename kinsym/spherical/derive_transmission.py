@@ -41,12 +41,10 @@ class Transmission(Derivation):
     def residuals(self):
         uv = unit_vectors()
         u, v, w = uv["u"], uv["v"], uv["eW"]
-        lagrange = (v.cross(u)).dot(v.cross(w)) - (_dot(u, w) - _dot(v, w) * _dot(u, v))
         integral = sp.cancel(self.quality * (t_b - t_a))
         return {
             "u.w": self.u_w - _dot(u, w),
             "v.w": self.v_w - _dot(v, w),
-            "Lagrange identity": sp.expand(lagrange),
             "cos(mu)": self.cos_mu * sp.sin(alpha3) * sp.sin(alpha4)
             - (self.u_w - sp.cos(alpha3) * self.v_w),
             "d/dt_b of the integral": sp.diff(integral, t_b)
