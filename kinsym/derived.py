@@ -3,7 +3,9 @@
 A derivation step is a frozen dataclass whose fields are sympy expressions,
 tuples of them, or nested steps; ``SYMBOLS`` lists the symbols its results may
 depend on.  ``residuals()`` names the identities the step claims (an
-expression that must vanish, or a boolean that must hold) and
+expression that must vanish, a boolean that must hold, or a
+:data:`PointCheck`: an identity decided exactly at random rational points,
+for the ones too large to prove symbolically in every process) and
 :meth:`Derivation.validate` proves them all, naming every one that fails;
 :meth:`Derivation.spot_check` checks them at random rational points instead
 (cheap, for loaded data). :func:`load` runs a derivation through the one

@@ -90,6 +90,7 @@ def test_lagrange_identity_behind_cos_mu():
     lemma that turns the transmission angle into the cos(mu) that the
     Transmission step's residual holds its field to (it reads no field, so it
     is proved here, once, rather than on every load)."""
+    from kinsym.derived import is_zero
     from kinsym.spherical.derive_io import unit_vectors
 
     uv = unit_vectors()
@@ -99,4 +100,4 @@ def test_lagrange_identity_behind_cos_mu():
         return (p.T * q)[0]
 
     lagrange = (v.cross(u)).dot(v.cross(w)) - (dot(u, w) - dot(v, w) * dot(u, v))
-    assert sp.expand(lagrange) == 0
+    assert is_zero(lagrange)  # |v| = 1 enters: sin^2 + cos^2 = 1

@@ -81,7 +81,7 @@ def errata() -> list[Erratum]:
         Erratum("E-F2", "Sec. 3.2 text", "perpendicular bisector of A'D",
                 "perpendicular bisector of AD",
                 "eq. (22) leaves A fixed (a' = a); with s = d/2, Re S' = d/2 gives "
-                "mu = 1/cos(varphi1) (kinsym.focal.derivation.equilateral_condition)",
+                "mu = 1/cos(varphi1) (kinsym.focal.derivation: general.mu_eq)",
                 SEC),
         Erratum("E-F3", "Sec. 3.2, 'varphi1 = varphi2 = 30 deg'",
                 "varphi1 = varphi2 = 30 deg (one symbol mu for eq. 19b and eq. 21)",

@@ -163,8 +163,7 @@ def _yes(flag) -> str:
 def errata() -> list[Erratum]:
     a = audit()
     t2, t3, p2, p3, alts, slip = a.t2, a.t3, a.p2, a.p3, a.alts, a.slip
-    v = d.vehicle()
-    r32 = sp.simplify(derive_vehicle.printed_32() - v["R"])
+    r32 = sp.simplify(derive_vehicle.printed_32() - d.derivation().vehicle.R)
     m = p3.mobility
     a2, a3 = alts["t2"], alts["t3"]
     return [
