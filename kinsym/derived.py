@@ -160,6 +160,16 @@ class Derivation:
         if bad:
             raise ArithmeticError("identities fail: " + ", ".join(bad))
 
+    @classmethod
+    def check_loaded(cls, data: dict[str, sp.Expr], seed: int | None = None) -> None:
+        """The check of loaded data (``{field: expression}``, the cache's
+        form): exactly the derivation's fields, and every residual at a fresh
+        point (``seed`` fixes it, :meth:`spot_check`)."""
+        obj = cls.from_exprs(data)
+        if obj.exprs() != data:
+            raise KeyError("entries that the derivation does not have")
+        obj.spot_check(seed)
+
     def spot_check(self, seed: int | None = None) -> None:
         """Check every residual at random rational points (a fresh point per
         call unless ``seed`` is given, so no file can be made to pass); raise
@@ -219,13 +229,8 @@ def load(cls: type[D], name: str, derive: Callable[[], D],
     def prove(data: dict[str, sp.Expr]) -> None:
         fresh[-1].validate()
 
-    def check(data: dict[str, sp.Expr]) -> None:
-        obj = cls.from_exprs(data)
-        if obj.exprs() != data:
-            raise KeyError("entries that the derivation does not have")
-        obj.spot_check()
-
-    data = cached_expressions(name, produce, modules, validate=check, prove=prove)
+    data = cached_expressions(name, produce, modules, validate=cls.check_loaded,
+                              prove=prove)
     return fresh[-1] if fresh else cls.from_exprs(data)
 
 

@@ -142,14 +142,7 @@ def derive_range() -> SteeringRange:
                          rho_of_vehicle=kingpin_track / wheelbase)
 
 
-def check_range(e: dict[str, sp.Expr], seed: int | None = None) -> None:
-    """The check of loaded data (``{field: expression}``, the cache's form):
-    exactly the fields of :class:`SteeringRange`, and every residual at a
-    fresh point (``seed`` fixes it); raise ArithmeticError naming each
-    identity that fails."""
-    if set(e) != set(_FORMS):
-        raise ArithmeticError("the range expressions are not the derived set")
-    SteeringRange.from_exprs(e).spot_check(seed)
+check_range = SteeringRange.check_loaded  # the loaded-data check
 
 
 @cache

@@ -110,14 +110,7 @@ def derive_sensitivities() -> Sensitivities:
                          dphi2_dy=-fy / fp)
 
 
-def check_sensitivities(e: dict[str, sp.Expr], seed: int | None = None) -> None:
-    """The check of loaded data (``{field: expression}``, the cache's form):
-    exactly the fields of :class:`Sensitivities`, and every residual at a
-    fresh point (``seed`` fixes it); raise ArithmeticError naming each
-    identity that fails."""
-    if set(e) != set(_NAMES):
-        raise ArithmeticError("the sensitivities are not the derived set")
-    Sensitivities.from_exprs(e).spot_check(seed)
+check_sensitivities = Sensitivities.check_loaded  # the loaded-data check
 
 
 @cache
