@@ -66,8 +66,13 @@ reproduce: $(STAMP) $(EXT)
 lab: $(STAMP)
 	JUPYTER_PREFER_ENV_PATH=1 $(VENV)/bin/jupyter lab notebooks $$([ "$$(id -u)" = 0 ] && echo --allow-root)
 
+# the engine's goals, then each capability beyond the paper against its own
+# (build/BENCHMARKS*.md)
 bench: $(STAMP) $(EXT)
 	$(PY) benchmarks/run.py
+	$(PY) benchmarks/minimax.py
+	$(PY) benchmarks/rack.py
+	$(PY) benchmarks/tolerance.py
 
 lint: $(STAMP)
 	$(PY) -m ruff check kinsym tests scripts benchmarks
