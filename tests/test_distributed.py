@@ -348,6 +348,46 @@ def test_a_chunk_lost_beyond_the_retries_fails_in_one_line(doomed):
     assert bar.in_flight
 
 
+class _KillAllOnFirst:
+    """Progress that SIGKILLs every worker as the first chunk comes back."""
+
+    def __init__(self, cluster):
+        self.pids = [cluster.pid_of(a) for a in cluster.worker_addresses()]
+        self.done = 0
+
+    def update(self, k: int) -> None:
+        self.done += k
+        if self.done == k:
+            for pid in self.pids:
+                os.kill(pid, signal.SIGKILL)
+
+
+@pytest.mark.cluster
+def test_a_sweep_whose_workers_all_died_fails_in_one_line():
+    pytest.importorskip("distributed")
+    c = RealCluster(1)
+    try:
+        c.client.run(lambda: __import__("kinsym.fourbar.batch").__name__)
+        bar = _KillAllOnFirst(c)
+        t0 = time.monotonic()
+        with pytest.raises(ClusterError, match="no worker") as exc:
+            synthesize_chunks(np.linspace(0.3, 1.0, 40), -40.0, 25.0, 60,
+                              client=c.client, chunk=2, progress=bar,
+                              no_worker_s=2.0)
+        assert time.monotonic() - t0 < 120  # a hang guard: no wait for a worker
+        msg = str(exc.value)
+        assert "\n" not in msg and "no_worker_s" in msg and "of 20 chunks" in msg
+        assert bar.done >= 2
+    finally:
+        c.close()
+
+
+@pytest.mark.parametrize("bad", [0, -1.0, float("nan"), float("inf"), "5"])
+def test_no_worker_s_out_of_range_names_itself(bad):
+    with pytest.raises(InputError, match="no_worker_s"):
+        synthesize_chunks([0.46], -40.0, 25.0, 20, no_worker_s=bad)
+
+
 def test_a_peer_that_never_answers_is_one_line_error():
     """A port that accepts connections but speaks no Dask (a wrong address):
     refused after the timeout, not held forever."""

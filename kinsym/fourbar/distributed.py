@@ -33,6 +33,8 @@ __all__ = ["concat_results", "chunk_bounds", "connect", "synthesize_chunks",
            "synthesize_batch_distributed", "SCHEDULER_PATTERN"]
 
 SCHEDULER_PATTERN = re.compile(r"^(tcp|tls)://[^\s/:]+:\d{1,5}$")
+NO_WORKER_S = 60.0  # a sweep with no worker connected this long fails
+_POLL_S, _TICK_S = 1.0, 0.02  # worker check; wait between empty polls
 
 
 def concat_results(parts: Sequence[BatchResult]) -> BatchResult:
@@ -150,6 +152,7 @@ def _inputs(rho, lo_deg, hi_deg):
 
 def synthesize_chunks(rho, lo_deg, hi_deg, n: int = 40, *, client=None,
                       chunk: int = CHUNK, progress=None,
+                      no_worker_s: float = NO_WORKER_S,
                       **kwargs) -> BatchResult:
     """:func:`~kinsym.fourbar.batch.synthesize_batch` over chunks of cases.
 
@@ -162,6 +165,9 @@ def synthesize_chunks(rho, lo_deg, hi_deg, n: int = 40, *, client=None,
     chunk : cases per task (>= 1).
     progress : an object with ``update(k)`` called with each chunk's size as
         it finishes (e.g. :class:`kinsym.progress.Progress`).
+    no_worker_s : on a cluster, the seconds the sweep waits while no worker
+        is connected before it fails with ClusterError (the scheduler itself
+        would hold the chunks until a worker comes back).
     kwargs : passed on to synthesize_batch (``n_eval``; ``workers`` is used
         only locally).
 
@@ -170,6 +176,9 @@ def synthesize_chunks(rho, lo_deg, hi_deg, n: int = 40, *, client=None,
     BatchResult, case i equal to ``synthesize_batch`` on the whole input.
     """
     rho, lo, hi = _inputs(rho, lo_deg, hi_deg)
+    if not (isinstance(no_worker_s, (int, float)) and 0 < no_worker_s < 1e6):
+        raise InputError(f"no_worker_s={no_worker_s!r}; allowed: seconds in "
+                         "(0, 1e6)")
     bounds = chunk_bounds(rho.size, chunk) or [(0, 0)]
     if client is None:
         parts = []
@@ -183,7 +192,8 @@ def synthesize_chunks(rho, lo_deg, hi_deg, n: int = 40, *, client=None,
         client = connect(client)
     try:
         kwargs.pop("workers", None)
-        return _on_cluster(client, rho, lo, hi, n, bounds, progress, kwargs)
+        return _on_cluster(client, rho, lo, hi, n, bounds, progress, kwargs,
+                           float(no_worker_s))
     finally:
         if own:
             client.close()
@@ -196,12 +206,15 @@ def _run_chunk(rho, lo, hi, n, options: dict) -> BatchResult:
     return synthesize_batch(rho, lo, hi, n, **options)
 
 
-def _on_cluster(client, rho, lo, hi, n, bounds, progress, kwargs) -> BatchResult:
+def _on_cluster(client, rho, lo, hi, n, bounds, progress, kwargs,
+                no_worker_s: float) -> BatchResult:
     """Every chunk as one task; any worker may run any task. A task whose
     worker dies is rescheduled by the scheduler on another (up to Dask's
     ``distributed.scheduler.allowed-failures`` times); a chunk lost beyond
-    that, or a cluster gone, raises ClusterError naming the chunks: a result
-    is never returned with cells missing."""
+    that, a cluster gone, or no worker connected for ``no_worker_s``,
+    raises ClusterError naming the chunks: a result is never returned with
+    cells missing."""
+    import time
     import uuid
 
     from distributed import as_completed
@@ -215,16 +228,27 @@ def _on_cluster(client, rho, lo, hi, n, bounds, progress, kwargs) -> BatchResult
     parts: list[BatchResult | None] = [None] * len(futures)
     lost: dict[int, str] = {}
     lost_errors = _lost_errors()
+    ac, left, alone_since, checked = as_completed(futures, loop=client.loop), \
+        len(futures), None, time.monotonic()
     try:
-        for fut in as_completed(futures, loop=client.loop):
-            i = index[fut.key]
-            try:
-                parts[i] = fut.result()
-            except lost_errors as exc:
-                lost[i] = type(exc).__name__
-                continue
-            if progress is not None:
-                progress.update(bounds[i][1] - bounds[i][0])
+        while left:
+            done = ac.next_batch(block=False)
+            if not done:
+                time.sleep(_TICK_S)
+            if done or time.monotonic() - checked >= _POLL_S:
+                alone_since = _watch_workers(client, bool(done), alone_since,
+                                             no_worker_s, left, len(futures))
+                checked = time.monotonic()
+            for fut in done:
+                left -= 1
+                i = index[fut.key]
+                try:
+                    parts[i] = fut.result()
+                except lost_errors as exc:
+                    lost[i] = type(exc).__name__
+                    continue
+                if progress is not None:
+                    progress.update(bounds[i][1] - bounds[i][0])
     finally:
         for fut in futures:
             fut.release()
@@ -239,6 +263,32 @@ def _on_cluster(client, rho, lo, hi, n, bounds, progress, kwargs) -> BatchResult
             f"({', '.join(why)}): chunk {shown}{more}; nothing is returned "
             "without them (restart the workers and run again)")
     return concat_results(parts)
+
+
+def _watch_workers(client, progressed: bool, alone_since, no_worker_s: float,
+                   pending: int, total: int):
+    """The moment since which no worker has been connected (None while one
+    is, or while chunks still come back); ClusterError past ``no_worker_s``."""
+    import time
+
+    if progressed:
+        return None
+    try:
+        workers = client.scheduler_info(n_workers=-1)["workers"]
+    except OSError:  # the scheduler is unreachable: no worker either
+        workers = {}
+    if workers:
+        return None
+    now = time.monotonic()
+    if alone_since is None:
+        return now
+    if now - alone_since > no_worker_s:
+        raise ClusterError(
+            f"no worker has been connected to the scheduler for "
+            f"{no_worker_s:g} s (no_worker_s) with {pending} of {total} chunks "
+            "unfinished; nothing is returned without them (start workers and "
+            "run again)")
+    return alone_since
 
 
 def _lost_errors() -> tuple[type[BaseException], ...]:
