@@ -4,6 +4,7 @@ differential evolution."""
 
 from __future__ import annotations
 
+import json
 import math
 import random
 import shutil
@@ -28,6 +29,7 @@ from kinsym.rack import derive as dv
 from kinsym.rack.api import GRID
 from kinsym.rack.derivation import derivation
 from kinsym.rack.optimum import objective
+from kinsym.rack.simulate import simulate_many
 
 RATIO = 0.46  # Dudita's kingpin track / wheelbase
 MAX_INNER = 40.0
@@ -168,6 +170,9 @@ def test_every_point_is_certified_and_classified():
         assert (c.kind == "min") == (min(c.eigenvalues) > 0)
         assert 0 < max(c.box_rad) < 1e-9
     assert C.complete is False and "not proven" in C.proof
+    # every kind is proven (Weyl's bound on the enclosed Hessian)
+    assert all(c.kind_proven and 0 < c.eigen_margin < min(map(abs, c.eigenvalues))
+               for c in C.points)
     # a perturbed point is not a critical point: Krawczyk refuses a box
     # that holds none
     far = np.array(C.points[0].box_mid) + np.array([0.3, 0.3, 0.3])
@@ -251,29 +256,80 @@ def test_family_members_in_box_steer_alike(result):
                            atol=1e-12)
 
 
-@pytest.mark.slow
+def test_batched_simulation_is_the_one_design_simulation():
+    # the batched path (differential evolution, SLSQP's Jacobian) gives the
+    # one-design objective's values, assembling or not
+    rng = np.random.default_rng(3)
+    box = DEFAULT_BOX
+    X = np.column_stack([rng.uniform(-0.15, 0.15, 64), rng.uniform(-0.15, 0.15, 64),
+                         rng.uniform(*box.p, 64), rng.uniform(*box.offset, 64)])
+    inner = np.radians(np.linspace(0, MAX_INNER, 41))
+    outer = ackermann(RATIO)(inner)
+    err, mu, ok = simulate_many(X, inner, outer)
+    assert 0 < ok.sum() < len(X)
+    for x, e, m in zip(X, err, mu, strict=True):
+        ref = objective(x, inner, outer, 0.0)
+        assert (math.isfinite(ref[0]) == math.isfinite(e))
+        if math.isfinite(e):
+            assert abs(e - ref[0]) <= 1e-14 and abs(m - ref[1]) <= 1e-14
+    with pytest.raises(ValueError, match="shape"):
+        simulate_many(np.zeros((3, 5)), inner, outer)
+
+
 def test_optimum_at_least_as_good_as_differential_evolution(result):
+    # 8 seeds of differential evolution in the same box, on the same grid,
+    # with the same transmission limit (a penalty), each a full run
+    # (population 48, 150 generations) on the batched objective
     mu_min = math.radians(35.0)
     inner = math.radians(MAX_INNER) * np.arange(GRID) / (GRID - 1)
     outer = ackermann(RATIO)(inner)
     box = DEFAULT_BOX
 
-    def f(v):
-        a = math.hypot(v[0], v[1])
-        pen = max(0.0, box.arm[0] - a) + max(0.0, a - box.arm[1])
-        err, mu = objective(v, inner, outer, mu_min)
-        if not math.isfinite(err):
-            return 10.0
-        return err + 10 * (pen + max(0.0, mu_min - mu))
+    def f(V):
+        X = np.atleast_2d(V.T)
+        a = np.hypot(X[:, 0], X[:, 1])
+        pen = np.maximum(0, box.arm[0] - a) + np.maximum(0, a - box.arm[1])
+        err, mu, ok = simulate_many(X, inner, outer)
+        return np.where(ok, err + 10 * (pen + np.maximum(0.0, mu_min - mu)), 10.0)
 
     bounds = [(-box.arm[1], box.arm[1])] * 2 + [box.p, box.offset]
     ours = objective(result.design, inner, outer, mu_min)[0]
-    best = math.inf
-    for seed in range(8):
-        r = differential_evolution(f, bounds, seed=seed, maxiter=150,
-                                   popsize=12, tol=1e-10, polish=False)
-        best = min(best, r.fun)
-    assert ours <= best + 1e-12
+    runs = [differential_evolution(f, bounds, seed=seed, maxiter=150, popsize=12,
+                                   tol=1e-10, polish=False, vectorized=True,
+                                   updating="deferred").fun for seed in range(8)]
+    assert ours <= min(runs) + 1e-12
+    # every local optimum is listed with its transmission angle, feasible
+    assert all(o.mu_min >= mu_min - 1e-9 for o in result.local_optima)
+    assert result.local_optima[0].x == result.design
+
+
+def test_json_hardpoints_reproduced_by_independent_resimulation(result):
+    doc = json.loads(json.dumps(result.to_json(), allow_nan=False))
+    assert doc["mechanism"] == "rack-and-pinion"
+    assert doc["hardpoints_m"] == {k: list(v) for k, v in result.hardpoints_m.items()}
+    # (the full-resolution re-simulation of these hardpoints is
+    # test_result_reproduced_by_independent_resimulation)
+    err, mu = _resimulate(doc["hardpoints_m"], 1.6, RATIO, MAX_INNER, n=401)
+    # a family member packages differently and steers the same
+    members = doc["family"]["members"]
+    assert len(members) == 5
+    m_err, m_mu = _resimulate(members[0]["hardpoints_m"], 1.6, RATIO, MAX_INNER,
+                              n=401)
+    assert abs(m_err - err) < 1e-6 and abs(m_mu - mu) < 1e-6
+    assert members[0]["hardpoints_m"]["A_L"] != doc["hardpoints_m"]["A_L"]
+    for m in members:
+        assert 0.06 * 1.6 - 1e-9 <= m["steering_arm_m"] <= 0.15 * 1.6 + 1e-9
+    # every listed local optimum re-simulates to its stated figures
+    for o in doc["local_optima"]:
+        e, u = _resimulate(o["hardpoints_m"], 1.6, RATIO, MAX_INNER, n=201)
+        assert abs(e - o["max_error_deg"]) < 1e-3
+        assert u >= 35.0 - 1e-3 and abs(u - o["min_transmission_angle_deg"]) < 1e-2
+    cp = doc["critical_points"]
+    assert cp["complete"] is False and cp["proof"]
+    assert all(p["kind"] in ("min", "saddle", "max") for p in cp["points"])
+    stroke = doc["rack_stroke_m"]
+    assert stroke > 0 and abs(members[-1]["rack_stroke_m"] / members[0]["rack_stroke_m"]
+                              - members[-1]["scale"] / members[0]["scale"]) < 1e-12
 
 
 def test_bad_input_names_the_parameter():

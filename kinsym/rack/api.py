@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kinsym.errors import check_interval, check_positive, collect
+from kinsym.errors import check_int, check_interval, check_positive, collect
 from kinsym.rack import lsq
 from kinsym.rack.optimum import (
     DEFAULT_BOX,
@@ -67,6 +67,72 @@ class RackAndPinion:
     local_optima: tuple[LocalOptimum, ...]
     critical_points: lsq.CriticalSet
     family_p: tuple[float, float] | None
+    #: per local optimum, (max error deg, min transmission angle deg, rack
+    #: stroke m), refined like the optimum's own figures
+    local_optima_refined: tuple[tuple[float, float, float], ...] = ()
+
+    def family_members(self, n: int = 5) -> list[dict]:
+        """``n`` members of the optimum's cognate family inside the box,
+        evenly over the admissible p (:func:`family`): each steers exactly as
+        the optimum (same errors and transmission angles); its lengths scale
+        with k = p / p_optimum."""
+        n = check_int("n", n, 1, 1000)
+        out = []
+        for m in family(self.design, self.box, n):
+            k = m[2] / self.design[2]
+            out.append(_design_dict(m, self.track_m)
+                       | {"scale": k, "rack_stroke_m": k * self.rack_stroke_m})
+        return out
+
+    def to_json(self, members: int = 5) -> dict:
+        """The result as plain JSON data (no NaN or infinity: a non-finite
+        number is null); ``members`` family members.  Shape:
+        ``mechanism``; ``inputs`` (track_m, wheelbase_m, max_inner_deg,
+        mu_min_deg, box_t); ``hardpoints_m`` (K_L, K_R, A_L, A_R, R_L, R_R as
+        [x, y]); ``max_error_deg``; ``min_transmission_angle_deg``;
+        ``rack_stroke_m``; ``tie_rod_m``; ``steering_arm_m``;
+        ``rack_offset_m``; ``design_t``; ``local_optima`` (each: design_t,
+        hardpoints_m, max_error_deg, min_transmission_angle_deg,
+        rack_stroke_m, seed); ``family`` (p_range_t, members: design_t,
+        hardpoints_m, steering_arm_m, rack_offset_m, rack_joint_m,
+        tie_rod_m, rack_stroke_m, scale); ``critical_points`` (complete,
+        proof, points: kind, kind_proven, alpha_deg, lam, h, phi)."""
+        refined = self.local_optima_refined or tuple(
+            (math.degrees(o.max_error), math.degrees(o.mu_min), math.nan)
+            for o in self.local_optima)
+        doc = {
+            "mechanism": "rack-and-pinion",
+            "inputs": {"track_m": self.track_m, "wheelbase_m": self.wheelbase_m,
+                       "max_inner_deg": self.max_inner_deg,
+                       "mu_min_deg": self.mu_min_limit_deg,
+                       "box_t": {"arm": list(self.box.arm),
+                                 "offset": list(self.box.offset),
+                                 "joint": list(self.box.joint)}},
+            "hardpoints_m": self.hardpoints_m,
+            "max_error_deg": self.max_error_deg,
+            "min_transmission_angle_deg": self.min_transmission_angle_deg,
+            "rack_stroke_m": self.rack_stroke_m,
+            **{k: v for k, v in _design_dict(self.design, self.track_m).items()
+               if k not in ("hardpoints_m",)},
+            "local_optima": [
+                {"design_t": list(o.x),
+                 "hardpoints_m": hardpoints(o.x, self.track_m),
+                 "max_error_deg": e, "min_transmission_angle_deg": mu,
+                 "rack_stroke_m": st, "seed": o.seed}
+                for o, (e, mu, st) in zip(self.local_optima, refined,
+                                          strict=True)],
+            "family": {"p_range_t": (list(self.family_p) if self.family_p
+                                     else None),
+                       "members": self.family_members(members)},
+            "critical_points": {
+                "complete": self.critical_points.complete,
+                "proof": self.critical_points.proof,
+                "points": [{"kind": c.kind, "kind_proven": c.kind_proven,
+                            "alpha_deg": math.degrees(c.alpha), "lam": c.lam,
+                            "h": c.h, "phi": c.phi}
+                           for c in self.critical_points.points]},
+        }
+        return _finite(doc)
 
     def as_dict(self) -> dict:
         return {"hardpoints_m": self.hardpoints_m,
@@ -79,6 +145,29 @@ class RackAndPinion:
                                   "min_transmission_angle_deg":
                                       math.degrees(o.mu_min), "seed": o.seed}
                                  for o in self.local_optima]}
+
+
+def _design_dict(x, track_m: float) -> dict:
+    """Hardpoints and lengths (m) of design x (units of t)."""
+    t = track_m
+    return {"design_t": [float(v) for v in x],
+            "hardpoints_m": hardpoints(x, t),
+            "steering_arm_m": t * math.hypot(x[0], x[1]),
+            "rack_offset_m": t * x[3], "rack_joint_m": t * (0.5 - x[2]),
+            "tie_rod_m": t * math.hypot(x[0] - x[2], x[1] - x[3])}
+
+
+def _finite(v):
+    """v with every non-finite float replaced by None (JSON has no NaN)."""
+    if isinstance(v, dict):
+        return {k: _finite(u) for k, u in v.items()}
+    if isinstance(v, list | tuple):
+        return [_finite(u) for u in v]
+    if isinstance(v, float | np.floating):
+        return float(v) if math.isfinite(v) else None
+    if isinstance(v, np.bool_):
+        return bool(v)
+    return v
 
 
 def _refined_max(x, target, mx: float) -> tuple[float, float, float]:
@@ -150,11 +239,17 @@ def rack_and_pinion(track_m: float, wheelbase_m: float, *,
         from kinsym.errors import NumericalError
         raise NumericalError("no design in the box meets mu_min_deg="
                              f"{mu:g}; allowed: a looser limit or box")
+    refined = [_refined_max(o.x, tgt, mxr) for o in opts]
+    # the best by the refined maximum (grid maxima can tie or swap)
+    order = sorted(range(len(opts)), key=lambda i: refined[i][0])
+    opts, refined = [opts[i] for i in order], [refined[i] for i in order]
     best = opts[0]
-    err, mumin, stroke = _refined_max(best.x, tgt, mxr)
+    err, mumin, stroke = refined[0]
     a = np.asarray(best.x)
     tie = t * math.hypot(a[0] - a[2], a[1] - a[3])
     return RackAndPinion(t, wb, mx, mu, box, best.x, hardpoints(best.x, t),
                          math.degrees(err), math.degrees(mumin), t * stroke,
                          tie, tuple(opts), crit,
-                         family_scales(a / a[2], box))
+                         family_scales(a / a[2], box),
+                         tuple((math.degrees(e), math.degrees(m_), t * s_)
+                               for e, m_, s_ in refined))

@@ -85,7 +85,9 @@ class CriticalPoint:
     """A proven critical point: (alpha, lam, h) and its Krawczyk box in
     (w, lam, h) (``box_mid`` +- ``box_rad``), Phi there, the Hessian
     eigenvalues in (alpha, lam, h) and ``kind`` (min / saddle / max);
-    ``trivial`` when lam = 0 lies in the box (a zero arm)."""
+    ``trivial`` when lam = 0 lies in the box (a zero arm); ``kind_proven``
+    when every eigenvalue's sign is proven (|eigenvalue| > ``eigen_margin``,
+    the Weyl bound of the Hessian's enclosure over the box)."""
 
     alpha: float
     lam: float
@@ -96,6 +98,8 @@ class CriticalPoint:
     box_mid: tuple[float, float, float]
     box_rad: tuple[float, float, float]
     trivial: bool
+    kind_proven: bool = False
+    eigen_margin: float = math.inf
 
     def natural(self, scale: float = 1.0) -> tuple[float, float, float, float]:
         """(a_x, a_y, p, h) of the family member with p = ``scale``."""
@@ -250,82 +254,189 @@ def _gram_int(kappa: bytes, shape: tuple[int, int]) -> tuple[tuple, int]:
     return M, 2 * e
 
 
-def certify(P: Problem, x: np.ndarray, prec: int = 160):
-    """Krawczyk's test (Moore, Kearfott & Cloud 2009, Thm. 8.2) for the
-    critical point near ``x`` (w, lam, h): Newton in a private mpmath context
-    of ``prec`` bits, then the operator on a box x* +- r in a private
-    interval context.  Returns (x*, r) when K(X) lies strictly inside X (one
-    critical point in X, none other), else None."""
-    from mpmath.ctx_iv import MPIntervalContext
-    from mpmath.ctx_mp import MPContext
+def _exact_grad(P: Problem, x: np.ndarray) -> list:
+    """The alpha-gradient of Phi at the float point x = (w, lam, h), exactly:
+    x, the data (kappa) and the derived integer matrices are rationals, so
+    Phi = psi^T M psi and its gradient are rationals (FLINT ``fmpq``)."""
+    import flint
 
-    mpc = MPContext()
-    mpc.prec = prec
+    K = kernels()
     gram, e = _gram_int(P.kappa.tobytes(), P.kappa.shape)
-    kap = [[mpc.ldexp(mpc.mpf(q), -e) for q in row] for row in gram]
-    xm = [mpc.mpf(float(v)) for v in x]
-    for _ in range(4):
-        g, J = _mp_eval(mpc, kap, xm)
-        try:
-            dx = mpc.lu_solve(mpc.matrix(J), mpc.matrix(g))
-        except ZeroDivisionError:
-            return None
-        xm = [xm[i] - dx[i] for i in range(3)]
-    Jf = np.array([[float(v) for v in row] for row in _mp_eval(mpc, kap, xm)[1]])
-    if not np.all(np.isfinite(Jf)) or abs(np.linalg.det(Jf)) == 0:
+    w, lam, h = (flint.fmpq(*Fraction(float(v)).as_integer_ratio()) for v in x)
+    den = 1 + w * w
+    var = (lam, (1 - w * w) / den, 2 * w / den, h)
+    pw = [[flint.fmpq(1)] for _ in var]
+    for i, q in enumerate(var):
+        for _ in range(max(m[i] for m in K.monomials)):
+            pw[i].append(pw[i][-1] * q)
+    mono = flint.fmpq_mat(len(K.monomials), 1, [
+        pw[0][m[0]] * pw[1][m[1]] * pw[2][m[2]] * pw[3][m[3]]
+        for m in K.monomials])
+    d0, d1, _ = _int_mats()
+    p0 = d0 * mono
+    Mp = _gram_mat(gram) * p0
+    scale = flint.fmpq(2, 2 ** e)
+    return [scale * ((d1[i] * mono).transpose() * Mp)[0, 0] for i in range(3)]
+
+
+@functools.cache
+def _int_mats():
+    d0, d1, d2 = kernels().deriv
+    return (flint_mat(d0), [flint_mat(d1[i]) for i in range(3)], None)
+
+
+def flint_mat(a: np.ndarray):
+    import flint
+
+    return flint.fmpq_mat(flint.fmpz_mat([[int(v) for v in row] for row in a]))
+
+
+@functools.lru_cache(maxsize=8)
+def _gram_mat(gram: tuple):
+    import flint
+
+    return flint.fmpq_mat(flint.fmpz_mat([list(r) for r in gram]))
+
+
+def _to_float(q) -> float:
+    """The nearest double of an fmpq (via Fraction: no overflow)."""
+    return float(Fraction(int(q.p), int(q.q)))
+
+
+#: relative box radii tried by :func:`certify`, smallest first
+RADII = (1e-13, 1e-12, 1e-11, 1e-10, 1e-9, 1e-8, 1e-7)
+
+
+def certify(P: Problem, x: np.ndarray, prec: int = 160):
+    """Krawczyk's test (Krawczyk 1969; Moore, Kearfott & Cloud,
+    *Introduction to Interval Analysis*, 2009, Thm. 8.2) for the critical
+    point near ``x`` (w, lam, h).  Newton steps with the exact gradient
+    (:func:`_exact_grad`) bring x to the double nearest the root; then, on
+    boxes X = x +- r (radii :data:`RADII`), K(X) = x - Y g(x) + (I - Y J(X))
+    (X - x) is enclosed with g(x) exact, J(X) the rigorous float enclosure of
+    the Jacobian over X (:func:`_eval`) and Y a float inverse of J(x).
+    Returns (x*, r) for the first box with K(X) strictly inside X (exactly
+    one critical point in X), else None.  ``prec`` is kept for callers of
+    the earlier multiprecision test and is not used."""
+    del prec
+    xm = np.asarray(x, float).copy()
+    if not np.all(np.isfinite(xm)):
         return None
-    Y = np.linalg.inv(Jf)
-    ivc = MPIntervalContext()
-    ivc.prec = prec
-    ikap = [[ivc.mpf(q) * ivc.mpf(2) ** (-e) for q in row] for row in gram]
-    iY = [[ivc.mpf(float(v)) for v in row] for row in Y]
-    for rel in (1e-30, 1e-20):
-        r = [rel * (1 + abs(float(v))) for v in xm]
-        xc = [ivc.mpf(v) for v in xm]
-        X = [ivc.mpf([v - ri, v + ri]) for v, ri in zip(xm, r, strict=True)]
-        fc, _ = _mp_eval(ivc, ikap, xc)
-        _, JX = _mp_eval(ivc, ikap, X)
-        ok = True
-        for i in range(3):
-            k = xc[i] - ivc.fsum(iY[i][j] * fc[j] for j in range(3))
-            for j in range(3):
-                cij = (1 if i == j else 0) - ivc.fsum(iY[i][m] * JX[m][j]
-                                                      for m in range(3))
-                k = k + cij * (X[j] - xc[j])
-            if not (k.a > X[i].a and k.b < X[i].b):
-                ok = False
-                break
-        if ok:
-            return np.array([float(v) for v in xm]), np.array(r)
-    return None
+    z = np.zeros((1, 3))
+    for _ in range(4):
+        g = np.array([_to_float(v) for v in _exact_grad(P, xm)])
+        _, H, dadw = _eval(P, xm[None], z)
+        J = _jac(H, dadw)[0][0]
+        with np.errstate(all="ignore"):
+            try:
+                dx = np.linalg.solve(J, g)
+            except np.linalg.LinAlgError:
+                return None
+        if not np.all(np.isfinite(dx)):
+            return None
+        xn = xm - dx
+        if np.array_equal(xn, xm):
+            break
+        xm = xn
+    gq = _exact_grad(P, xm)
+    g = np.array([_to_float(v) for v in gq])
+    _, H, dadw = _eval(P, xm[None], z)
+    with np.errstate(all="ignore"):
+        Y = np.linalg.inv(_jac(H, dadw)[0][0])
+    if not np.all(np.isfinite(Y)):
+        return None
+    rs = np.array(RADII)[:, None] * (1 + np.abs(xm))[None]
+    ms = np.broadcast_to(xm, rs.shape)
+    with np.errstate(all="ignore"):
+        _, HX, dX = _eval(P, ms.copy(), rs)
+    Jm, Jr = _jac(HX, dX)
+    aY = np.abs(Y)
+    # |Y g(x)|: g rounded once to double (relative U), then a 3-term
+    # product sum (gamma_3; Higham eq. 3.5), bounded generously by 8 U
+    yg = np.abs(Y @ g) + 8 * _U * (aY @ np.abs(g)) + 1e-300
+    Cm = np.eye(3) - Y[None] @ Jm
+    Cr = aY[None] @ Jr + 8 * _U * (aY[None] @ np.abs(Jm) + 1)
+    kr = np.einsum("nij,nj->ni", np.abs(Cm) + Cr, rs)
+    k = (yg[None] + kr) * (1 + 16 * _U) + 1e-300
+    ok = np.all(np.isfinite(k), axis=1) & np.all(k < rs, axis=1)
+    if not ok.any():
+        return None
+    return xm, rs[int(np.argmax(ok))]
+
+
+@functools.cache
+def _float_mats():
+    d0, d1, d2 = (d.astype(float) for d in kernels().deriv)
+    return (np.array(kernels().monomials), d0.T.copy(),
+            np.ascontiguousarray(np.transpose(d1, (0, 2, 1))),
+            np.ascontiguousarray(np.transpose(d2, (0, 1, 3, 2))))
+
+
+def _float_grad(P: Problem, x: np.ndarray):
+    """Float alpha-gradient g (N, 3) of Phi and its Jacobian J (N, 3, 3) in
+    (w, lam, h) at the rows of x (no enclosure: for Newton)."""
+    E, d0, d1, d2 = _float_mats()
+    w, lam, h = x[:, 0], x[:, 1], x[:, 2]
+    den = 1 + w * w
+    var = (lam, (1 - w * w) / den, 2 * w / den, h)
+    mono = np.ones((len(x), len(E)))
+    for v, q in enumerate(var):
+        mono *= q[:, None] ** E[:, v]
+    kt = P.kappa.T
+    G = mono @ d0 @ kt
+    G1 = [mono @ d1[i] @ kt for i in range(3)]
+    g = np.stack([2 * np.einsum("nj,nj->n", G, G1[i]) for i in range(3)], 1)
+    J = np.empty((len(x), 3, 3))
+    for i in range(3):
+        for j in range(i, 3):
+            J[:, i, j] = J[:, j, i] = 2 * np.einsum(
+                "nj,nj->n", G1[i], G1[j]) + 2 * np.einsum(
+                "nj,nj->n", G, mono @ d2[i, j] @ kt)
+    J[:, :, 0] *= (2 / den)[:, None]
+    return g, J
 
 
 def _newton(P: Problem, x: np.ndarray, steps: int = 30) -> np.ndarray:
-    """Float Newton on the gradient in (w, lam, h) from each row of x."""
+    """Float Newton on the gradient in (w, lam, h) from each row of x; a row
+    whose Jacobian is singular or whose step is not finite stops there."""
     x = x.copy()
-    z = np.zeros_like(x)
+    live = np.all(np.isfinite(x), axis=1)
     for _ in range(steps):
-        (fm, _), H, _ = _eval(P, x, z)
-        J = _jac(H, _trig((x[:, 0], z[:, 0]))[2])[0]
-        with np.errstate(all="ignore"):
-            try:
-                dx = np.linalg.solve(J, fm[..., None])[..., 0]
-            except np.linalg.LinAlgError:
-                break
-        dx[~np.isfinite(dx)] = 0.0
-        x = x - dx
-        if np.all(np.abs(dx) <= 1e-15 * (1 + np.abs(x))):
+        idx = np.flatnonzero(live)
+        if not len(idx):
             break
+        with np.errstate(all="ignore"):
+            g, J = _float_grad(P, x[idx])
+            det = np.linalg.det(J)
+            ok = np.isfinite(det) & (det != 0) & np.all(np.isfinite(g), axis=1)
+            dx = np.zeros_like(g)
+            try:
+                dx[ok] = np.linalg.solve(J[ok], g[ok][..., None])[..., 0]
+            except np.linalg.LinAlgError:
+                ok[:] = False
+        ok &= np.all(np.isfinite(dx), axis=1)
+        x[idx[ok]] -= dx[ok]
+        done = ~ok | np.all(np.abs(dx) <= 1e-15 * (1 + np.abs(x[idx])), axis=1)
+        live[idx[done]] = False
+    return x
+
+
+def _fold(x: np.ndarray) -> np.ndarray:
+    """The same design with |w| <= 1: (w, lam, h) ~ (-1/w, -lam, h)."""
+    x = np.array(x, float)
+    if abs(x[0]) > 1:
+        x[0], x[1] = -1 / x[0], -x[1]
     return x
 
 
 def critical_points(P: Problem, domain=DOMAIN, *, starts: int = 512,
                     seed: int = 0) -> CriticalSet:
     """The real critical points of Phi in ``domain`` (w, lam, h) reached by
-    Newton from ``starts`` scrambled-Sobol points, each one proven by
-    Krawczyk's test on a small box around it (exactly one critical point
-    there).  Completeness is not proven here: ``complete`` is False and the
-    points are checked against PHCpack in the tests."""
+    Newton from ``starts`` scrambled-Sobol points, folded to |w| <= 1, each
+    one proven by Krawczyk's test (:func:`certify`: exactly one critical
+    point in its box) and classified with a proof (:func:`_classify`).
+    Completeness is not proven: ``complete`` is False and ``proof`` says
+    what is and is not; the tests compare the points with PHCpack's."""
     from scipy.stats import qmc
 
     lo = np.array([d[0] for d in domain], float)
@@ -333,50 +444,70 @@ def critical_points(P: Problem, domain=DOMAIN, *, starts: int = 512,
     x0 = qmc.scale(qmc.Sobol(3, scramble=True, seed=seed).random(starts), lo, hi)
     with np.errstate(all="ignore"):
         xs = _newton(P, x0, steps=60)
-    ok = np.all(np.isfinite(xs), axis=1) & np.all((xs >= lo) & (xs <= hi), axis=1)
-    xs = xs[ok]
-    with np.errstate(all="ignore"):
-        (gm, gr), _, _ = _eval(P, xs, np.zeros_like(xs))
-    # Newton converged: the gradient is at its rounding level there
-    xs = xs[np.all(np.abs(gm) <= 1e3 * gr + 1e-9, axis=1)]
+        ok = np.all(np.isfinite(xs), axis=1) & np.all((xs >= lo) & (xs <= hi),
+                                                      axis=1)
+        xs = xs[ok]
+        g, J = _float_grad(P, xs)
+        # Newton converged: the step is at the rounding level of x
+        step = np.abs(np.linalg.solve(J, g[..., None])[..., 0])
+    xs = xs[np.all(step <= 1e-8 * (1 + np.abs(xs)), axis=1)]
     found: list[tuple[np.ndarray, np.ndarray]] = []
     scale = hi - lo
     tried: list[np.ndarray] = []
-    for x in xs:
-        if any(np.all(np.abs(x - f) <= 1e-4 * scale) for f in tried):
+    for x in map(_fold, xs):
+        if any(np.all(np.abs(x - f) <= 1e-6 * scale) for f in tried):
             continue  # the same point (float Newton is only near it)
         tried.append(x)
         cert = certify(P, x)
-        if cert is not None and not any(
-                np.all(np.abs(cert[0] - f) <= fu) for f, fu in found):
+        if cert is None:
+            continue
+        xc = cert[0]
+        twins = [xc] + ([_fold(np.array([-1 / xc[0], -xc[1], xc[2]]))]
+                        if abs(abs(xc[0]) - 1) < 1e-9 else [])
+        if not any(np.all(np.abs(t - f) <= 2 * fu + 2 * cert[1])
+                   for t in twins for f, fu in found):
             found.append(cert)
     pts = _classify(P, found)
-    proof = (f"Newton from {starts} Sobol starts in the domain; each point "
-             "proven by Krawczyk's test (a private mpmath interval "
-             "context, 160 bits) on a box of relative size <= 1e-20: "
-             "existence and uniqueness there. Completeness in the domain is "
-             "not proven (interval enclosures of the gradient are too wide "
-             "for branch and bound); PHCpack's real solutions agree in the "
-             "tests")
-    return CriticalSet(pts, False, starts, 0, tuple(map(tuple, domain)), proof)
+    proof = (f"candidates: float Newton from {starts} scrambled-Sobol starts "
+             "in the domain, folded to |w| <= 1; each candidate proven by "
+             "Krawczyk's test with the exact rational gradient at the centre "
+             "and a rigorous float enclosure of its Jacobian over a box of "
+             "relative radius <= 1e-7 (existence and uniqueness in the box); "
+             "each kind proven by Weyl's bound on the enclosed Hessian. "
+             "Completeness is not proven: the polyhedral homotopy of this "
+             "system has 732 paths (mixed volume) but far fewer finite "
+             "endpoints, so counting does not close, and interval branch and "
+             "bound stalls on the ill-conditioned valley (Hessian condition "
+             "about 1e6 at the best minimum); PHCpack's real solutions agree "
+             "with these in the tests")
+    return CriticalSet(pts, False, len(tried), 0, tuple(map(tuple, domain)),
+                       proof)
 
 
 def _classify(P: Problem, found) -> tuple[CriticalPoint, ...]:
+    """Kind from the Hessian in (alpha, lam, h) enclosed over the Krawczyk
+    box (it holds the critical point): by Weyl's inequality every symmetric
+    matrix within the enclosure has its eigenvalues within ||radius||_F of
+    the midpoint's, so a sign is proven when |eigenvalue| exceeds that plus
+    a backward-error margin of the eigensolver (Demmel, *Applied Numerical
+    Linear Algebra*, 1997, Thm. 5.5 and Sec. 5.4)."""
     out = []
     for x0, u in found:
         w, lam, h = x0
         al = 2 * math.atan(w)
-        if abs(w) > 1:  # its partner (-1/w, -lam) is inside [-1, 1]
-            continue
-        (gm, _), (Hm, _), _ = _eval(P, x0[None], np.zeros((1, 3)))
-        ev = np.linalg.eigvalsh((Hm[0] + Hm[0].T) / 2)
+        _, (Hm, Hr), _ = _eval(P, x0[None], np.asarray(u, float)[None])
+        Hs = (Hm[0] + Hm[0].T) / 2
+        ev = np.linalg.eigvalsh(Hs)
+        margin = float(np.linalg.norm(Hr[0]) + np.abs(Hs - Hm[0]).max()
+                       + 1e-12 * np.linalg.norm(Hs))
         kind = "min" if ev.min() > 0 else "max" if ev.max() < 0 else "saddle"
+        proven = bool(np.all(np.abs(ev) > margin))
         c, s = math.cos(al), math.sin(al)
         G = P.kappa @ _basis_values(lam, c, s, h)
         out.append(CriticalPoint(al, float(lam), float(h), float(G @ G),
                                  tuple(float(e) for e in ev), kind,
                                  tuple(map(float, x0)), tuple(map(float, u)),
-                                 bool(abs(lam) <= u[1])))
+                                 bool(abs(lam) <= u[1]), proven, margin))
     return tuple(sorted(out, key=lambda c: c.phi))
 
 

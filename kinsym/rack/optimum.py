@@ -19,7 +19,7 @@ from scipy.optimize import minimize
 from scipy.stats import qmc
 
 from kinsym.errors import InputError
-from kinsym.rack.simulate import simulate
+from kinsym.rack.simulate import errors_many, simulate
 
 __all__ = ["Box", "DEFAULT_BOX", "LocalOptimum", "family_scales", "objective",
            "local_optima", "in_box"]
@@ -95,28 +95,85 @@ class LocalOptimum:
     seed: str
 
 
-def _solve(x0, inner, outer, mu_min, box):
-    def parts(v):
-        m = simulate(v[:4], inner, outer)
-        e = np.concatenate([m.error_left, m.error_right])
-        if not m.assembles:
-            return np.full(e.shape, 1.0), np.full(m.mu.shape, -1.0)
-        return e, m.mu - mu_min
+def _peaks(a: np.ndarray, n: int) -> np.ndarray:
+    """Indices of the local maxima of a (N = 2n: two turns of n points)."""
+    out = []
+    for part in (a[:n], a[n:]):
+        p = np.r_[-np.inf, part, -np.inf]
+        out.append(np.flatnonzero((p[1:-1] >= p[:-2]) & (p[1:-1] >= p[2:])))
+    return np.concatenate([out[0], out[1] + n])
 
-    def cons(v):
-        e, mu = parts(v)
-        a2 = v[0] ** 2 + v[1] ** 2
-        return np.concatenate([v[4] - e, v[4] + e, mu,
-                               [a2 - box.arm[0] ** 2, box.arm[1] ** 2 - a2]])
 
-    e0, _ = parts(np.append(x0, 0.0))
-    v0 = np.append(x0, np.abs(e0).max())
+def _solve(x0, inner, outer, mu_min, box, rounds: int = 6):
+    """SLSQP on the epigraph form from x0 by exchange (Remez's idea for
+    minimax, e.g. Hettich & Kortanek, SIAM Rev. 35 (1993), semi-infinite
+    programming): the constraints hold on a subset of the grid (every
+    fourth point and the extrema of the start), the full grid is checked at
+    the solution, its violated extrema join the subset, and SLSQP restarts
+    there; at most ``rounds`` times.  Values and forward-difference
+    Jacobians come from one batched simulation of the design and its four
+    steps (:func:`~kinsym.rack.simulate.errors_many`)."""
+    steps = 1.49e-8
+    n = len(inner)
+
+    def parts(X):
+        e, mu, ok = errors_many(X, inner, outer)
+        e[~ok], mu[~ok] = 1.0, -1.0  # no assembly: every constraint violated
+        return e, mu - mu_min
+
+    memo: dict[bytes, tuple] = {}
+
+    def both(v, ie, im):
+        key = v.tobytes()
+        if key not in memo:
+            memo.clear()
+            x = v[:4]
+            hs = steps * np.maximum(1.0, np.abs(x))
+            e, mu = parts(np.vstack([x, x + np.diag(hs)]))
+            e, mu = e[:, ie], mu[:, im]
+            de, dmu = (e[1:] - e[0]) / hs[:, None], (mu[1:] - mu[0]) / hs[:, None]
+            a2 = x[0] ** 2 + x[1] ** 2
+            val = np.concatenate([v[4] - e[0], v[4] + e[0], mu[0],
+                                  [a2 - box.arm[0] ** 2, box.arm[1] ** 2 - a2]])
+            k = len(ie)
+            J = np.zeros((len(val), 5))
+            J[:k, :4], J[:k, 4] = -de.T, 1.0
+            J[k:2 * k, :4], J[k:2 * k, 4] = de.T, 1.0
+            J[2 * k:2 * k + len(im), :4] = dmu.T
+            ga = np.array([2 * x[0], 2 * x[1], 0.0, 0.0])
+            J[-2, :4], J[-1, :4] = ga, -ga
+            memo[key] = (val, J)
+        return memo[key]
+
+    e0, m0 = parts(np.asarray(x0, float)[None])
+    every = np.arange(0, 2 * n, 4)
+    ie = np.union1d(every, _peaks(np.abs(e0[0]), n))
+    im = np.union1d(every, _peaks(-m0[0], n))
+    v = np.append(x0, np.abs(e0[0]).max())
     bounds = [(-box.arm[1], box.arm[1])] * 2 + [box.p, box.offset, (0, None)]
-    r = minimize(lambda v: v[4], v0, method="SLSQP",
-                 jac=lambda v: np.array([0, 0, 0, 0, 1.0]),
-                 constraints=[{"type": "ineq", "fun": cons}], bounds=bounds,
-                 options={"maxiter": 300, "ftol": 1e-14})
-    return r.x[:4], bool(r.success)
+    success = False
+    for _ in range(rounds):
+        memo.clear()
+        r = minimize(lambda v: v[4], v, method="SLSQP",
+                     jac=lambda v: np.array([0, 0, 0, 0, 1.0]),
+                     constraints=[{"type": "ineq",
+                                   "fun": lambda v, a=ie, b=im: both(v, a, b)[0],
+                                   "jac": lambda v, a=ie, b=im: both(v, a, b)[1]}],
+                     bounds=bounds, options={"maxiter": 300, "ftol": 1e-14})
+        v, success = r.x, bool(r.success)
+        e, mu = parts(v[:4][None])
+        ae = np.abs(e[0])
+        bad_e = np.setdiff1d(np.flatnonzero(ae > v[4] * (1 + 1e-9) + 1e-15), ie)
+        bad_m = np.setdiff1d(np.flatnonzero(mu[0] < -1e-12), im)
+        if not success or (not len(bad_e) and not len(bad_m)):
+            break
+        # the violated extrema join (every violated point if none is one)
+        pe = np.intersect1d(_peaks(ae, n), bad_e)
+        pm = np.intersect1d(_peaks(-mu[0], n), bad_m)
+        ie = np.union1d(ie, pe if pe.size else bad_e)
+        im = np.union1d(im, pm if pm.size else bad_m)
+        v[4] = ae.max()
+    return v[:4], success
 
 
 def local_optima(seeds: list[tuple[str, tuple]], inner, outer, mu_min: float,

@@ -19,7 +19,7 @@ import numpy as np
 
 from kinsym.rack.kernels import kernels
 
-__all__ = ["Motion", "simulate"]
+__all__ = ["Motion", "errors_many", "simulate", "simulate_many"]
 
 
 @dataclass(frozen=True)
@@ -95,3 +95,60 @@ def simulate(x, inner: np.ndarray, outer_target: np.ndarray) -> Motion:
               and np.all(np.isfinite(dr)) and np.all(np.isfinite(dl))
               and np.all(np.isfinite(mu)))
     return Motion(di, sl, sr, dr, dl, dr - do, dl + do, mu, ok)
+
+
+def _rows(v, shape):
+    return np.broadcast_to(np.asarray(v, float), shape)
+
+
+def errors_many(X, inner: np.ndarray, outer_target: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Both turns of the N designs in the rows of ``X`` (N, 4) at once, as
+    :func:`simulate` does for one: the signed errors [left turn, right
+    turn] (N, 2n), the folded transmission angles (N, 2n) (rad) and whether
+    each design assembles over the travel (N,)."""
+    K = kernels()
+    X = np.asarray(X, float)
+    if X.ndim != 2 or X.shape[1] != 4:
+        raise ValueError(f"X has shape {X.shape}; allowed: (N, 4)")
+    x = [X[:, i:i + 1] for i in range(4)]
+    di = np.asarray(inner, float)[None, :]
+    shape = (len(X), di.shape[1])
+    ci, si = np.cos(di), np.sin(di)
+    do = np.asarray(outer_target, float)[None, :]
+    with np.errstate(all="ignore"):
+        b, c = (_rows(v, shape) for v in K.left_in_s(ci, si, *x))
+        sl = _small_root(b, c)
+        Pr = [_rows(v, shape) for v in K.right_trig(sl, *x)]
+        dr = _angle(*Pr)
+        b, c = (_rows(v, shape) for v in K.right_in_s(ci, -si, *x))
+        sr = _small_root(b, c)
+        Pl = [_rows(v, shape) for v in K.left_trig(sr, *x)]
+        dl = _angle(*Pl)
+        mus = []
+        for d, s in ((np.broadcast_to(di, shape), sl), (dl, sr)):
+            dot, cross = (_rows(v, shape) for v in K.arm(np.cos(d), np.sin(d),
+                                                         s, *x))
+            mus.append(np.arctan2(np.abs(cross), np.abs(dot)))
+        mu = np.concatenate(mus, axis=1)
+        err = np.concatenate([dr - do, dl + do], axis=1)
+    ok = np.ones(len(X), bool)
+    for q in (np.sign(Pr[1]), np.sign(Pl[1])):
+        ok &= np.all(q == q[:, :1], axis=1) & (q[:, 0] != 0)
+    for a in (sl, sr, dr, dl, mu):
+        ok &= np.all(np.isfinite(a), axis=1)
+    return err, mu, ok
+
+
+def simulate_many(X, inner: np.ndarray, outer_target: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(max |error| (N,), min folded mu (N,), assembles (N,)) in rad of the
+    designs in the rows of ``X`` (N, 4), with (inf, 0) where a design does
+    not assemble over the travel (the values of
+    :func:`kinsym.rack.optimum.objective`, one design at a time)."""
+    err, mu, ok = errors_many(np.atleast_2d(np.asarray(X, float)), inner,
+                              outer_target)
+    with np.errstate(all="ignore"):
+        emax = np.where(ok, np.abs(err).max(axis=1), np.inf)
+        mmin = np.where(ok, mu.min(axis=1), 0.0)
+    return emax, mmin, ok
