@@ -10,8 +10,8 @@ minimax, the family in the box) -> api.
 from kinsym.rack.api import RackAndPinion, family, hardpoints, rack_and_pinion
 from kinsym.rack.lsq import CriticalPoint, CriticalSet, ackermann, critical_points
 from kinsym.rack.optimum import DEFAULT_BOX, Box, LocalOptimum
-from kinsym.rack.simulate import Motion, simulate
+from kinsym.rack.simulate import Motion, errors_many, simulate, simulate_many
 
 __all__ = ["Box", "CriticalPoint", "CriticalSet", "DEFAULT_BOX", "LocalOptimum",
-           "Motion", "RackAndPinion", "ackermann", "critical_points", "family",
-           "hardpoints", "rack_and_pinion", "simulate"]
+           "Motion", "RackAndPinion", "ackermann", "critical_points", "errors_many",
+           "family", "hardpoints", "rack_and_pinion", "simulate", "simulate_many"]

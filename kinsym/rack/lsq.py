@@ -366,32 +366,45 @@ def certify(P: Problem, x: np.ndarray, prec: int = 160):
 
 @functools.cache
 def _float_mats():
+    """Monomial exponents and the derivative matrices stacked: value, the 3
+    first and the 6 distinct second derivatives of psi, (10, nm, nb)."""
     d0, d1, d2 = (d.astype(float) for d in kernels().deriv)
-    return (np.array(kernels().monomials), d0.T.copy(),
-            np.ascontiguousarray(np.transpose(d1, (0, 2, 1))),
-            np.ascontiguousarray(np.transpose(d2, (0, 1, 3, 2))))
+    pairs = [(i, j) for i in range(3) for j in range(i, 3)]
+    D = np.stack([d0.T] + [d1[i].T for i in range(3)]
+                 + [d2[i, j].T for i, j in pairs])
+    return np.array(kernels().monomials), D, pairs
+
+
+@functools.lru_cache(maxsize=8)
+def _design_mats(kappa: bytes, shape: tuple[int, int]) -> np.ndarray:
+    """The stacked derivative matrices times kappa^T: (nm, 10 n)."""
+    _, D, _ = _float_mats()
+    kt = np.frombuffer(kappa, dtype=float).reshape(shape).T
+    return np.concatenate([Di @ kt for Di in D], axis=1)
 
 
 def _float_grad(P: Problem, x: np.ndarray):
     """Float alpha-gradient g (N, 3) of Phi and its Jacobian J (N, 3, 3) in
     (w, lam, h) at the rows of x (no enclosure: for Newton)."""
-    E, d0, d1, d2 = _float_mats()
+    E, _, pairs = _float_mats()
+    A = _design_mats(P.kappa.tobytes(), P.kappa.shape)
     w, lam, h = x[:, 0], x[:, 1], x[:, 2]
     den = 1 + w * w
-    var = (lam, (1 - w * w) / den, 2 * w / den, h)
     mono = np.ones((len(x), len(E)))
-    for v, q in enumerate(var):
-        mono *= q[:, None] ** E[:, v]
-    kt = P.kappa.T
-    G = mono @ d0 @ kt
-    G1 = [mono @ d1[i] @ kt for i in range(3)]
-    g = np.stack([2 * np.einsum("nj,nj->n", G, G1[i]) for i in range(3)], 1)
+    for v, q in enumerate((lam, (1 - w * w) / den, 2 * w / den, h)):
+        pw = np.cumprod(np.column_stack([np.ones_like(q)]
+                                        + [q] * int(E[:, v].max())), axis=1)
+        mono *= pw[:, E[:, v]]
+    n = P.kappa.shape[0]
+    # einsum, not BLAS: threaded BLAS on matrices this small only contends
+    T = np.einsum("nm,mk->nk", mono, A).reshape(len(x), 10, n)
+    G, G1, G2 = T[:, 0], T[:, 1:4], T[:, 4:]
+    g = 2 * np.einsum("nj,nij->ni", G, G1)
+    GG = np.einsum("nij,nkj->nik", G1, G1)
+    GH = np.einsum("nj,npj->np", G, G2)
     J = np.empty((len(x), 3, 3))
-    for i in range(3):
-        for j in range(i, 3):
-            J[:, i, j] = J[:, j, i] = 2 * np.einsum(
-                "nj,nj->n", G1[i], G1[j]) + 2 * np.einsum(
-                "nj,nj->n", G, mono @ d2[i, j] @ kt)
+    for k, (i, j) in enumerate(pairs):
+        J[:, i, j] = J[:, j, i] = 2 * (GG[:, i, j] + GH[:, k])
     J[:, :, 0] *= (2 / den)[:, None]
     return g, J
 
@@ -416,7 +429,9 @@ def _newton(P: Problem, x: np.ndarray, steps: int = 30) -> np.ndarray:
                 ok[:] = False
         ok &= np.all(np.isfinite(dx), axis=1)
         x[idx[ok]] -= dx[ok]
-        done = ~ok | np.all(np.abs(dx) <= 1e-15 * (1 + np.abs(x[idx])), axis=1)
+        # converged, or gone far from any box of interest
+        done = ~ok | np.all(np.abs(dx) <= 1e-15 * (1 + np.abs(x[idx])), axis=1) \
+            | np.any(np.abs(x[idx]) > 1e3, axis=1)
         live[idx[done]] = False
     return x
 
