@@ -26,8 +26,11 @@ from kinsym.rack.simulate import simulate
 __all__ = ["RackAndPinion", "rack_and_pinion", "hardpoints", "family",
            "GRID"]
 
-#: inner angles per turn on which the optimum is computed
+#: a coarse grid of inner angles per turn (the one differential evolution
+#: is compared on; the optimum's first constraint subset is about as fine)
 GRID = 81
+#: inner angles per turn on which the optimum's constraints hold
+DENSE = 1601
 
 
 def hardpoints(x, track_m: float) -> dict[str, list[float]]:
@@ -147,6 +150,16 @@ class RackAndPinion:
                                  for o in self.local_optima]}
 
 
+def _middle_member(x, box: Box) -> tuple[float, float, float, float]:
+    """The member of x's cognate family at the middle of the box's admissible
+    scales (:func:`~kinsym.rack.optimum.family_scales`); x if none."""
+    g = np.asarray(x, float) / x[2]
+    ks = family_scales(g, box)
+    if ks is None:
+        return tuple(float(v) for v in x)
+    return tuple(float(v) for v in 0.5 * (ks[0] + ks[1]) * g)
+
+
 def _design_dict(x, track_m: float) -> dict:
     """Hardpoints and lengths (m) of design x (units of t)."""
     t = track_m
@@ -233,12 +246,16 @@ def rack_and_pinion(track_m: float, wheelbase_m: float, *,
         seeds.append((f"critical point {i} ({c.kind})",
                       tuple(k * v for v in g)))
     mxr = math.radians(mx)
-    inner = mxr * np.arange(GRID) / (GRID - 1)
+    inner = mxr * np.arange(DENSE) / (DENSE - 1)
     opts = local_optima(seeds, inner, tgt(inner), math.radians(mu), box)
     if not opts:
         from kinsym.errors import NumericalError
         raise NumericalError("no design in the box meets mu_min_deg="
                              f"{mu:g}; allowed: a looser limit or box")
+    # the optimiser may stop anywhere along a design's cognate family: each
+    # is reported as its family's middle member in the box (a fixed gauge)
+    opts = [LocalOptimum(_middle_member(o.x, box), o.max_error, o.mu_min, o.seed)
+            for o in opts]
     refined = [_refined_max(o.x, tgt, mxr) for o in opts]
     # the best by the refined maximum (grid maxima can tie or swap)
     order = sorted(range(len(opts)), key=lambda i: refined[i][0])

@@ -320,8 +320,17 @@ def certify(P: Problem, x: np.ndarray, prec: int = 160):
     the earlier multiprecision test and is not used."""
     del prec
     xm = np.asarray(x, float).copy()
-    if not np.all(np.isfinite(xm)):
+    if xm.shape != (3,) or not np.all(np.isfinite(xm)):
         return None
+    try:
+        with np.errstate(all="ignore"):
+            return _krawczyk(P, xm)
+    except (OverflowError, ZeroDivisionError):
+        return None  # far outside any box of interest: no proof there
+
+
+def _krawczyk(P: Problem, xm: np.ndarray):
+    """:func:`certify` at a finite point."""
     z = np.zeros((1, 3))
     for _ in range(4):
         g = np.array([_to_float(v) for v in _exact_grad(P, xm)])

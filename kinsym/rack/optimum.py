@@ -104,33 +104,49 @@ def _peaks(a: np.ndarray, n: int) -> np.ndarray:
     return np.concatenate([out[0], out[1] + n])
 
 
-def _solve(x0, inner, outer, mu_min, box, rounds: int = 6):
+#: the transmission limit is enforced this far inside (rad), so that the
+#: limit holds between the points of the grid too
+MU_MARGIN = 1e-9
+
+
+def _solve(x0, inner, outer, mu_min, box, rounds: int = 8):
     """SLSQP on the epigraph form from x0 by exchange (Remez's idea for
-    minimax, e.g. Hettich & Kortanek, SIAM Rev. 35 (1993), semi-infinite
-    programming): the constraints hold on a subset of the grid (every
-    fourth point and the extrema of the start), the full grid is checked at
-    the solution, its violated extrema join the subset, and SLSQP restarts
-    there; at most ``rounds`` times.  Values and forward-difference
-    Jacobians come from one batched simulation of the design and its four
-    steps (:func:`~kinsym.rack.simulate.errors_many`)."""
+    minimax; Hettich & Kortanek, SIAM Rev. 35 (1993), semi-infinite
+    programming): the constraints hold on a subset of the grid (about 20
+    points a turn and the extrema of the start), the whole grid is checked
+    at the solution, its violated extrema join the subset, and SLSQP
+    restarts there; at most ``rounds`` times.  During a solve only the
+    subset's angles are simulated; values and forward-difference Jacobians
+    come from one batched simulation of the design and its four steps
+    (:func:`~kinsym.rack.simulate.errors_many`)."""
     steps = 1.49e-8
     n = len(inner)
+    inner, outer = np.asarray(inner, float), np.asarray(outer, float)
+    lim = mu_min + MU_MARGIN
 
-    def parts(X):
-        e, mu, ok = errors_many(X, inner, outer)
+    def parts(X, ang=None):
+        if ang is None:
+            e, mu, ok = errors_many(X, inner, outer)
+        else:
+            e, mu, ok = errors_many(X, inner[ang], outer[ang])
         e[~ok], mu[~ok] = 1.0, -1.0  # no assembly: every constraint violated
-        return e, mu - mu_min
+        return e, mu - lim
+
+    def where(idx, ang):
+        """Positions of the two-turn indices idx among the angles ang."""
+        return np.where(idx < n, np.searchsorted(ang, idx % n),
+                        len(ang) + np.searchsorted(ang, idx % n))
 
     memo: dict[bytes, tuple] = {}
 
-    def both(v, ie, im):
+    def both(v, ie, im, ang):
         key = v.tobytes()
         if key not in memo:
             memo.clear()
             x = v[:4]
             hs = steps * np.maximum(1.0, np.abs(x))
-            e, mu = parts(np.vstack([x, x + np.diag(hs)]))
-            e, mu = e[:, ie], mu[:, im]
+            e, mu = parts(np.vstack([x, x + np.diag(hs)]), ang)
+            e, mu = e[:, where(ie, ang)], mu[:, where(im, ang)]
             de, dmu = (e[1:] - e[0]) / hs[:, None], (mu[1:] - mu[0]) / hs[:, None]
             a2 = x[0] ** 2 + x[1] ** 2
             val = np.concatenate([v[4] - e[0], v[4] + e[0], mu[0],
@@ -146,7 +162,7 @@ def _solve(x0, inner, outer, mu_min, box, rounds: int = 6):
         return memo[key]
 
     e0, m0 = parts(np.asarray(x0, float)[None])
-    every = np.arange(0, 2 * n, 4)
+    every = np.arange(0, 2 * n, max(1, (n - 1) // 20))
     ie = np.union1d(every, _peaks(np.abs(e0[0]), n))
     im = np.union1d(every, _peaks(-m0[0], n))
     v = np.append(x0, np.abs(e0[0]).max())
@@ -154,16 +170,21 @@ def _solve(x0, inner, outer, mu_min, box, rounds: int = 6):
     success = False
     for _ in range(rounds):
         memo.clear()
+        ang = np.union1d(ie % n, im % n)
         r = minimize(lambda v: v[4], v, method="SLSQP",
                      jac=lambda v: np.array([0, 0, 0, 0, 1.0]),
                      constraints=[{"type": "ineq",
-                                   "fun": lambda v, a=ie, b=im: both(v, a, b)[0],
-                                   "jac": lambda v, a=ie, b=im: both(v, a, b)[1]}],
+                                   "fun": lambda v, a=ie, b=im, c=ang:
+                                   both(v, a, b, c)[0],
+                                   "jac": lambda v, a=ie, b=im, c=ang:
+                                   both(v, a, b, c)[1]}],
                      bounds=bounds, options={"maxiter": 300, "ftol": 1e-14})
         v, success = r.x, bool(r.success)
         e, mu = parts(v[:4][None])
         ae = np.abs(e[0])
-        bad_e = np.setdiff1d(np.flatnonzero(ae > v[4] * (1 + 1e-9) + 1e-15), ie)
+        # between the subset's points the error may exceed the bound a
+        # little: a relative 1e-6 is far below any figure reported
+        bad_e = np.setdiff1d(np.flatnonzero(ae > v[4] * (1 + 1e-6) + 1e-15), ie)
         bad_m = np.setdiff1d(np.flatnonzero(mu[0] < -1e-12), im)
         if not success or (not len(bad_e) and not len(bad_m)):
             break
