@@ -352,3 +352,18 @@ def test_an_impossible_transmission_limit_says_so():
 
     with pytest.raises(NumericalError, match="mu_min_deg=89"):
         rack_and_pinion(1.6, 1.6 / RATIO, mu_min_deg=89.0)
+
+
+def test_certify_refuses_points_it_cannot_evaluate():
+    # overflow in the exact gradient's conversion, NaN, a misshapen point:
+    # no proof and no warning (warnings are errors here)
+    P = lsq.problem(ackermann(RATIO), MAX_INNER)
+    for x in ([0.5, 1e200, -1e200], [1e300, 1.0, 1.0], [math.nan, 0.0, 0.0],
+              [0.1, 0.2]):
+        assert lsq.certify(P, np.array(x)) is None
+
+
+def test_family_members_bad_count_names_the_parameter(result):
+    with pytest.raises(InputError, match="n=0"):
+        result.family_members(0)
+    assert len(result.family_members(1)) == 1
