@@ -498,12 +498,12 @@ def critical_points(P: Problem, domain=DOMAIN, *, starts: int = 512,
              "and a rigorous float enclosure of its Jacobian over a box of "
              "relative radius <= 1e-7 (existence and uniqueness in the box); "
              "each kind proven by Weyl's bound on the enclosed Hessian. "
-             "Completeness is not proven: the polyhedral homotopy of this "
-             "system has 732 paths (mixed volume) but far fewer finite "
-             "endpoints, so counting does not close, and interval branch and "
-             "bound stalls on the ill-conditioned valley (Hessian condition "
-             "about 1e6 at the best minimum); PHCpack's real solutions agree "
-             "with these in the tests")
+             "Completeness is not proven: counting the paths of a "
+             "polyhedral homotopy does not close (on Dudita's data 732 paths, "
+             "the mixed volume, end in about 300 finite solutions), and "
+             "interval branch and bound stalls in the ill-conditioned valley "
+             "(Hessian condition about 1e6 at Dudita's best minimum); "
+             "PHCpack's real solutions agree with these in the tests")
     return CriticalSet(pts, False, len(tried), 0, tuple(map(tuple, domain)),
                        proof)
 
