@@ -11,16 +11,16 @@ w = tan(alpha / 2) in [-W, W] (W slightly above 1, the partners beyond
 |w| = 1 folded back), with (cos, sin) = ((1 - w^2), 2 w) / (1 + w^2), so
 that every enclosure is built from +, *, / alone.
 
-Certification (:func:`critical_points`): Newton from scrambled-Sobol
-starts in the domain finds the candidates; each is refined in a private
-mpmath context and proven by Krawczyk's test (Krawczyk 1969; Moore,
-Kearfott & Cloud, *Introduction to Interval Analysis*, 2009, Thm. 8.2) in a
-private mpmath interval context: exactly one critical point in its box.
-Completeness is not proven (``complete`` is False): float interval
-enclosures of the gradient over boxes (:mod:`kinsym.rack.interval`, kept for
-the float Newton and the screen) are too wide for a branch and bound; the
-tests compare the real points with PHCpack's.  Each point is classified by
-the signs of its Hessian's eigenvalues.
+Certification (:func:`critical_points`): float Newton from scrambled-Sobol
+starts in the domain finds the candidates; each is proven by Krawczyk's
+test (Krawczyk 1969; Moore, Kearfott & Cloud, *Introduction to Interval
+Analysis*, 2009, Thm. 8.2) with the gradient at the box centre exact (a
+rational, FLINT ``fmpq``: the data and the point are rationals) and the
+Jacobian enclosed over the box in rigorous float interval arithmetic
+(:mod:`kinsym.rack.interval`): exactly one critical point in its box.  Each
+kind (min / saddle / max) is proven from the Hessian enclosed over the box
+(Weyl's inequality).  Completeness is not proven (``complete`` is False,
+``proof`` says why); the tests compare the real points with PHCpack's.
 """
 
 from __future__ import annotations
