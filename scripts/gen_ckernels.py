@@ -19,16 +19,18 @@ from __future__ import annotations
 
 import argparse
 import hashlib
+import math
 import random
 import sys
 from pathlib import Path
 
+import numpy as np
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
 from kinsym import cache
 from kinsym.fourbar import derivation
-from kinsym.symbols import phi1, phi2, rho, x, y
+from kinsym.symbols import moment_symbols, phi1, phi2, rho, x, y
 
 TARGET = Path(__file__).resolve().parents[1] / "kinsym" / "fourbar" / "_cstructural.c"
 NAME = "cstructural"
@@ -682,22 +684,835 @@ PyMODINIT_FUNC PyInit__cstructural(void)
 """
 
 
+# --------------------------------------------------------------------------
+# the compiled float64 engine stages, kinsym/fourbar/_cengine.c
+
+ENGINE_TARGET = TARGET.with_name("_cengine.c")
+ENGINE_NAME = "cengine"
+#: the numpy reference stages whose arithmetic the C text follows step by step
+#: (a change there changes the key: --check then asks for the C to follow)
+ENGINE_STAGES = ("kinsym.fourbar.engine.data", "kinsym.fourbar.engine.moments",
+                 "kinsym.fourbar.engine.octic", "kinsym.fourbar.engine.xcubic",
+                 "kinsym.fourbar.engine.polish", "kinsym.fourbar.engine.kind",
+                 "kinsym.fourbar.certify", "kinsym.fourbar.eft")
+
+
+def engine_key() -> str:
+    """The deriving source, the reference stages and this generator."""
+    import importlib
+
+    h = hashlib.sha256(cache.source_key(ENGINE_NAME, derivation._MODULES).encode())
+    for name in ENGINE_STAGES:
+        h.update(Path(importlib.import_module(name).__file__).read_bytes())
+    h.update(Path(__file__).read_bytes())
+    return h.hexdigest()[:24]
+
+
+class _Printer(C99CodePrinter):
+    """C99 with the numpy kernels' operations: a square is one product (numpy's
+    ``x**2`` is ``square``), a power -1 one division (``reciprocal``); other
+    integer powers stay libm's ``pow``, as numpy's ``power`` calls it."""
+
+    def _print_Pow(self, expr):
+        e = expr.exp
+        if e == 2:
+            b = self._print(expr.base)
+            return f"(({b})*({b}))"
+        if e == -1:
+            return f"(1.0/({self._print(expr.base)}))"
+        return super()._print_Pow(expr)
+
+
+def _cp(ex) -> str:
+    return _Printer().doprint(ex)
+
+
+def _assign(exprs, out: str = "o", *, cse: bool = False) -> str:
+    """C statements out[i] = exprs[i] (with sympy's cse, as lambdify's)."""
+    lines = []
+    if cse:
+        reps, exprs = sp.cse(list(exprs))
+        lines += [f"    const double {s} = {_cp(e)};" for s, e in reps]
+    lines += [f"    {out}[{i}] = {_cp(e)};" for i, e in enumerate(exprs)]
+    return "\n".join(lines)
+
+
+def _hex(v: float) -> str:
+    return float(v).hex()
+
+
+def error_constant_expressions() -> dict[str, object]:
+    """The expressions of kinsym.fourbar.lambdified.derived_error_constants:
+    per J of (9b) dJ/dphi1, dJ/dphi2 and the forward-error bounds of the
+    kernels of J, dJ/dphi1, dJ/dphi2 and hat(dJ/dphi2); the slopes of (3a);
+    S2."""
+    from kinsym.fourbar import lambdified as lam
+    from kinsym.fourbar.derive_bound import data_bound
+
+    d = derivation.fourbar_derivation()
+    b = data_bound()
+    out = []
+    for J, d1, d2 in zip(d.data, *b.first, strict=True):
+        for ex in (J, d1, d2):
+            lam._trig_args(ex)
+        (_hj, ej), (_h1, e1), (h2, e2) = (lam._forward_error(ex) for ex in (J, d1, d2))
+        out += [d1, d2, ej, e1, e2, h2]
+    S2 = max(lam._abs_bound(e) for e in b.second)
+    V, U = sp.symbols("v_phi2 u_phi2", real=True)
+    v, u = d.phi2.args
+    on_vu = {v: V, u: U, sp.sin(phi1): V}
+    slope, drho = (ex.xreplace(on_vu) for ex in (b.slope, b.drho))
+    return {"bound": out, "S2": float(S2), "slope": [slope, drho]}
+
+
+def _csr(name: str, idx_r: np.ndarray, coef_r: np.ndarray, n_mono: int) -> list[str]:
+    """A table's rows in the natural slot order (certify stores them at the
+    bit-reversal of their slot), padding dropped: START, IDX, COEF."""
+    rows, T = coef_r.shape
+    bits = int(math.log2(T))
+    rev = np.array([int(format(j, f"0{bits}b")[::-1], 2) if bits else 0
+                    for j in range(T)])
+    idx = idx_r.reshape(rows, T)[:, rev]
+    coef = coef_r[:, rev]
+    start, flat_i, flat_c = [0], [], []
+    for k in range(rows):
+        real = idx[k] < n_mono
+        n = int(real.sum())
+        if not np.all(real[:n]) or np.any(coef[k, n:]):
+            raise TypeError(f"{name}: padding is not the tail of row {k}")
+        flat_i += [int(v) for v in idx[k, :n]]
+        flat_c += [float(v) for v in coef[k, :n]]
+        start.append(len(flat_i))
+    return [f"static const int {name}_START[{rows + 1}] = {{{', '.join(map(str, start))}}};",
+            f"static const int {name}_IDX[{len(flat_i)}] = {{{', '.join(map(str, flat_i))}}};",
+            f"static const double {name}_COEF[{len(flat_c)}] = "
+            f"{{{', '.join(repr(v) for v in flat_c)}}};",
+            f"#define {name}_SLOTS {T}"]
+
+
+def _int_table(name: str, a: np.ndarray) -> str:
+    body = ", ".join("{" + ", ".join(str(int(v)) for v in row) + "}" for row in a)
+    return f"static const int {name}[{a.shape[0]}][{a.shape[1]}] = {{{body}}};"
+
+
+def engine_tables() -> str:
+    """The derived octic's monomial table and its gradient's (certify's own,
+    from the derivation's integer terms) and the stages' constants."""
+    from kinsym.fourbar import certify
+
+    trip, pair, idx, coef, gamma = certify._monomial_table()
+    gtrip, gduo, gpair, gidx, gcoef, ggamma = certify._gradient_table()
+    out = [_int_table("OCT_TRIP", trip), _int_table("OCT_PAIR", pair),
+           f"#define OCT_NTRIP {trip.shape[0]}", f"#define OCT_NMONO {pair.shape[0]}",
+           *_csr("OCT", idx, coef, pair.shape[0]),
+           f"#define OCT_GAMMA {_hex(gamma)}",
+           "static const double OCT_ABSCOEF[9] = {"
+           + ", ".join(_hex(v) for v in np.abs(coef).sum(axis=1)) + "};",
+           _int_table("GR_TRIP", gtrip), _int_table("GR_DUO", gduo),
+           _int_table("GR_PAIR", gpair), f"#define GR_NTRIP {gtrip.shape[0]}",
+           f"#define GR_NDUO {gduo.shape[0]}", f"#define GR_NMONO {gpair.shape[0]}",
+           *_csr("GR", gidx, gcoef, gpair.shape[0]),
+           f"#define GR_GAMMA {_hex(ggamma)}"]
+    u = 2.0**-53
+    out.append(f"#define GR_GTOT {_hex((ggamma + 24 * u / (1 - 24 * u)) * 1.01)}")
+    return "\n".join(out)
+
+
+def engine_constants() -> str:
+    from kinsym.fourbar.engine import data as edata
+    from kinsym.fourbar.engine import kind, polish, xcubic
+
+    cst = error_constant_expressions()
+    vals = {**{f"COMMON1_{i}": v for i, v in enumerate(edata.COMMON1)},
+            "COMMON2": edata.COMMON2, "S2": cst["S2"],
+            "X_KEEP_REL": xcubic.X_KEEP[0], "X_KEEP_ABS": xcubic.X_KEEP[1],
+            "SAME_POINT": polish.SAME_POINT, "ORIGIN": polish.ORIGIN,
+            "KIND_DOUBT": kind.KIND_DOUBT, "DEGENERATE": kind.DEGENERATE}
+    lines = [f"#define {k} {_hex(v)}" for k, v in vals.items()]
+    lines.append(f"#define NEWTON_ITERS {int(polish.NEWTON_ITERS)}")
+    return "\n".join(lines)
+
+
+def engine_source() -> str:
+    """The whole engine C file."""
+    d = derivation.fourbar_derivation()
+    cst = error_constant_expressions()
+    cs = sp.symbols("c_phi1 s_phi1", real=True)
+    on_cs = {sp.cos(phi1): cs[0], sp.sin(phi1): cs[1]}
+    M = moment_symbols()
+    moms = "\n".join(f"    const double {m} = M[{i}];" for i, m in enumerate(M))
+    gen = {
+        "@KEY@": engine_key(),
+        "@PHI2@": _cp(d.phi2),
+        "@DATA@": _assign(d.data, "W"),
+        "@DIR@": _assign([a.xreplace(on_cs) for a in d.phi2.args]),
+        "@SLOPE@": _assign(cst["slope"]),
+        "@BOUND@": _assign(cst["bound"]),
+        "@MOMENTS@": moms,
+        "@CUBICS@": _assign([d.p1, d.p2, d.p3, d.p4, d.q1, d.q2, d.q3, d.q4]),
+        "@NEWTON@": _assign([d.gx, d.gy, d.hxx, d.hxy, d.hyy], cse=True),
+        "@GRAD@": _assign([d.gx, d.gy], cse=True),
+        "@HESS@": _assign([d.hxx, d.hxy, d.hyy], cse=True),
+        "@FC@": _assign(list(d.f_coefficients)),
+        "@CONSTANTS@": engine_constants(),
+        "@TABLES@": engine_tables(),
+    }
+    text = ENGINE_TEMPLATE
+    for k, val in gen.items():
+        text = text.replace(k, val)
+    return text
+
+
+ENGINE_TEMPLATE = r"""/* kinsym.fourbar._cengine: the float64 front of the octic route, per case.
+ *
+ * Generated by scripts/gen_ckernels.py from kinsym's sympy derivation (the
+ * expressions and tables between the GENERATED markers, printed by sympy's
+ * C99 code printer and read from the derived octic's integer terms); do not
+ * edit. Deriving-source key: @KEY@
+ *
+ * The same arithmetic, in the same order, as the numpy reference stages of
+ * kinsym.fourbar.engine (data.py, moments.py, octic.py and the monomial
+ * tables of certify.py): the data (3a), (9b) with the a-priori bounds of
+ * their rounding, the compensated moments (10) with their bounds, the octic
+ * (16) with its rigorous error bound (its own rounding plus the data's,
+ * mapped through the octic's gradient with a second-order remainder); then
+ * x from the cubics (12)-(13), Newton on (11), the kind from the Hessian and
+ * z from the data (10a). Cases it cannot decide are the caller's (the
+ * Python tiers: double-double and exact discs, the Arb rerun).
+ * Built without FMA contraction (-ffp-contract=off).
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define KEY "@KEY@"
+#define U_ 0x1p-53
+#define TINY 0x1p-1070
+#define LIFT 0x1p20
+#define POINTS 2048
+#define RAD_ (3.141592653589793238462643383279502884 / 180.0)
+
+/* ---- GENERATED from the derivation ---- */
+
+static double phi2_of(double phi1, double rho)
+{
+    return @PHI2@;
+}
+
+static void data4(double phi1, double phi2, double *W)
+{
+@DATA@
+}
+
+static void dir2(double c_phi1, double s_phi1, double rho, double *o)
+{
+@DIR@
+}
+
+static void slope2(double v_phi2, double u_phi2, double *o)
+{
+@SLOPE@
+}
+
+static void bound24(double phi1, double phi2, double *o)
+{
+@BOUND@
+}
+
+static void cubics8(double y, const double *M, double *o)
+{
+@MOMENTS@
+@CUBICS@
+}
+
+static void newton5(double x, double y, const double *M, double *o)
+{
+@MOMENTS@
+@NEWTON@
+}
+
+static void grad2(double x, double y, const double *M, double *o)
+{
+@MOMENTS@
+@GRAD@
+}
+
+static void hess3(double x, double y, const double *M, double *o)
+{
+@MOMENTS@
+@HESS@
+}
+
+static void fc4(double x, double y, double *o)
+{
+@FC@
+}
+
+@CONSTANTS@
+
+@TABLES@
+
+/* ---- end GENERATED ---- */
+
+/* data.py's pairwise_sum: adjacent pairs, an odd tail plus a zero, in place */
+static double pw(double *a, Py_ssize_t n)
+{
+    if (n <= 0)
+        return 0.0;
+    while (n > 1) {
+        Py_ssize_t k, h = n / 2;
+        for (k = 0; k < h; k++)
+            a[k] = a[2 * k] + a[2 * k + 1];
+        if (n % 2) {
+            a[h] = a[n - 1] + 0.0;
+            h++;
+        }
+        n = h;
+    }
+    return a[0];
+}
+
+/* one row of a monomial table: the complete pairwise tree of `slots` slots
+   (zeros past the row's terms) of mono * coef, and of |mono * coef| */
+static void table_row(const double *mono, int start, int end, const int *idx,
+                      const double *coef, int slots, double *tmp, double *tmpa,
+                      double *out, double *outa)
+{
+    int j, n = end - start, full = 1;
+    for (j = 0; j < n; j++) {
+        double t = mono[idx[start + j]] * coef[start + j];
+        tmp[j] = t;
+        tmpa[j] = fabs(t);
+    }
+    while (full < n)
+        full <<= 1;
+    *out = pw(tmp, n);
+    *outa = pw(tmpa, n);
+    if (full < slots || n == 0) {
+        *out = *out + 0.0;
+        *outa = *outa + 0.0;
+    }
+}
+
+/* certify._octic_terms for one case: r (9) and the sums of |terms| (9) */
+static void octic_terms(const double *m, double *r, double *ra, double *scr)
+{
+    double d3[OCT_NTRIP], mono[OCT_NMONO];
+    int i;
+    for (i = 0; i < OCT_NTRIP; i++)
+        d3[i] = m[OCT_TRIP[i][0]] * m[OCT_TRIP[i][1]] * m[OCT_TRIP[i][2]];
+    for (i = 0; i < OCT_NMONO; i++)
+        mono[i] = d3[OCT_PAIR[i][0]] * d3[OCT_PAIR[i][1]];
+    for (i = 0; i < 9; i++)
+        table_row(mono, OCT_START[i], OCT_START[i + 1], OCT_IDX, OCT_COEF,
+                  OCT_SLOTS, scr, scr + OCT_SLOTS, &r[i], &ra[i]);
+}
+
+/* certify.octic_gradient for one case: G, G+ (90 = 9 x 10) */
+static void octic_gradient(const double *m, double *G, double *Gp, double *scr)
+{
+    double d3[GR_NTRIP], d2[GR_NDUO], mono[GR_NMONO];
+    int i;
+    for (i = 0; i < GR_NTRIP; i++)
+        d3[i] = m[GR_TRIP[i][0]] * m[GR_TRIP[i][1]] * m[GR_TRIP[i][2]];
+    for (i = 0; i < GR_NDUO; i++)
+        d2[i] = m[GR_DUO[i][0]] * m[GR_DUO[i][1]];
+    for (i = 0; i < GR_NMONO; i++)
+        mono[i] = d3[GR_PAIR[i][0]] * d2[GR_PAIR[i][1]];
+    for (i = 0; i < 90; i++)
+        table_row(mono, GR_START[i], GR_START[i + 1], GR_IDX, GR_COEF, GR_SLOTS,
+                  scr, scr + GR_SLOTS, &G[i], &Gp[i]);
+}
+
+static const int PAIR_A[10] = {0, 0, 0, 0, 1, 1, 1, 2, 2, 3};
+static const int PAIR_B[10] = {0, 1, 2, 3, 1, 2, 3, 2, 3, 3};
+
+static int ceil_log2(Py_ssize_t n) /* math.ceil(math.log2(n)), n >= 1 */
+{
+    int k = 0;
+    while (((Py_ssize_t)1 << k) < n)
+        k++;
+    return k;
+}
+
+typedef struct {
+    Py_ssize_t n, blk;
+    double *p1, *p2, *W, *e1, *c1, *e2, *c2, *J1, *J2, *q, *dW, *tmp;
+    double *g1, *g2, *g1p, *g2p, *hq; /* 9 x blk each */
+    double *scr;
+} Scratch;
+
+static void scratch_free(Scratch *s)
+{
+    free(s->p1);
+    free(s->g1);
+    free(s->scr);
+    memset(s, 0, sizeof *s);
+}
+
+static int scratch_init(Scratch *s, Py_ssize_t n)
+{
+    Py_ssize_t blk = n < POINTS ? n : POINTS;
+    memset(s, 0, sizeof *s);
+    s->n = n;
+    s->blk = blk;
+    /* p1 p2 W4 e1 c1_4 e2 c2 J1_4 J2_4 q4 dW4 tmp */
+    s->p1 = malloc(sizeof(double) * (size_t)n * 31);
+    s->g1 = malloc(sizeof(double) * (size_t)blk * 45);
+    s->scr = malloc(sizeof(double) * 4 * (GR_SLOTS > OCT_SLOTS ? GR_SLOTS : OCT_SLOTS));
+    if (!s->p1 || !s->g1 || !s->scr) {
+        scratch_free(s);
+        return 0;
+    }
+    s->p2 = s->p1 + n;
+    s->W = s->p2 + n;
+    s->e1 = s->W + 4 * n;
+    s->c1 = s->e1 + n;
+    s->e2 = s->c1 + 4 * n;
+    s->c2 = s->e2 + n;
+    s->J1 = s->c2 + n;
+    s->J2 = s->J1 + 4 * n;
+    s->q = s->J2 + 4 * n;
+    s->dW = s->q + 4 * n;
+    s->tmp = s->dW + 4 * n; /* 2 n */
+    s->g2 = s->g1 + 9 * blk;
+    s->g1p = s->g2 + 9 * blk;
+    s->g2p = s->g1p + 9 * blk;
+    s->hq = s->g2p + 9 * blk;
+    return 1;
+}
+
+/* engine/data.py: phi_float, data_float and data_errors of one case */
+static void stage_data(double rho, double lo, double hi, Scratch *s)
+{
+    const Py_ssize_t n = s->n;
+    const double u = U_, rad = 1.0 * RAD_;
+    double div = (double)(n - 1), delta = hi - lo, step = delta / div;
+    double b = step == 0 ? 2.0 : 1.0, dif = fabs(hi - lo);
+    double g2 = 2 * u / (1 - 2 * u);
+    Py_ssize_t i;
+    int j;
+    for (i = 0; i < n; i++) {
+        double deg, t, inner, p1, p2, e1, e1f, cos1, sin1, vw[2], v, w, h2, dv,
+            dw, sl[2], sv, drho, eps_s, c2, e2, e2f, s_up, curv, rest, X,
+            parts[24], c1[4];
+        if (step == 0)
+            deg = ((double)i / div) * delta;
+        else
+            deg = (double)i * step;
+        deg = deg + lo;
+        if (i == n - 1)
+            deg = hi;
+        p1 = deg * RAD_;
+        p2 = phi2_of(p1, rho);
+        s->p1[i] = p1;
+        s->p2[i] = p2;
+        {
+            double Wd[4];
+            data4(p1, p2, Wd);
+            for (j = 0; j < 4; j++)
+                s->W[j * n + i] = Wd[j];
+        }
+        t = (double)i / div;
+        inner = (i == 0 || i == n - 1) ? 0.0 : 1.0;
+        c1[0] = rad * (1 - t) * lo;
+        c1[1] = rad * t * hi;
+        c1[2] = rad * t * inner * (hi - lo);
+        c1[3] = p1;
+        for (j = 0; j < 4; j++)
+            s->c1[j * n + i] = c1[j];
+        e1 = (u * (rad * b * t * dif + fabs(p1)) * inner + u * fabs(p1)) * 1.001
+            + 8 * u * u * (((fabs(c1[0]) + fabs(c1[1])) + fabs(c1[2])) + fabs(c1[3]))
+            + TINY;
+        e1f = e1 + ((((0.0 + COMMON1_0 * fabs(c1[0])) + COMMON1_1 * fabs(c1[1]))
+                     + COMMON1_2 * fabs(c1[2])) + COMMON1_3 * fabs(c1[3]));
+        cos1 = cos(p1);
+        sin1 = sin(p1);
+        dir2(cos1, sin1, rho, vw);
+        v = vw[0];
+        w = vw[1];
+        h2 = v * v + w * w;
+        dv = 2 * u * fabs(sin1) + TINY;
+        dw = 2 * u * fabs(cos1) + 3.01 * u * rho * fabs(sin1) + u * fabs(w) + TINY;
+        slope2(v, w, sl);
+        sv = sl[0];
+        drho = sl[1];
+        eps_s = 2.02 * (fabs(v) * dv + fabs(w) * dw) / h2 + 5 * u;
+        c2 = drho * rho;
+        e2 = 1.01 * (fabs(w) * dv + fabs(v) * dw) / h2 + 2 * u * fabs(p2)
+            + COMMON2 * (eps_s + 8 * u) * fabs(c2) + TINY;
+        e2f = e2 + COMMON2 * fabs(c2);
+        s_up = sv * (1 + 2 * eps_s);
+        curv = 4 * (2 * rho + rho * rho) * s_up * s_up;
+        X = e1f + s_up * e1f + e2f;
+        rest = 0.5 * S2 * (X * X);
+        bound24(p1, p2, parts);
+        s->e1[i] = e1;
+        s->e2[i] = e2;
+        s->c2[i] = c2;
+        for (j = 0; j < 4; j++) {
+            double d1 = parts[6 * j], d2 = parts[6 * j + 1], ej = parts[6 * j + 2];
+            double err_d1 = 1.01 * parts[6 * j + 3] + TINY;
+            double err_d2 = 1.01 * parts[6 * j + 4] + TINY, h2_ = parts[6 * j + 5];
+            double J1 = d1 + sv * d2, J2 = d2, err1, evaluation, second, q;
+            err1 = err_d1 + s_up * err_d2 + eps_s * s_up * h2_ * 1.01
+                + g2 * 1.01 * (fabs(d1) + s_up * h2_);
+            evaluation = 1.01 * ej + 4 * TINY;
+            second = fabs(d2) * (1 + eps_s) * 0.5 * curv * e1f * e1f + rest;
+            q = (evaluation + err1 * e1f + err_d2 * e2f + second) * (1 + 0x1p-10);
+            s->J1[j * n + i] = J1;
+            s->J2[j * n + i] = J2;
+            s->q[j * n + i] = q;
+            s->dW[j * n + i] = (fabs(J1) * e1f + fabs(J2) * e2f + q) * (1 + 4 * u);
+        }
+    }
+}
+
+static void split(double a, double *hi, double *lo)
+{
+    double t = 134217729.0 * a;
+    *hi = t - (t - a);
+    *lo = a - *hi;
+}
+
+/* engine/moments.py compensated_sums and data.py data_rounding_bound */
+static void stage_moments(Scratch *s, double *M, double *Mlo, double *sigma,
+                          double *box)
+{
+    const Py_ssize_t n = s->n;
+    const double u = U_;
+    double *a = s->tmp, *c = s->tmp + n;
+    int depth = ceil_log2(n) < 1 ? 1 : ceil_log2(n), m, d = 0;
+    double gam, g;
+    Py_ssize_t i;
+    depth += 1;
+    gam = depth * u / (1 - depth * u);
+    for (m = 0; m < 10; m++) {
+        const double *Wa = s->W + PAIR_A[m] * n, *Wb = s->W + PAIR_B[m] * n;
+        const double *dWa = s->dW + PAIR_A[m] * n, *dWb = s->dW + PAIR_B[m] * n;
+        Py_ssize_t len = n;
+        double absum, dsum, sm;
+        for (i = 0; i < n; i++) {
+            double p = Wa[i] * Wb[i], ah, al, bh, bl;
+            split(Wa[i], &ah, &al);
+            split(Wb[i], &bh, &bl);
+            a[i] = p;
+            c[i] = ((ah * bh - p) + ah * bl + al * bh) + al * bl;
+        }
+        d = 0;
+        while (len > 1) {
+            Py_ssize_t k, h = len / 2;
+            for (k = 0; k < h; k++) {
+                double x = a[2 * k], y = a[2 * k + 1], sum = x + y, bb = sum - x;
+                double e = (x - (sum - bb)) + (y - bb);
+                a[k] = sum;
+                c[k] = c[2 * k] + c[2 * k + 1] + e;
+            }
+            if (len % 2) {
+                double x = a[len - 1], y = 0.0, sum = x + y, bb = sum - x;
+                double e = (x - (sum - bb)) + (y - bb);
+                a[h] = sum;
+                c[h] = c[len - 1] + 0.0 + e;
+                h++;
+            }
+            len = h;
+            d++;
+        }
+        M[m] = a[0];
+        Mlo[m] = c[0];
+        for (i = 0; i < n; i++)
+            a[i] = fabs(Wa[i]) * fabs(Wb[i]);
+        absum = pw(a, n) * (1 + 2 * gam) + (double)n * TINY;
+        for (i = 0; i < n; i++)
+            a[i] = fabs(Wa[i]) * dWb[i] + fabs(Wb[i]) * dWa[i] + dWa[i] * dWb[i];
+        dsum = pw(a, n);
+        sm = gam * absum;
+        box[m] = (dsum + sm) * (1 + 2 * gam);
+        sigma[m] = absum; /* the absolute sum, for sigma below */
+    }
+    g = (2 * d + 1) * u / (1 - (2 * d + 1) * u);
+    for (m = 0; m < 10; m++)
+        sigma[m] = (g * (d + 2) * u * 1.01) * sigma[m] + (double)n * 0x1p-1068;
+}
+
+static int floor_div2(int e) { return e >= 0 ? e / 2 : -((-e + 1) / 2); }
+
+static double nanmax0(double v) { return v != v ? v : (v > 0.0 ? v : 0.0); }
+
+/* engine/octic.py data_term: the data's effect on the scaled octic (9) */
+static void data_term(Scratch *s, const double *Ms, int e, const double *Mlo,
+                      const double *Msig, const double *Mbox, double *out)
+{
+    const Py_ssize_t n = s->n, B = s->blk;
+    const double u = U_;
+    double G[90], Gp[90], Gu[90], S[9][4][4], Sp[9][4][4], Ml[10], G2[90], Gl[90];
+    double first[9] = {0}, quad[10] = {0}, common[9][5], common_err[9][5];
+    double theta[5] = {COMMON1_0, COMMON1_1, COMMON1_2, COMMON1_3, COMMON2};
+    double back, sc, gd, up, sigma[10], lo[10], box[10], t[10];
+    int f = floor_div2(e), k, m, a, bb, p, blocks, depth;
+    Py_ssize_t i0, i;
+    double *tmp = s->tmp;
+    memset(common, 0, sizeof common);
+    memset(common_err, 0, sizeof common_err);
+    octic_gradient(Ms, G, Gp, s->scr);
+    for (i = 0; i < 90; i++)
+        Gu[i] = fabs(G[i]) + GR_GAMMA * Gp[i] * 1.01;
+    back = ldexp(1.0, 2 * f - e);
+    for (k = 0; k < 9; k++)
+        for (m = 0; m < 10; m++) {
+            double two = PAIR_A[m] == PAIR_B[m] ? 2 : 1;
+            S[k][PAIR_A[m]][PAIR_B[m]] = S[k][PAIR_B[m]][PAIR_A[m]] = G[k * 10 + m] * two;
+            Sp[k][PAIR_A[m]][PAIR_B[m]] = Sp[k][PAIR_B[m]][PAIR_A[m]]
+                = Gp[k * 10 + m] * two;
+        }
+    blocks = (int)((n + POINTS - 1) / POINTS);
+    depth = (ceil_log2(n < POINTS ? n : POINTS) < 1 ? 1 : ceil_log2(n < POINTS ? n : POINTS))
+        + blocks + 2;
+    gd = depth * u / (1 - depth * u);
+    up = 1 + 2 * gd;
+    sc = ldexp(1.0, -f);
+    for (i0 = 0; i0 < n; i0 += POINTS) {
+        Py_ssize_t P = n - i0 < POINTS ? n - i0 : POINTS;
+        for (i = 0; i < P; i++) {
+            double W[4], Wa[4], J1[4], J2[4], q[4];
+            for (a = 0; a < 4; a++) {
+                W[a] = s->W[a * n + i0 + i] * sc;
+                Wa[a] = fabs(W[a]);
+                J1[a] = s->J1[a * n + i0 + i] * sc;
+                J2[a] = s->J2[a * n + i0 + i] * sc;
+                q[a] = s->q[a * n + i0 + i] * sc;
+            }
+            for (k = 0; k < 9; k++) {
+                double g1 = 0.0, g2 = 0.0, g1p = 0.0, g2p = 0.0, hq = 0.0;
+                for (a = 0; a < 4; a++) {
+                    double h = 0.0 + S[k][a][0] * W[0];
+                    double hp = 0.0 + Sp[k][a][0] * Wa[0];
+                    for (bb = 1; bb < 4; bb++) {
+                        h = h + S[k][a][bb] * W[bb];
+                        hp = hp + Sp[k][a][bb] * Wa[bb];
+                    }
+                    g1 = g1 + h * J1[a];
+                    g2 = g2 + h * J2[a];
+                    g1p = g1p + hp * fabs(J1[a]);
+                    g2p = g2p + hp * fabs(J2[a]);
+                    hq = hq + (fabs(h) + GR_GTOT * hp) * q[a];
+                }
+                s->g1[k * B + i] = g1;
+                s->g2[k * B + i] = g2;
+                s->g1p[k * B + i] = g1p;
+                s->g2p[k * B + i] = g2p;
+                s->hq[k * B + i] = hq;
+            }
+        }
+        for (k = 0; k < 9; k++) {
+            const double *g1 = s->g1 + k * B, *g2 = s->g2 + k * B;
+            const double *g1p = s->g1p + k * B, *g2p = s->g2p + k * B;
+            const double *hq = s->hq + k * B;
+            for (i = 0; i < P; i++)
+                tmp[i] = (fabs(g1[i]) + GR_GTOT * g1p[i]) * s->e1[i0 + i]
+                    + (fabs(g2[i]) + GR_GTOT * g2p[i]) * s->e2[i0 + i] + hq[i];
+            first[k] += pw(tmp, P) * up;
+            for (p = 0; p < 5; p++) {
+                const double *cp = p < 4 ? s->c1 + p * n + i0 : s->c2 + i0;
+                const double *gp = p < 4 ? g1 : g2, *app = p < 4 ? g1p : g2p;
+                for (i = 0; i < P; i++)
+                    tmp[i] = gp[i] * cp[i];
+                common[k][p] += pw(tmp, P);
+                for (i = 0; i < P; i++)
+                    tmp[i] = (gd * fabs(gp[i]) + GR_GTOT * app[i]) * fabs(cp[i]);
+                common_err[k][p] += pw(tmp, P) * up;
+            }
+        }
+        for (m = 0; m < 10; m++) {
+            const double *da = s->dW + PAIR_A[m] * n + i0, *db = s->dW + PAIR_B[m] * n + i0;
+            for (i = 0; i < P; i++)
+                tmp[i] = (da[i] * sc) * (db[i] * sc);
+            quad[m] += pw(tmp, P) * up;
+        }
+    }
+    for (m = 0; m < 10; m++) {
+        sigma[m] = ldexp(Msig[m], -e);
+        lo[m] = ldexp(Mlo[m], -e);
+        box[m] = ldexp(Mbox[m], -e);
+        Ml[m] = fabs(Ms[m]) + LIFT * box[m];
+    }
+    octic_gradient(Ml, G2, Gl, s->scr);
+    for (k = 0; k < 9; k++) {
+        double known, second, R2;
+        for (p = 0; p < 5; p++)
+            t[p] = (fabs(common[k][p]) + common_err[k][p]) * up * theta[p];
+        first[k] += pw(t, 5) * up;
+        for (m = 0; m < 10; m++)
+            t[m] = G[k * 10 + m] * lo[m];
+        known = fabs(pw(t, 10));
+        for (m = 0; m < 10; m++)
+            t[m] = (gd * fabs(G[k * 10 + m]) + GR_GTOT * Gp[k * 10 + m]) * fabs(lo[m]);
+        known = known + pw(t, 10);
+        for (m = 0; m < 10; m++)
+            t[m] = Gu[k * 10 + m] * (quad[m] * back + sigma[m]);
+        second = pw(t, 10) * up;
+        for (m = 0; m < 10; m++) {
+            double dG = (Gl[k * 10 + m] * (1 + GR_GAMMA) - Gp[k * 10 + m] * (1 - GR_GAMMA))
+                / (LIFT * (1 - 4 * u));
+            t[m] = nanmax0(dG) * box[m];
+        }
+        R2 = pw(t, 10) * up;
+        out[k] = (first[k] * back + known * up + second + R2) * up
+            + (double)n * 0x1p-1000;
+    }
+}
+
+/* certify.octic_with_bound with the data term, one case */
+static void stage_octic(Scratch *s, const double *M, const double *Mlo,
+                        const double *Msig, const double *Mbox, double *r,
+                        double *err, double *shift)
+{
+    double big = 0.0, Ms[10], ro[9], ra[9], sh[9];
+    int e = 0, m, k, isnan_ = 0;
+    for (m = 0; m < 10; m++) {
+        double a = fabs(M[m]);
+        if (a != a)
+            isnan_ = 1;
+        else if (a > big)
+            big = a;
+    }
+    if (!isnan_ && big > 0 && isfinite(big))
+        frexp(big, &e);
+    for (m = 0; m < 10; m++)
+        Ms[m] = ldexp(M[m], -e);
+    octic_terms(Ms, ro, ra, s->scr);
+    data_term(s, Ms, e, Mlo, Msig, Mbox, sh);
+    for (k = 0; k < 9; k++) {
+        double rounding = 3 * OCT_GAMMA * ra[k] + 0x1p-1000 * OCT_ABSCOEF[k];
+        r[k] = ldexp(ro[k], 6 * e);
+        err[k] = ldexp(rounding, 6 * e) + ldexp(sh[k], 6 * e);
+        shift[k] = ldexp(sh[k], 6 * e);
+    }
+}
+
+/* ------------------------------------------------------------------------ */
+/* Python interface: contiguous buffers in and out, the GIL released around
+   the loop (no Python object is touched inside it) */
+
+static int grab(PyObject *o, Py_buffer *b, int writable, Py_ssize_t want,
+                const char *name)
+{
+    int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (writable ? PyBUF_WRITABLE : 0);
+    if (PyObject_GetBuffer(o, b, flags) < 0)
+        return 0;
+    if (b->itemsize != 8 || !b->format || b->format[0] != 'd' || b->format[1] != '\0'
+        || b->len / 8 != want) {
+        PyErr_Format(PyExc_ValueError, "%s: expected a contiguous float64 array "
+                     "of %zd items", name, want);
+        PyBuffer_Release(b);
+        return 0;
+    }
+    return 1;
+}
+
+#define N_FRONT 11
+
+static PyObject *py_front(PyObject *self, PyObject *args)
+{
+    static const char *names[N_FRONT] = {"rho", "lo", "hi", "M", "Mlo", "sigma",
+                                         "box", "r", "err", "shift", "W"};
+    PyObject *obj[N_FRONT];
+    Py_buffer buf[N_FRONT];
+    Py_ssize_t n, c, i, want[N_FRONT];
+    int got = 0, fail = 0;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "nnOOOOOOOOOOO", &c, &n, &obj[0], &obj[1], &obj[2],
+                          &obj[3], &obj[4], &obj[5], &obj[6], &obj[7], &obj[8],
+                          &obj[9], &obj[10]))
+        return NULL;
+    if (n < 3 || c < 0) {
+        PyErr_SetString(PyExc_ValueError, "front: n must be >= 3, c >= 0");
+        return NULL;
+    }
+    want[0] = want[1] = want[2] = c;
+    want[3] = want[4] = want[5] = want[6] = 10 * c;
+    want[7] = want[8] = want[9] = 9 * c;
+    want[10] = 4 * n * c;
+    for (got = 0; got < N_FRONT; got++)
+        if (!grab(obj[got], &buf[got], got >= 3, want[got], names[got]))
+            goto done;
+    {
+        const double *rho = buf[0].buf, *lo = buf[1].buf, *hi = buf[2].buf;
+        double *M = buf[3].buf, *Mlo = buf[4].buf, *sig = buf[5].buf,
+               *box = buf[6].buf, *r = buf[7].buf, *err = buf[8].buf,
+               *shift = buf[9].buf, *W = buf[10].buf;
+        Py_BEGIN_ALLOW_THREADS
+        Scratch s;
+        if (!scratch_init(&s, n)) {
+            fail = 1;
+        } else {
+            for (i = 0; i < c; i++) {
+                stage_data(rho[i], lo[i], hi[i], &s);
+                stage_moments(&s, M + 10 * i, Mlo + 10 * i, sig + 10 * i,
+                              box + 10 * i);
+                stage_octic(&s, M + 10 * i, Mlo + 10 * i, sig + 10 * i, box + 10 * i,
+                            r + 9 * i, err + 9 * i, shift + 9 * i);
+                memcpy(W + 4 * n * i, s.W, sizeof(double) * 4 * (size_t)n);
+            }
+            scratch_free(&s);
+        }
+        Py_END_ALLOW_THREADS
+    }
+    if (fail)
+        PyErr_NoMemory();
+done:
+    for (i = 0; i < got; i++)
+        PyBuffer_Release(&buf[i]);
+    if (PyErr_Occurred())
+        return NULL;
+    Py_RETURN_NONE;
+}
+
+static PyMethodDef methods[] = {
+    {"front", py_front, METH_VARARGS,
+     "front(c, n, rho, lo, hi, M, Mlo, sigma, box, r, err, shift, W): per case "
+     "the data, moments and octic with their rigorous bounds (outputs are "
+     "(c, 10), (c, 9) and (c, 4, n) float64 arrays, written in place)"},
+    {NULL, NULL, 0, NULL}};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_cengine",
+                                    "The compiled float64 engine stages "
+                                    "(generated from kinsym's derivation).", -1,
+                                    methods, NULL, NULL, NULL, NULL};
+
+PyMODINIT_FUNC PyInit__cengine(void)
+{
+    PyObject *mod = PyModule_Create(&module);
+    if (mod && PyModule_AddStringConstant(mod, "KEY", KEY) < 0) {
+        Py_DECREF(mod);
+        return NULL;
+    }
+    return mod;
+}
+"""
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true",
                         help="compare with the committed file instead of writing")
     args = parser.parse_args(argv)
-    text = source()
-    if args.check:
-        old = TARGET.read_text() if TARGET.is_file() else ""
-        if old != text:
-            print(f"{TARGET.name} is not the fresh generation from the "
-                  "derivation; run scripts/gen_ckernels.py", file=sys.stderr)
-            return 1
-        return 0
-    TARGET.write_text(text)
-    print(f"wrote {TARGET.relative_to(TARGET.parents[2])} ({key()})")
-    return 0
+    outputs = ((TARGET, source, key), (ENGINE_TARGET, engine_source, engine_key))
+    stale = 0
+    for target, make, k in outputs:
+        text = make()
+        if args.check:
+            old = target.read_text() if target.is_file() else ""
+            if old != text:
+                print(f"{target.name} is not the fresh generation from the "
+                      "derivation; run scripts/gen_ckernels.py", file=sys.stderr)
+                stale = 1
+            continue
+        target.write_text(text)
+        print(f"wrote {target.relative_to(target.parents[2])} ({k()})")
+    return stale
 
 
 if __name__ == "__main__":
