@@ -819,6 +819,7 @@ def engine_tables() -> str:
 
 
 def engine_constants() -> str:
+    from kinsym.fourbar import certify
     from kinsym.fourbar.engine import data as edata
     from kinsym.fourbar.engine import kind, polish, xcubic
 
@@ -830,6 +831,7 @@ def engine_constants() -> str:
             "KIND_DOUBT": kind.KIND_DOUBT, "DEGENERATE": kind.DEGENERATE}
     lines = [f"#define {k} {_hex(v)}" for k, v in vals.items()]
     lines.append(f"#define NEWTON_ITERS {int(polish.NEWTON_ITERS)}")
+    lines.append(f"#define SNAP {_hex(certify.SNAP)}")
     return "\n".join(lines)
 
 
@@ -1392,6 +1394,509 @@ static void stage_octic(Scratch *s, const double *M, const double *Mlo,
     }
 }
 
+/* ---- x, polish, kind, z: engine/xcubic.py, polish.py, kind.py ---- */
+
+/* the real parts of the roots of p0 x^3 + p1 x^2 + p2 x + p3 (NaN padded):
+   Cardano's values refined by Newton in complex arithmetic (numpy takes
+   the companion matrix's eigenvalues; the candidates are polished next) */
+typedef struct { double re, im; } cplx;
+
+static cplx cmul(cplx a, cplx b) { cplx r = {a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re}; return r; }
+static cplx cdiv(cplx a, cplx b)
+{
+    double s = fabs(b.re) > fabs(b.im) ? fabs(b.re) : fabs(b.im);
+    cplx r;
+    if (!(s > 0)) {
+        r.re = r.im = NAN;
+        return r;
+    }
+    {
+        double br = b.re / s, bi = b.im / s, d = br * br + bi * bi;
+        r.re = ((a.re / s) * br + (a.im / s) * bi) / d;
+        r.im = ((a.im / s) * br - (a.re / s) * bi) / d;
+    }
+    return r;
+}
+
+static void cubic_polish(const double *c, int deg, cplx *z)
+{
+    int it;
+    for (it = 0; it < 4; it++) {
+        cplx v = {c[0], 0.0}, dv = {0.0, 0.0}, step, nz;
+        double before, after;
+        int k;
+        for (k = 1; k <= deg; k++) {
+            dv = cmul(dv, *z);
+            dv.re += v.re;
+            dv.im += v.im;
+            v = cmul(v, *z);
+            v.re += c[k];
+        }
+        before = hypot(v.re, v.im);
+        if (!(before > 0))
+            return;
+        step = cdiv(v, dv);
+        nz.re = z->re - step.re;
+        nz.im = z->im - step.im;
+        {
+            cplx w = {c[0], 0.0};
+            for (k = 1; k <= deg; k++) {
+                w = cmul(w, nz);
+                w.re += c[k];
+            }
+            after = hypot(w.re, w.im);
+        }
+        if (!(after < before))
+            return;
+        *z = nz;
+    }
+}
+
+static void x_roots(const double *p, double *xr)
+{
+    int lead = 0, deg;
+    xr[0] = xr[1] = xr[2] = NAN;
+    while (lead < 4 && p[lead] == 0)
+        lead++;
+    deg = 3 - lead;
+    if (lead > 0 && (lead == 4 || p[lead] != p[lead]))
+        return;
+    if (deg == 3) {
+        double a = p[1] / p[0], b = p[2] / p[0], cc = p[3] / p[0];
+        double pp = b - a * a / 3.0, qq = 2.0 * a * a * a / 27.0 - a * b / 3.0 + cc;
+        double D = (qq / 2.0) * (qq / 2.0) + (pp / 3.0) * (pp / 3.0) * (pp / 3.0);
+        double mon[4] = {1.0, a, b, cc};
+        cplx z[3];
+        int k;
+        if (D > 0) {
+            double A = -copysign(cbrt(fabs(qq) / 2.0 + sqrt(D)), qq);
+            double Bv = A != 0 ? -pp / (3.0 * A) : 0.0;
+            z[0].re = A + Bv - a / 3.0;
+            z[0].im = 0.0;
+            z[1].re = -(A + Bv) / 2.0 - a / 3.0;
+            z[1].im = sqrt(3.0) / 2.0 * (A - Bv);
+            z[2] = z[1];
+            z[2].im = -z[1].im;
+        } else {
+            double r = sqrt(-pp / 3.0), arg = r > 0 ? -qq / (2.0 * r * r * r) : 0.0, ph;
+            arg = arg < -1.0 ? -1.0 : (arg > 1.0 ? 1.0 : arg);
+            ph = acos(arg);
+            for (k = 0; k < 3; k++) {
+                z[k].re = 2.0 * r * cos((ph + 2.0 * 3.141592653589793 * k) / 3.0) - a / 3.0;
+                z[k].im = 0.0;
+            }
+        }
+        for (k = 0; k < 3; k++) {
+            if (z[k].im != 0 && k == 2) { /* the conjugate of the polished pair */
+                z[2] = z[1];
+                z[2].im = -z[1].im;
+                break;
+            }
+            cubic_polish(mon, 3, &z[k]);
+        }
+        for (k = 0; k < 3; k++)
+            xr[k] = z[k].re;
+    } else if (deg == 2) {
+        double a = p[lead + 1] / p[lead], b = p[lead + 2] / p[lead];
+        double D = a * a / 4.0 - b;
+        if (D >= 0) {
+            double s = -a / 2.0 - copysign(sqrt(D), a);
+            xr[0] = s;
+            xr[1] = s != 0 ? b / s : 0.0;
+        } else {
+            xr[0] = xr[1] = -a / 2.0;
+        }
+    } else if (deg == 1) {
+        xr[0] = -p[3] / p[2];
+    }
+}
+
+static double maxabs10(const double *M) /* np.max(np.abs(M)): NaN propagates */
+{
+    double big = fabs(M[0]);
+    int m;
+    for (m = 1; m < 10; m++) {
+        double a = fabs(M[m]);
+        if (a != a || big != big)
+            big = NAN;
+        else if (a > big)
+            big = a;
+    }
+    return big;
+}
+
+static double nmax(double a, double b) { return (a != a || b != b) ? NAN : (a > b ? a : b); }
+static double nmin(double a, double b) { return (a != a || b != b) ? NAN : (a < b ? a : b); }
+
+typedef struct {
+    double x, y, res, z, ev_lo, ev_hi;
+    int kind, doubt;
+} Pt;
+
+/* Newton on (11) from (x, y): polish.newton for one point */
+static void newton_point(const double *M, double *px, double *py, double *res)
+{
+    double x = *px, y = *py, last = INFINITY, g[2];
+    int it;
+    for (it = 0; it < NEWTON_ITERS; it++) {
+        double o[5], det, dx, dy, size;
+        int sing, done;
+        newton5(x, y, M, o);
+        det = o[2] * o[4] - o[3] * o[3];
+        sing = !(det != 0) || !isfinite(det);
+        dx = sing ? 0.0 : (-o[0] * o[4] + o[1] * o[3]) / det;
+        dy = sing ? 0.0 : (o[0] * o[3] - o[1] * o[2]) / det;
+        x = x + dx;
+        y = y + dy;
+        size = nmax(fabs(dx) / (1 + fabs(x)), fabs(dy) / (1 + fabs(y)));
+        done = sing || size <= 4e-16 || (size < 1e-9 && size > 0.5 * last);
+        last = size;
+        if (done)
+            break;
+    }
+    grad2(x, y, M, g);
+    *px = x;
+    *py = y;
+    *res = nmax(fabs(g[0]), fabs(g[1]));
+}
+
+static int same_point(double xa, double ya, double xb, double yb, double tol)
+{
+    return fabs(xa - xb) <= tol * (1 + fabs(xb)) && fabs(ya - yb) <= tol * (1 + fabs(yb));
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    if (x != x)
+        return y != y ? 0 : 1; /* NaN last, as numpy sorts */
+    if (y != y)
+        return -1;
+    return x < y ? -1 : (x > y ? 1 : 0);
+}
+
+/* one case: the points (at most 24) from its proven roots ys (8, +inf
+   padded, ascending), the distinct y among them and the escalation bits
+   RESIDUAL (2), COUNT (4), KIND (8) of engine/core.py */
+static int back_case(const double *M, const double *ys, int n_real, int proven,
+                     const double *W, Py_ssize_t n, double rel_tol, double *tmp,
+                     Pt *out, int *n_dist, int *flags)
+{
+    double cx[24], cy[24], tol = SAME_POINT, big, sy[24];
+    int nc = 0, j, k, np_ = 0, nd = 0;
+    *flags = 0;
+    for (j = 0; j < 7; j++) {
+        double a = ys[j], b = ys[j + 1], gap;
+        gap = fabs(b - a) / (1 + nmax(fabs(b), fabs(a)));
+        gap = isfinite(gap) ? gap / 4 : SAME_POINT;
+        tol = nmin(tol, gap);
+    }
+    tol = nmin(SAME_POINT, tol);
+    for (j = 0; j < 8; j++) {
+        double c8[8], xr[3], rel[3], best = INFINITY;
+        if (!isfinite(ys[j]))
+            continue;
+        cubics8(ys[j], M, c8);
+        x_roots(c8, xr);
+        for (k = 0; k < 3; k++) {
+            double x = xr[k], q = c8[4], qv, qs;
+            double pw3 = pow(x, 3.0), ax = fabs(x);
+            qv = fabs((((0.0 + q * pw3) + c8[5] * (x * x)) + c8[6] * x) + c8[7] * 1.0);
+            qs = (((0.0 + fabs(c8[4]) * pow(ax, 3.0)) + fabs(c8[5]) * (ax * ax))
+                  + fabs(c8[6]) * ax) + fabs(c8[7]) * 1.0;
+            rel[k] = qs > 0 ? qv / qs : qv;
+            if (isfinite(rel[k]) && rel[k] < best)
+                best = rel[k];
+        }
+        for (k = 0; k < 3; k++)
+            if (isfinite(xr[k]) && (rel[k] <= X_KEEP_REL * best || rel[k] <= X_KEEP_ABS)) {
+                cx[nc] = xr[k];
+                cy[nc] = ys[j];
+                nc++;
+            }
+    }
+    big = maxabs10(M);
+    for (j = 0; j < nc; j++) {
+        double x = cx[j], y = cy[j], res;
+        int dup = 0;
+        newton_point(M, &x, &y, &res);
+        if (fabs(x) < ORIGIN && fabs(y) < ORIGIN)
+            continue;
+        for (k = 0; k < np_ && !dup; k++)
+            dup = same_point(x, y, out[k].x, out[k].y, tol);
+        if (dup)
+            continue;
+        out[np_].x = x;
+        out[np_].y = y;
+        out[np_].res = res;
+        np_++;
+    }
+    for (j = 0; j < np_; j++) {
+        Pt *p = &out[j];
+        double h[3], mid, rad, lo, hi, bg, ratio, size, scale, rel, c4[4];
+        Py_ssize_t i;
+        hess3(p->x, p->y, M, h);
+        mid = 0.5 * (h[0] + h[2]);
+        rad = hypot(0.5 * (h[0] - h[2]), h[1]);
+        lo = mid - rad;
+        hi = mid + rad;
+        bg = nmax(fabs(lo), fabs(hi));
+        ratio = bg > 0 ? nmin(fabs(lo), fabs(hi)) / bg : 0.0;
+        p->kind = lo > 0 ? 0 : (hi < 0 ? 2 : 1);
+        if (ratio <= DEGENERATE)
+            p->kind = 3;
+        p->ev_lo = lo;
+        p->ev_hi = hi;
+        size = big * ((1 + fabs(p->x) + fabs(p->y)) * (1 + fabs(p->x) + fabs(p->y)));
+        p->doubt = nmin(fabs(mid - rad), fabs(mid + rad)) < KIND_DOUBT * size;
+        if (p->doubt)
+            *flags |= 8;
+        scale = big * pow(1 + fabs(p->x) + fabs(p->y), 3.0);
+        rel = scale > 0 ? p->res / scale : p->res;
+        if (!(rel <= rel_tol))
+            *flags |= 2;
+        fc4(p->x, p->y, c4);
+        for (i = 0; i < n; i++) {
+            double f = c4[0] * W[i] + c4[1] * W[n + i] + c4[2] * W[2 * n + i]
+                + c4[3] * W[3 * n + i];
+            tmp[i] = f * f;
+        }
+        p->z = 0.5 * pw(tmp, n);
+        sy[j] = p->y;
+    }
+    qsort(sy, (size_t)np_, sizeof(double), cmp_double);
+    for (j = 0; j < np_; j++)
+        if (j == 0 || fabs(sy[j] - sy[j - 1]) > tol * (1 + fabs(sy[j])))
+            nd++;
+    *n_dist = nd;
+    if (proven && nd != n_real)
+        *flags |= 4;
+    return np_;
+}
+
+/* ---- the octic's roots and inclusion discs: certify.disc_roots ---- */
+
+static cplx cadd(cplx a, cplx b) { cplx r = {a.re + b.re, a.im + b.im}; return r; }
+static cplx csub(cplx a, cplx b) { cplx r = {a.re - b.re, a.im - b.im}; return r; }
+static double cabs_(cplx a) { return hypot(a.re, a.im); }
+
+/* Bini's start: circles whose radii are the slopes of the upper convex hull
+   of (power, log |a_k|) of the monic a (degree 8); 0 for a zero tail */
+static int bini_start(const double *a, cplx *z)
+{
+    double px[9], py[9];
+    int hx[9], nh = 0, np_ = 0, k, i, m = 0, zeros = 0;
+    for (k = 8; k >= 0 && a[k] == 0; k--)
+        zeros++;
+    for (i = 0; i < zeros; i++) {
+        z[m].re = z[m].im = 0.0;
+        m++;
+    }
+    for (k = 8 - zeros; k >= 0; k--) {
+        if (a[k] == 0)
+            continue;
+        px[np_] = (double)(8 - k);
+        py[np_] = log(fabs(a[k]));
+        np_++;
+    }
+    for (i = 0; i < np_; i++) {
+        while (nh >= 2) {
+            int p0 = hx[nh - 2], p1 = hx[nh - 1];
+            double cross = (px[p1] - px[p0]) * (py[i] - py[p0])
+                - (py[p1] - py[p0]) * (px[i] - px[p0]);
+            if (cross >= 0)
+                nh--;
+            else
+                break;
+        }
+        hx[nh++] = i;
+    }
+    for (i = 0; i + 1 < nh; i++) {
+        int p0 = hx[i], p1 = hx[i + 1], cnt = (int)(px[p1] - px[p0]);
+        double rad = exp((py[p0] - py[p1]) / (px[p1] - px[p0]));
+        for (k = 0; k < cnt && m < 8; k++) {
+            double ang = 3.141592653589793 * (2.0 * k + 0.4) / cnt + 0.7 * i;
+            z[m].re = rad * cos(ang);
+            z[m].im = rad * sin(ang);
+            m++;
+        }
+    }
+    return m == 8;
+}
+
+/* Aberth-Ehrlich on the monic octic a (a[0] = 1), Gauss-Seidel sweeps; a
+   centre stops once its value is within the evaluation's rounding */
+static int aberth(const double *a, cplx *z)
+{
+    int it, i, j, k, done[8] = {0}, left = 8;
+    if (!bini_start(a, z))
+        return 0;
+    for (it = 0; it < 100 && left > 0; it++) {
+        for (i = 0; i < 8; i++) {
+            cplx v = {a[0], 0.0}, dv = {0.0, 0.0}, ratio, s = {0.0, 0.0}, w, den;
+            double az = cabs_(z[i]), h = fabs(a[0]);
+            if (done[i])
+                continue;
+            for (k = 1; k <= 8; k++) {
+                dv = cadd(cmul(dv, z[i]), v);
+                v = cmul(v, z[i]);
+                v.re += a[k];
+                h = h * az + fabs(a[k]);
+            }
+            if (cabs_(v) <= 32 * U_ * h) {
+                done[i] = 1;
+                left--;
+                continue;
+            }
+            ratio = cdiv(v, dv);
+            for (j = 0; j < 8; j++) {
+                cplx d, one = {1.0, 0.0};
+                if (j == i)
+                    continue;
+                d = csub(z[i], z[j]);
+                if (d.re == 0 && d.im == 0)
+                    continue;
+                s = cadd(s, cdiv(one, d));
+            }
+            den.re = 1.0 - (ratio.re * s.re - ratio.im * s.im);
+            den.im = -(ratio.re * s.im + ratio.im * s.re);
+            w = cdiv(ratio, den);
+            if (!isfinite(w.re) || !isfinite(w.im))
+                return 0;
+            z[i] = csub(z[i], w);
+            if (cabs_(w) <= 1e-16 * (1 + cabs_(z[i]))) {
+                done[i] = 1;
+                left--;
+            }
+        }
+    }
+    return 1; /* the discs decide whether these centres prove anything */
+}
+
+/* disc_roots for one case: r, err (9), highest first. Writes y, rad (8,
+   ascending real roots, +inf padded) and returns proven (1), with n_real,
+   n_complex; 0 when these centres prove nothing (the caller's tiers) */
+static int discs_case(const double *r, const double *err, double *y, double *rad,
+                      int *n_real, int *n_cx)
+{
+    const double u = U_;
+    double scale = 0.0, rn[9], en[9], a[9], az[8], pz[8], habs[8], ebox[8],
+        radius[8], d[8][8], ys[8], rs[8];
+    cplx z[8];
+    int k, i, j, snap[8], nr = 0, isn = 0;
+    for (k = 0; k < 8; k++) {
+        y[k] = INFINITY;
+        rad[k] = INFINITY;
+    }
+    *n_real = 0;
+    *n_cx = 0;
+    for (k = 0; k < 9; k++) {
+        double v = fabs(r[k]);
+        if (v != v)
+            isn = 1;
+        else if (v > scale)
+            scale = v;
+        if (!isfinite(err[k]))
+            return 0;
+    }
+    if (isn || !isfinite(scale) || !(scale > 0) || !(fabs(r[0]) > 2 * err[0]))
+        return 0;
+    for (k = 0; k < 9; k++) {
+        rn[k] = r[k] / scale;
+        en[k] = err[k] / scale;
+    }
+    for (k = 0; k < 9; k++)
+        a[k] = rn[k] / rn[0];
+    a[0] = 1.0;
+    if (!aberth(a, z))
+        return 0;
+    /* conjugate pairs exactly: each upper centre's partner is its mirror */
+    for (i = 0; i < 8; i++) {
+        snap[i] = fabs(z[i].im) <= SNAP * (1 + cabs_(z[i]));
+        if (snap[i])
+            z[i].im = 0.0;
+    }
+    for (i = 0; i < 8; i++) {
+        int best = -1;
+        double bd = INFINITY;
+        if (snap[i] || z[i].im <= 0)
+            continue;
+        for (j = 0; j < 8; j++) {
+            cplx m = {z[i].re, -z[i].im};
+            double dd;
+            if (j == i || snap[j] || z[j].im >= 0)
+                continue;
+            dd = cabs_(csub(z[j], m));
+            if (dd < bd) {
+                bd = dd;
+                best = j;
+            }
+        }
+        if (best < 0)
+            return 0;
+        z[best].re = z[i].re;
+        z[best].im = -z[i].im;
+        snap[best] = 2; /* paired */
+    }
+    for (i = 0; i < 8; i++)
+        if (snap[i] == 2)
+            snap[i] = 0;
+    for (i = 0; i < 8; i++) {
+        cplx v = {0.0, 0.0};
+        double h = 0.0, eb = 0.0;
+        az[i] = cabs_(z[i]);
+        for (k = 0; k < 9; k++) {
+            v = cmul(v, z[i]);
+            v.re += rn[k];
+            h = h * az[i] + fabs(rn[k]);
+            eb = eb * az[i] + en[k];
+        }
+        pz[i] = cabs_(v);
+        habs[i] = h;
+        ebox[i] = eb;
+    }
+    for (i = 0; i < 8; i++) {
+        double den = fabs(rn[0]) - en[0], prod = 1.0, w;
+        for (j = 0; j < 8; j++) {
+            d[i][j] = i == j ? 1.0 : cabs_(csub(z[i], z[j]));
+            prod = prod * d[i][j];
+        }
+        den = den * prod;
+        w = (pz[i] + 40 * u / (1 - 40 * u) * habs[i] + ebox[i]) / (den * (1 - 32 * u));
+        radius[i] = 8 * w * (1 + 1e-12);
+        if (!isfinite(radius[i]))
+            return 0;
+    }
+    for (i = 0; i < 8; i++)
+        for (j = 0; j < 8; j++)
+            if (i != j && !(d[i][j] * (1 - 4 * u) > radius[i] + radius[j]))
+                return 0;
+    for (i = 0; i < 8; i++)
+        if (snap[i]) {
+            ys[nr] = z[i].re;
+            rs[nr] = radius[i];
+            nr++;
+        }
+    for (i = 1; i < nr; i++) { /* ascending */
+        double a1 = ys[i], b1 = rs[i];
+        j = i - 1;
+        while (j >= 0 && ys[j] > a1) {
+            ys[j + 1] = ys[j];
+            rs[j + 1] = rs[j];
+            j--;
+        }
+        ys[j + 1] = a1;
+        rs[j + 1] = b1;
+    }
+    for (i = 0; i < nr; i++) {
+        y[i] = ys[i];
+        rad[i] = rs[i];
+    }
+    *n_real = nr;
+    *n_cx = 8 - nr;
+    return 1;
+}
+
 /* ------------------------------------------------------------------------ */
 /* Python interface: contiguous buffers in and out, the GIL released around
    the loop (no Python object is touched inside it) */
@@ -1412,20 +1917,21 @@ static int grab(PyObject *o, Py_buffer *b, int writable, Py_ssize_t want,
     return 1;
 }
 
-#define N_FRONT 11
+#define N_FRONT 14
 
 static PyObject *py_front(PyObject *self, PyObject *args)
 {
     static const char *names[N_FRONT] = {"rho", "lo", "hi", "M", "Mlo", "sigma",
-                                         "box", "r", "err", "shift", "W"};
+                                         "box", "r", "err", "shift", "W", "y",
+                                         "radius", "count"};
     PyObject *obj[N_FRONT];
     Py_buffer buf[N_FRONT];
     Py_ssize_t n, c, i, want[N_FRONT];
     int got = 0, fail = 0;
     (void)self;
-    if (!PyArg_ParseTuple(args, "nnOOOOOOOOOOO", &c, &n, &obj[0], &obj[1], &obj[2],
-                          &obj[3], &obj[4], &obj[5], &obj[6], &obj[7], &obj[8],
-                          &obj[9], &obj[10]))
+    if (!PyArg_ParseTuple(args, "nnOOOOOOOOOOOOOO", &c, &n, &obj[0], &obj[1],
+                          &obj[2], &obj[3], &obj[4], &obj[5], &obj[6], &obj[7],
+                          &obj[8], &obj[9], &obj[10], &obj[11], &obj[12], &obj[13]))
         return NULL;
     if (n < 3 || c < 0) {
         PyErr_SetString(PyExc_ValueError, "front: n must be >= 3, c >= 0");
@@ -1435,6 +1941,8 @@ static PyObject *py_front(PyObject *self, PyObject *args)
     want[3] = want[4] = want[5] = want[6] = 10 * c;
     want[7] = want[8] = want[9] = 9 * c;
     want[10] = 4 * n * c;
+    want[11] = want[12] = 8 * c;
+    want[13] = 3 * c;
     for (got = 0; got < N_FRONT; got++)
         if (!grab(obj[got], &buf[got], got >= 3, want[got], names[got]))
             goto done;
@@ -1442,7 +1950,8 @@ static PyObject *py_front(PyObject *self, PyObject *args)
         const double *rho = buf[0].buf, *lo = buf[1].buf, *hi = buf[2].buf;
         double *M = buf[3].buf, *Mlo = buf[4].buf, *sig = buf[5].buf,
                *box = buf[6].buf, *r = buf[7].buf, *err = buf[8].buf,
-               *shift = buf[9].buf, *W = buf[10].buf;
+               *shift = buf[9].buf, *W = buf[10].buf, *y = buf[11].buf,
+               *rad = buf[12].buf, *cnt = buf[13].buf;
         Py_BEGIN_ALLOW_THREADS
         Scratch s;
         if (!scratch_init(&s, n)) {
@@ -1455,6 +1964,13 @@ static PyObject *py_front(PyObject *self, PyObject *args)
                 stage_octic(&s, M + 10 * i, Mlo + 10 * i, sig + 10 * i, box + 10 * i,
                             r + 9 * i, err + 9 * i, shift + 9 * i);
                 memcpy(W + 4 * n * i, s.W, sizeof(double) * 4 * (size_t)n);
+                {
+                    int nr, nc, ok = discs_case(r + 9 * i, err + 9 * i, y + 8 * i,
+                                                rad + 8 * i, &nr, &nc);
+                    cnt[3 * i] = nr;
+                    cnt[3 * i + 1] = nc;
+                    cnt[3 * i + 2] = ok;
+                }
             }
             scratch_free(&s);
         }
@@ -1470,11 +1986,89 @@ done:
     Py_RETURN_NONE;
 }
 
+
+static PyObject *py_back(PyObject *self, PyObject *args)
+{
+    static const char *names[7] = {"M", "ys", "n_real", "proven", "W", "points",
+                                   "per_case"};
+    PyObject *obj[7];
+    Py_buffer buf[7];
+    Py_ssize_t n, c, i, want[7], count = 0;
+    double rel_tol;
+    int got = 0, fail = 0;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "nndOOOOOOO", &c, &n, &rel_tol, &obj[0], &obj[1],
+                          &obj[2], &obj[3], &obj[4], &obj[5], &obj[6]))
+        return NULL;
+    if (n < 1 || c < 0) {
+        PyErr_SetString(PyExc_ValueError, "back: n must be >= 1, c >= 0");
+        return NULL;
+    }
+    want[0] = 10 * c;
+    want[1] = 8 * c;
+    want[2] = want[3] = c;
+    want[4] = 4 * n * c;
+    want[5] = 24 * 9 * c;
+    want[6] = 2 * c;
+    for (got = 0; got < 7; got++)
+        if (!grab(obj[got], &buf[got], got >= 5, want[got], names[got]))
+            goto done;
+    {
+        const double *M = buf[0].buf, *ys = buf[1].buf, *nr = buf[2].buf,
+                     *pv = buf[3].buf, *W = buf[4].buf;
+        double *pts = buf[5].buf, *per = buf[6].buf;
+        Py_BEGIN_ALLOW_THREADS
+        double *tmp = malloc(sizeof(double) * (size_t)n);
+        if (!tmp) {
+            fail = 1;
+        } else {
+            for (i = 0; i < c; i++) {
+                Pt out[24];
+                int nd, flags, k, np_;
+                np_ = back_case(M + 10 * i, ys + 8 * i, (int)nr[i], pv[i] != 0,
+                                W + 4 * n * i, n, rel_tol, tmp, out, &nd, &flags);
+                for (k = 0; k < np_; k++) {
+                    double *row = pts + 9 * count;
+                    row[0] = (double)i;
+                    row[1] = out[k].x;
+                    row[2] = out[k].y;
+                    row[3] = out[k].res;
+                    row[4] = out[k].z;
+                    row[5] = (double)out[k].kind;
+                    row[6] = out[k].ev_lo;
+                    row[7] = out[k].ev_hi;
+                    row[8] = (double)out[k].doubt;
+                    count++;
+                }
+                per[2 * i] = (double)nd;
+                per[2 * i + 1] = (double)flags;
+            }
+            free(tmp);
+        }
+        Py_END_ALLOW_THREADS
+    }
+    if (fail)
+        PyErr_NoMemory();
+done:
+    for (i = 0; i < got; i++)
+        PyBuffer_Release(&buf[i]);
+    if (PyErr_Occurred())
+        return NULL;
+    return PyLong_FromSsize_t(count);
+}
+
 static PyMethodDef methods[] = {
     {"front", py_front, METH_VARARGS,
-     "front(c, n, rho, lo, hi, M, Mlo, sigma, box, r, err, shift, W): per case "
-     "the data, moments and octic with their rigorous bounds (outputs are "
-     "(c, 10), (c, 9) and (c, 4, n) float64 arrays, written in place)"},
+     "front(c, n, rho, lo, hi, M, Mlo, sigma, box, r, err, shift, W, y, radius, "
+     "count): per case the data, moments and octic with their rigorous bounds "
+     "and the inclusion discs of its real roots (outputs are (c, 10), (c, 9), "
+     "(c, 4, n), (c, 8) and count (c, 3) [n_real, n_complex, proven] float64 "
+     "arrays, written in place)"},
+    {"back", py_back, METH_VARARGS,
+     "back(c, n, rel_tol, M, ys, n_real, proven, W, points, per_case) -> count: "
+     "per case x from the cubics, Newton, the origin dropped, merged points, "
+     "kind, z; points (24 c, 9) rows [case, x, y, residual, z, kind, ev_lo, "
+     "ev_hi, doubt], per_case (c, 2) [distinct y, escalation bits]"},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_cengine",

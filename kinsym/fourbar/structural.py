@@ -55,29 +55,32 @@ _LOCK = threading.Lock()
 _STATE: dict = {}
 
 
-def compiled() -> ModuleType | None:
-    """The C extension ``kinsym.fourbar._cstructural`` (generated from the
-    derivation by ``scripts/gen_ckernels.py``, built at install), or None when
-    it cannot be imported, which a :class:`NoCompiledKernel` warning says once
-    per process. The environment variable KINSYM_NO_COMPILED=1 selects the
-    numpy path without a warning."""
+def compiled(name: str = "_cstructural") -> ModuleType | None:
+    """The C extension ``kinsym.fourbar.<name>`` (``_cstructural``, the
+    structural error; ``_cengine``, the float64 engine stages; generated from
+    the derivation by ``scripts/gen_ckernels.py``, built at install), or None
+    when it cannot be imported, which a :class:`NoCompiledKernel` warning
+    says once per process and module. The environment variable
+    KINSYM_NO_COMPILED=1 selects the numpy path without a warning."""
     if os.environ.get(_NO_COMPILED_ENV) == "1":
         return None
-    if "mod" in _STATE:  # decided: no lock needed to read it
-        return _STATE["mod"]
+    if name in _STATE:  # decided: no lock needed to read it
+        return _STATE[name]
     with _LOCK:
-        if "mod" in _STATE:
-            return _STATE["mod"]
+        if name in _STATE:
+            return _STATE[name]
         try:
-            mod = importlib.import_module("kinsym.fourbar._cstructural")
-            why = _stale(mod)
+            mod = importlib.import_module(f"kinsym.fourbar.{name}")
+            why = _stale(mod, name)
         except ImportError as exc:
             mod, why = None, exc
         if why is not None:
             mod = None
-        _STATE["mod"] = mod
+        _STATE[name] = mod
     if mod is None:
-        warnings.warn("kinsym: the compiled structural-error kernel is not "
+        what = ("structural-error kernel" if name == "_cstructural"
+                else "engine kernel")
+        warnings.warn(f"kinsym: the compiled {what} is not "
                       f"available ({why}); using the numpy reference path "
                       "(same results, slower). Reinstalling kinsym with a C "
                       "compiler and the Python headers builds it.",
@@ -88,17 +91,18 @@ def compiled() -> ModuleType | None:
 _C_SOURCE = Path(__file__).with_name("_cstructural.c")
 
 
-def _stale(mod) -> str | None:
+def _stale(mod, name: str = "_cstructural") -> str | None:
     """Why an in-place build is not the C source beside it (a checkout whose
     generated file changed after the build), else None; an installed wheel
     carries no source and is what it was built from."""
+    src = _C_SOURCE if name == "_cstructural" else _C_SOURCE.with_name(f"{name}.c")
     try:
-        text = _C_SOURCE.read_text(encoding="utf-8")
+        text = src.read_text(encoding="utf-8")
     except OSError:
         return None
     found = re.search(r'#define KEY "([0-9a-f]+)"', text)
     if found and found.group(1) != getattr(mod, "KEY", None):
-        return (f"built from another {_C_SOURCE.name} (key {mod.KEY!r}, the "
+        return (f"built from another {src.name} (key {mod.KEY!r}, the "
                 f"source's {found.group(1)!r}): rebuild it")
     return None
 

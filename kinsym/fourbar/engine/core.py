@@ -15,13 +15,14 @@ from kinsym.fourbar.engine.data import float_data
 from kinsym.fourbar.engine.kind import KIND_DOUBT, float_kinds, relative_residual
 from kinsym.fourbar.engine.links import point_links
 from kinsym.fourbar.engine.moments import design_error, float_moments
-from kinsym.fourbar.engine.octic import float_octic
+from kinsym.fourbar.engine.octic import Octic, float_octic
 from kinsym.fourbar.engine.polish import distinct_y, polish
 from kinsym.fourbar.engine.precise import solve_mp
 from kinsym.fourbar.engine.results import Points, Solution
-from kinsym.fourbar.engine.roots import disc_certificate, float_roots
+from kinsym.fourbar.engine.roots import Roots, disc_certificate, float_roots
 from kinsym.fourbar.engine.structural import N_EVAL, structural_all, structural_optimum
 from kinsym.fourbar.engine.xcubic import x_candidates
+from kinsym.fourbar.structural import compiled
 
 __all__ = ["solve", "ESCALATION", "ESCALATION_DIGITS", "DISCS", "RESIDUAL",
            "COUNT", "KIND", "FLOAT_REL_TOL", "points_of_moments"]
@@ -55,7 +56,52 @@ class _Float(NamedTuple):
 
 def _solve_float(rho, lo, hi, n: int) -> _Float:
     """The float64 stages: data -> moments -> octic -> roots -> x -> polish
-    -> kind and z, and why a case cannot be decided here (ESCALATION)."""
+    -> kind and z, and why a case cannot be decided here (ESCALATION): the
+    compiled kernel (``kinsym.fourbar._cengine``, generated from the
+    derivation) where it is built, else the numpy reference stages."""
+    mod = compiled("_cengine")
+    if mod is None:
+        return _solve_float_numpy(rho, lo, hi, n)
+    return _solve_float_compiled(mod, rho, lo, hi, n)
+
+
+def _solve_float_compiled(mod, rho, lo, hi, n: int) -> _Float:
+    """:func:`_solve_float_numpy`'s stages, the same arithmetic per case in
+    C (data, moments, the octic and its bound; then x, Newton, kind, z),
+    the roots' proof between them by the same discs and tiers
+    (:func:`float_roots`)."""
+    c = rho.size
+    M, Mlo, sig, box = (np.empty((c, 10)) for _ in range(4))
+    r, err, shift = (np.empty((c, 9)) for _ in range(3))
+    W = np.empty((c, 4, n))
+    ys, rad, cnt = np.empty((c, 8)), np.empty((c, 8)), np.empty((c, 3))
+    rho, lo, hi = (np.ascontiguousarray(v, dtype=float) for v in (rho, lo, hi))
+    mod.front(c, n, rho, lo, hi, M, Mlo, sig, box, r, err, shift, W, ys, rad, cnt)
+    roots = Roots(ys, rad, cnt[:, 0].astype(int), cnt[:, 1].astype(int),
+                  cnt[:, 2] != 0)
+    todo = np.flatnonzero(~roots.proven)
+    if todo.size:  # the discs around other centres, then the tiers
+        sub = float_roots(Octic(r.T[:, todo], err.T[:, todo], shift.T[:, todo]),
+                          M.T[:, todo])
+        for dst, src in zip(roots, sub, strict=True):
+            dst[todo] = src
+    pts = np.empty((24 * c, 9))
+    per = np.empty((c, 2))
+    k = mod.back(c, n, FLOAT_REL_TOL, M, np.ascontiguousarray(roots.y, dtype=float),
+                 roots.n_real.astype(float), roots.proven.astype(float), W, pts, per)
+    pts = pts[:k]
+    proven = roots.proven
+    esc = np.where(proven, 0, DISCS) | per[:, 1].astype(int)
+    points = Points(case=pts[:, 0].astype(int), x=pts[:, 1].copy(),
+                    y=pts[:, 2].copy(), residual=pts[:, 3].copy(), z=pts[:, 4].copy(),
+                    kind=pts[:, 5].astype(int), ev_lo=pts[:, 6].copy(),
+                    ev_hi=pts[:, 7].copy(), ill=np.zeros(k, bool))
+    return _Float(points, roots.n_real, esc, r.T, M.T, roots.y, roots.radius,
+                  roots.n_complex, per[:, 0].astype(int))
+
+
+def _solve_float_numpy(rho, lo, hi, n: int) -> _Float:
+    """The numpy reference stages (KINSYM_NO_COMPILED=1, or no extension)."""
     c = rho.size
     data = float_data(rho, lo, hi, n)
     mom = float_moments(data)
