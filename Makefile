@@ -25,9 +25,10 @@ $(STAMP): pyproject.toml constraints.txt setup.py
 	$(PY) -m pip install --quiet -c constraints.txt -e ".[test,notebooks,dev,dask]"
 	touch $(STAMP) $(EXT)
 
-$(EXT): $(STAMP) kinsym/fourbar/_cstructural.c
-	test -n "$$(find kinsym/fourbar -name '_cstructural*.so' -newer \
-	    kinsym/fourbar/_cstructural.c)" || $(PY) -m pip install --quiet --no-deps -e .
+$(EXT): $(STAMP) $(wildcard kinsym/fourbar/_c*.c)
+	for c in $(filter %.c,$^); do m=$$(basename $$c .c); \
+	    test -n "$$(find kinsym/fourbar -name "$$m*.so" -newer $$c)" || \
+	    { $(PY) -m pip install --quiet --no-deps -e . && break; }; done
 	touch $(EXT)
 
 test: $(STAMP) $(EXT)

@@ -57,10 +57,38 @@ def batch(n_cases: int, workers: int) -> dict:
     res = synthesize_batch(rho, lo, hi, 40, workers=workers)
     t = time.perf_counter() - t0
     return {"cases": n_cases, "workers": workers, "seconds": t,
+            "profile": _profile(rho[:4000], lo[:4000], hi[:4000]),
             "syntheses_per_s": n_cases / t, "valid": int(res.valid.sum()),
             "proven": int(res.certified.sum()),
             "escalated": int(np.count_nonzero(res.escalated)),
             "rss_after_warmup_mib": rss_before, "peak_rss_mib": _rss_mib()}
+
+
+#: the batch's parts, by the functions that own them (shares of the total)
+PARTS = {"front": "compiled front", "back": "compiled back",
+         "float_roots": "discs' Python tiers", "structural": "structural error",
+         "solve_mp": "30-digit reruns", "_optimum": "shaping the optimum"}
+
+
+def _profile(rho, lo, hi) -> list[tuple[str, float]]:
+    """Shares of the batch's time per part, one thread under cProfile."""
+    import cProfile
+    import pstats
+
+    from kinsym.fourbar import synthesize_batch
+
+    prof = cProfile.Profile()
+    prof.enable()
+    synthesize_batch(rho, lo, hi, 40, workers=1)
+    prof.disable()
+    stats = pstats.Stats(prof).stats
+    total = max(row[3] for row in stats.values())
+    out = {}
+    for (_f, _l, name), row in stats.items():
+        key = name.rsplit(".", 1)[-1].rstrip(">}")
+        if key in PARTS:
+            out[PARTS[key]] = out.get(PARTS[key], 0.0) + row[3] / total
+    return sorted(out.items(), key=lambda t: -t[1])
 
 
 def main(argv: list[str]) -> None:

@@ -37,13 +37,15 @@ N_STARTS = 64
 
 # the project's goals (make bench judges each measured figure against them)
 GOALS = {
-    "fast_median_s": 300e-6,  # synthesize(digits=None), count proven
-    "fast_stretch_s": 150e-6,
-    "speedup_vs_multistart": 500.0,
+    "fast_median_s": 60e-6,  # synthesize(digits=None), count proven
+    "fast_stretch_s": 30e-6,
+    "speedup_vs_multistart": 3000.0,
     "digits50_median_s": 10e-3,
-    "batch_per_s": 50_000.0,  # proven syntheses per second, 2 cores
-    "batch_1e6_mib": 1024.0,
-    "fresh_s": 1.0,  # warm import plus first synthesis
+    "batch_per_s_1": 20_000.0,  # proven syntheses per second, one thread
+    "batch_per_s": 40_000.0,  # the same on 2 threads
+    "batch_stretch_per_s": 50_000.0,
+    "batch_1e6_mib": 400.0,
+    "fresh_ratio": 3.0,  # warm first synthesis / `python -c "import numpy"`
 }
 
 
@@ -73,7 +75,12 @@ def multistart() -> list[tuple[float, float, float]]:
     return out
 
 
-STAGES = {"octic_with_bound": "octic + rigorous error bound",
+STAGES = {"front": "compiled: data, moments, octic + bound, discs",
+          "back": "compiled: x, Newton, kind, z",
+          "float_roots": "discs' Python tiers (where the compiled discs fail)",
+          "structural": "compiled structural error",
+          "_shape": "result objects (API edge)",
+          "octic_with_bound": "octic + rigorous error bound",
           "disc_roots": "float roots + inclusion discs",
           "data_errors": "a-priori bounds of the data's rounding",
           "data_term": "the data's effect on the octic (gradient bound)",
@@ -93,6 +100,14 @@ STAGES = {"octic_with_bound": "octic + rigorous error bound",
           "synthesize": "total"}
 
 
+def _stage(name: str) -> str:
+    """A profiled function's key in STAGES (a built-in one by its method)."""
+    for mod in ("_cengine", "_cstructural"):
+        if f"{mod}." in name:
+            return name.rsplit(".", 1)[-1].rstrip(">}")
+    return name
+
+
 def profile(calls: int, digits: int | None) -> list[tuple[str, float]]:
     """Where synthesize(digits=...) spends its time: per-call seconds of each
     stage (cumulative time of the engine's functions), largest first."""
@@ -102,9 +117,9 @@ def profile(calls: int, digits: int | None) -> list[tuple[str, float]]:
     for _ in range(calls):
         synthesize(*DUDITA, digits=digits)
     prof.disable()
-    out = [(STAGES[name], row[3] / calls)
+    out = [(STAGES[_stage(name)], row[3] / calls)
            for (_f, _l, name), row in pstats.Stats(prof).stats.items()
-           if name in STAGES]
+           if _stage(name) in STAGES]
     return sorted(out, key=lambda t: -t[1])
 
 
@@ -135,19 +150,55 @@ def run_all(quick: bool) -> dict:
     # the memory slope between them is then the per-case result arrays alone
     sizes = (40_000, 80_000) if not quick else (4_000, 12_000)
     rep["batch"] = [_sub(["batch", str(n), "2"]) for n in sizes]
-    rep["batch_one_thread"] = _sub(["batch", str(sizes[0]), "1"])
-    print("fresh import (subprocesses) ...", flush=True)
+    rep["batch_one_thread"] = _sub(["batch", str(sizes[-1]), "1"])
+    print("fresh processes ...", flush=True)
     rep["fresh"] = [_sub(["fresh"]) for _ in range(3)]
+    rep["cold"] = fresh_processes(5)
     return rep
+
+
+FIRST = "from kinsym.fourbar import synthesize; synthesize(0.46)"
+
+
+def fresh_processes(repeats: int) -> dict:
+    """Wall seconds of a whole fresh interpreter: ``python -c "import numpy"``
+    and the warm first synthesis ``python -c FIRST``, interleaved, each once
+    unmeasured (the file cache warm), medians."""
+    env = dict(os.environ)
+
+    def wall(code: str) -> float:
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-c", code], check=True, env=env, cwd=ROOT,
+                       capture_output=True, timeout=300)
+        return time.perf_counter() - t0
+
+    wall("import numpy")
+    wall(FIRST)
+    numpy_s, first_s = [], []
+    for _ in range(repeats):
+        numpy_s.append(wall("import numpy"))
+        first_s.append(wall(FIRST))
+    probe = subprocess.run([sys.executable, "-c", FIRST + "; import sys; print("
+                            "sorted({k.split('.')[0] for k in sys.modules}))"],
+                           capture_output=True, text=True, env=env, cwd=ROOT,
+                           timeout=300)
+    return {"numpy_s": float(np.median(numpy_s)), "first_s": float(np.median(first_s)),
+            "top_modules": probe.stdout.strip()}
 
 
 def _threads(one: dict, rate: float) -> str:
     if "syntheses_per_s" not in one:
         return ""
     r1 = one["syntheses_per_s"]
-    return (f"; one thread: {r1:,.0f}/s, so the second thread adds "
-            f"{rate / r1 - 1:.0%}: the Python glue between numpy calls holds "
-            "the GIL")
+    return (f"; the second thread adds {rate / r1 - 1:.0%} (the compiled loops "
+            "release the GIL; the Python between them and the escalated cases' "
+            "Arb reruns hold it)")
+
+
+def _batch_cause(b: dict) -> str:
+    prof = b.get("profile") or []
+    return ("measured in the worker under cProfile: " + ", ".join(
+        f"{k} {v:.0%}" for k, v in prof[:4])) if prof else "no profile"
 
 
 def judge(rep: dict) -> list[tuple[str, str, str, bool | None, str]]:
@@ -163,8 +214,10 @@ def judge(rep: dict) -> list[tuple[str, str, str, bool | None, str]]:
     rows = [("synthesize(digits=None), count proven", target, fmt_time(fast),
              fast <= g["fast_median_s"],
              "under cProfile, per call: " + ", ".join(top)
-             + f" of {fmt_time(prof.get('total'))}; "
-             "numpy's per-call overhead on arrays of one case dominates each stage"),
+             + f" of {fmt_time(prof.get('total'))}; the compiled stages are a "
+             "small part: the Python around them (validation, the engine's "
+             "array glue, the certificate's exact checks, the result objects) "
+             "is the rest"),
             ("speed-up over 64-start BFGS, same process",
              f">= {g['speedup_vs_multistart']:g}x", f"{ratio:.0f}x",
              ratio >= g["speedup_vs_multistart"], "follows from the median above"),
@@ -176,14 +229,24 @@ def judge(rep: dict) -> list[tuple[str, str, str, bool | None, str]]:
     if ok:
         big = ok[-1]
         rate = big["syntheses_per_s"]
+        one = rep.get("batch_one_thread", {})
+        if "syntheses_per_s" in one:
+            r1 = one["syntheses_per_s"]
+            rows.append(("batch, proven syntheses per second (1 thread)",
+                         f">= {g['batch_per_s_1']:,.0f}", f"{r1:,.0f}",
+                         r1 >= g["batch_per_s_1"],
+                         f"{one['escalated']} of {one['cases']:,} cases reran at "
+                         "30 digits; per case "
+                         f"{fmt_time(one['seconds'] / one['cases'])}: "
+                         + _batch_cause(one)))
         rows.append(("batch, proven syntheses per second (2 threads)",
-                     f">= {g['batch_per_s']:,.0f}", f"{rate:,.0f}",
+                     f">= {g['batch_per_s']:,.0f} (stretch "
+                     f"{g['batch_stretch_per_s']:,.0f})", f"{rate:,.0f}",
                      rate >= g["batch_per_s"],
                      f"{big['escalated']} of {big['cases']:,} cases reran at 30 "
                      f"digits; per case {fmt_time(2 * big['seconds'] / big['cases'])}"
-                     " of core time: the float64 stages on chunks and the "
-                     "1001-point structural error of each chosen minimum"
-                     + _threads(rep.get("batch_one_thread", {}), rate)))
+                     " of core time: " + _batch_cause(big)
+                     + _threads(one, rate)))
         if len(ok) > 1:
             a, b = ok[0], ok[-1]
             slope = max(0.0, (b["peak_rss_mib"] - a["peak_rss_mib"])
@@ -198,16 +261,19 @@ def judge(rep: dict) -> list[tuple[str, str, str, bool | None, str]]:
                          "set does not"))
     else:
         rows.append(("batch", "-", rep["batch"][0].get("status", "?"), None, ""))
-    fr = [f["import_plus_first_s"] for f in rep["fresh"] if "import_plus_first_s" in f]
-    if fr:
-        m = float(np.median(fr))
-        imp = float(np.median([f["import_s"] for f in rep["fresh"]
-                               if "import_s" in f]))
-        rows.append(("warm import plus first synthesis", f"<= {g['fresh_s']:g} s",
-                     fmt_time(m), m <= g["fresh_s"],
-                     f"import {fmt_time(imp)} (numpy, sympy, mpmath, FLINT), first "
-                     f"synthesis {fmt_time(m - imp)}: loading and checking the "
-                     "cached derivation, lambdifying the kernels it uses"))
+    cold = rep.get("cold", {})
+    if "first_s" in cold:
+        ratio_f = cold["first_s"] / cold["numpy_s"]
+        fr = [f for f in rep["fresh"] if "import_s" in f]
+        imp = float(np.median([f["import_s"] for f in fr])) if fr else None
+        first = float(np.median([f["first_synthesis_s"] for f in fr])) if fr else None
+        rows.append((f"warm first synthesis, `python -c \"{FIRST}\"`",
+                     f"<= {g['fresh_ratio']:g}x `python -c \"import numpy\"`",
+                     f"{fmt_time(cold['first_s'])} = {ratio_f:.1f}x "
+                     f"{fmt_time(cold['numpy_s'])}", ratio_f <= g["fresh_ratio"],
+                     f"inside it: import kinsym.fourbar {fmt_time(imp)}, first "
+                     f"synthesize(digits=None) {fmt_time(first)}; top-level "
+                     f"modules loaded: {cold.get('top_modules', '?')}"))
     return rows
 
 
@@ -244,11 +310,13 @@ def markdown(rep: dict, rows) -> str:
                    [(k, fmt_time(v)) for k, v in rep["profile50"]])
     lines += _structural.markdown(rep.get("structural", {}))
     lines += ["", "## Batch runs", ""]
-    lines += table(("cases", "seconds", "per second", "escalated", "peak RSS"),
-                   [(f"{b['cases']:,}", f"{b['seconds']:.2f}",
+    runs = [*rep["batch"], rep.get("batch_one_thread", {})]
+    lines += table(("cases", "threads", "seconds", "per second", "escalated",
+                    "peak RSS"),
+                   [(f"{b['cases']:,}", b["workers"], f"{b['seconds']:.2f}",
                      f"{b['syntheses_per_s']:,.0f}", b["escalated"],
                      f"{b['peak_rss_mib']:.0f} MiB")
-                    for b in rep["batch"] if "seconds" in b])
+                    for b in runs if "seconds" in b])
     return "\n".join(lines) + "\n"
 
 

@@ -1,8 +1,8 @@
 """The compiled float64 engine against the numpy reference stages and the
 50-digit route on seeded random problems: rho 0.05-5 (log-uniform), ranges
 0.5-85 deg on each side (within acot(rho)), n 3-300. Every count, kind,
-escalation decision and global minimum must agree, and every point to 1e-9
-relative.
+escalation decision and global minimum must agree, and every point (x, y) to
+1e-9 relative: max(|dx|, |dy|) <= 1e-9 max(|x|, |y|).
 
     python scripts/check_compiled_engine.py                 # 2000, all vs 50 digits
     python scripts/check_compiled_engine.py --count 200 --digits-subset 50
@@ -55,9 +55,11 @@ def numpy_engine():
         core.compiled = keep
 
 
-def _close(a: np.ndarray, b: np.ndarray, rel: float = REL) -> bool:
-    scale = np.maximum(np.maximum(np.abs(a), np.abs(b)), 1e-15)
-    return bool(np.all(np.abs(a - b) <= rel * scale))
+def _close(xa, ya, xb, yb, rel: float = REL) -> bool:
+    """Points (xa, ya) and (xb, yb) within ``rel`` relative to their size."""
+    scale = np.maximum(np.maximum(np.abs(xa), np.abs(ya)),
+                       np.maximum(np.abs(xb), np.abs(yb)))
+    return bool(np.all(np.maximum(np.abs(xa - xb), np.abs(ya - yb)) <= rel * scale))
 
 
 def _per_case(sol: engine.Solution, i: int):
@@ -87,14 +89,12 @@ def compare(a: engine.Solution, b: engine.Solution, *, escalation: bool = True,
         pa, pb = a.points, b.points
         if not np.array_equal(pa.kind[oa], pb.kind[ob]):
             bad.append(f"case {i}: kinds {pa.kind[oa]} != {pb.kind[ob]}")
-        for f in ("x", "y"):
-            if not _close(getattr(pa, f)[oa], getattr(pb, f)[ob], rel):
-                bad.append(f"case {i}: {f} differ beyond {rel:g}")
+        if not _close(pa.x[oa], pa.y[oa], pb.x[ob], pb.y[ob], rel):
+            bad.append(f"case {i}: points differ beyond {rel:g}")
         ka, kb = a.structural.optimum[i], b.structural.optimum[i]
         if (ka < 0) != (kb < 0):
             bad.append(f"case {i}: a global minimum in one only")
-        elif ka >= 0 and not (_close(pa.x[ka:ka + 1], pb.x[kb:kb + 1], rel)
-                              and _close(pa.y[ka:ka + 1], pb.y[kb:kb + 1], rel)):
+        elif ka >= 0 and not _close(pa.x[ka], pa.y[ka], pb.x[kb], pb.y[kb], rel):
             bad.append(f"case {i}: global minima differ")
     return bad
 

@@ -63,9 +63,10 @@ def bare(tmp_path_factory):
     took["pip wheel"] = time.monotonic() - t0
     (wheel,) = wheels.glob("kinsym-*.whl")
     with zipfile.ZipFile(wheel) as zf:
-        built = [n for n in zf.namelist()
-                 if n.startswith("kinsym/fourbar/_cstructural") and n.endswith(".so")]
-    assert len(built) == 1, "the wheel holds no compiled structural kernel"
+        for name in ("_cstructural", "_cengine"):
+            built = [n for n in zf.namelist()
+                     if n.startswith(f"kinsym/fourbar/{name}") and n.endswith(".so")]
+            assert len(built) == 1, f"the wheel holds no compiled {name}"
     t0 = time.monotonic()
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, env=env,
                    timeout=300)
@@ -106,24 +107,30 @@ def test_the_build_prints_no_license_deprecation(bare):
 
 
 def test_the_installed_extension_synthesizes(bare):
-    """The wheel's C extension imports in the bare venv and the engine uses
-    it: a synthesis there warns of no missing kernel and matches the numpy
+    """The wheel's C extensions import in the bare venv and the engine uses
+    them: a synthesis there warns of no missing kernel and matches the numpy
     reference path of the same install."""
     bindir, _log, _tmp = bare
     code = ("import warnings, os\n"
             "warnings.simplefilter('error')\n"
             "from kinsym.fourbar import structural, synthesize\n"
             "mod = structural.compiled()\n"
+            "eng = structural.compiled('_cengine')\n"
             "a = synthesize(0.46).global_minimum.structural_error_max_deg\n"
+            "f = synthesize(0.46, digits=None).global_minimum\n"
             "os.environ['KINSYM_NO_COMPILED'] = '1'\n"
             "b = synthesize(0.46).global_minimum.structural_error_max_deg\n"
-            "print(mod.__file__, a, b)")
+            "g = synthesize(0.46, digits=None).global_minimum\n"
+            "print(mod.__file__, eng.__file__, a, b, f.x, g.x, f.y, g.y)")
     res = subprocess.run([str(bindir / "python"), "-c", code], capture_output=True,
                          text=True, env=_env(), cwd=bindir, timeout=300)
     assert res.returncode == 0, res.stderr
-    where, a, b = res.stdout.split()
+    where, where_eng, a, b, *xy = res.stdout.split()
     assert str(bindir.parent) in where and "_cstructural" in where
+    assert str(bindir.parent) in where_eng and "_cengine" in where_eng
     assert float(a) == pytest.approx(float(b), rel=1e-9)
+    fx, gx, fy, gy = map(float, xy)
+    assert fx == pytest.approx(gx, rel=1e-9) and fy == pytest.approx(gy, rel=1e-9)
 
 
 def test_help_of_kinsym_and_every_subcommand(bare):

@@ -12,7 +12,13 @@ import numpy as np
 from kinsym.errors import NumericalError
 from kinsym.fourbar import certify
 from kinsym.fourbar.engine.data import float_data
-from kinsym.fourbar.engine.kind import KIND_DOUBT, float_kinds, relative_residual
+from kinsym.fourbar.engine.kind import (
+    KIND_DOUBT,
+    POINT_TOL,
+    float_kinds,
+    forward_error,
+    relative_residual,
+)
 from kinsym.fourbar.engine.links import point_links
 from kinsym.fourbar.engine.moments import design_error, float_moments
 from kinsym.fourbar.engine.octic import Octic, float_octic
@@ -25,13 +31,13 @@ from kinsym.fourbar.engine.xcubic import x_candidates
 from kinsym.fourbar.structural import compiled
 
 __all__ = ["solve", "ESCALATION", "ESCALATION_DIGITS", "DISCS", "RESIDUAL",
-           "COUNT", "KIND", "FLOAT_REL_TOL", "points_of_moments"]
+           "COUNT", "KIND", "CONDITION", "FLOAT_REL_TOL", "points_of_moments"]
 
 ESCALATION_DIGITS = 30
 FLOAT_REL_TOL = 1e-8  # float64 points above this relative residual: escalate
 
 # why a case left float64 (bit flags)
-DISCS, RESIDUAL, COUNT, KIND = 1, 2, 4, 8
+DISCS, RESIDUAL, COUNT, KIND, CONDITION = 1, 2, 4, 8, 16
 ESCALATION = {
     DISCS: "the octic's inclusion discs overlap within the data's rounding (a "
     "near-double root, a near-singular data set or a tiny rho)",
@@ -39,6 +45,9 @@ ESCALATION = {
     COUNT: "float64 polished fewer distinct points than the proven real roots",
     KIND: f"a Hessian eigenvalue below {KIND_DOUBT:g} of the size of its terms "
     "left the kind in doubt",
+    CONDITION: "a float64 point's forward error estimate (the gradient's noise "
+    "from the moments' rounding over the Hessian's smaller eigenvalue) exceeded "
+    f"{POINT_TOL:g} of its size",
 }
 
 
@@ -87,7 +96,8 @@ def _solve_float_compiled(mod, rho, lo, hi, n: int) -> _Float:
             dst[todo] = src
     pts = np.empty((24 * c, 9))
     per = np.empty((c, 2))
-    k = mod.back(c, n, FLOAT_REL_TOL, M, np.ascontiguousarray(roots.y, dtype=float),
+    k = mod.back(c, n, FLOAT_REL_TOL, POINT_TOL, M, box,
+                 np.ascontiguousarray(roots.y, dtype=float),
                  roots.n_real.astype(float), roots.proven.astype(float), W, pts, per)
     pts = pts[:k]
     proven = roots.proven
@@ -121,6 +131,8 @@ def _solve_float_numpy(rho, lo, hi, n: int) -> _Float:
     n_dist = distinct_y(pc, py, c, pol.tol)
     esc |= np.where(proven & (n_dist != roots.n_real), COUNT, 0)
     esc |= np.where(np.bincount(pc, weights=kinds.doubt, minlength=c) > 0, KIND, 0)
+    loose = ~(forward_error(px, py, Mk, kinds.ev_lo, kinds.ev_hi) <= POINT_TOL)
+    esc |= np.where(np.bincount(pc, weights=loose, minlength=c) > 0, CONDITION, 0)
     pts = Points(case=pc, x=px, y=py, residual=res, z=z, kind=kinds.kind,
                  ev_lo=kinds.ev_lo, ev_hi=kinds.ev_hi, ill=np.zeros(pc.size, bool))
     return _Float(pts, roots.n_real, esc, octic.r, M, roots.y, roots.radius,
