@@ -11,6 +11,9 @@ import numpy as np
 
 from kinsym.errors import NumericalError
 from kinsym.fourbar import certify
+from kinsym.fourbar.engine import data as data_stage
+from kinsym.fourbar.engine import octic as octic_stage
+from kinsym.fourbar.engine import polish as polish_stage
 from kinsym.fourbar.engine.data import float_data
 from kinsym.fourbar.engine.kind import (
     KIND_DOUBT,
@@ -51,6 +54,19 @@ ESCALATION = {
 }
 
 
+# the compiled kernel is these reference functions' arithmetic: where one of
+# them has been replaced (an instrumented run), the numpy stages run instead
+_REFERENCE = {(certify, "disc_roots"): certify.disc_roots,
+              (certify, "octic_with_bound"): certify.octic_with_bound,
+              (octic_stage, "data_term"): octic_stage.data_term,
+              (data_stage, "data_errors"): data_stage.data_errors,
+              (polish_stage, "newton"): polish_stage.newton}
+
+
+def _reference_intact() -> bool:
+    return all(getattr(m, name) is f for (m, name), f in _REFERENCE.items())
+
+
 class _Float(NamedTuple):
     points: Points
     n_real: np.ndarray
@@ -69,7 +85,7 @@ def _solve_float(rho, lo, hi, n: int) -> _Float:
     compiled kernel (``kinsym.fourbar._cengine``, generated from the
     derivation) where it is built, else the numpy reference stages."""
     mod = compiled("_cengine")
-    if mod is None:
+    if mod is None or not _reference_intact():
         return _solve_float_numpy(rho, lo, hi, n)
     return _solve_float_compiled(mod, rho, lo, hi, n)
 

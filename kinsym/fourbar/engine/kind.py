@@ -16,8 +16,9 @@ __all__ = ["Kinds", "float_kinds", "classify", "relative_residual", "KINDS",
 KINDS = ("minimum", "saddle", "maximum", "degenerate")
 KIND_DOUBT = 1e-9  # |l_min| below this times max|M| (1 + |x| + |y|)^2: in doubt
 DEGENERATE = 1e-10  # ... below this: "degenerate"
-POINT_TOL = 3e-10  # a float64 point's forward error estimate above this, relative
-# to its size: escalate (the route promises 1e-9; see forward_error)
+POINT_TOL = 1.4e-9  # a float64 point's forward error estimate above this, relative
+# to its size: escalate. The true error stayed below 0.65 of the estimate
+# (forward_error), so an unescalated point is within about 1e-9
 _EPS = 2.0**-52
 
 
@@ -69,7 +70,7 @@ def forward_error(x, y, Mk, ev_lo, ev_hi) -> np.ndarray:
     rounding, eps sum_m |dg/dM_m| |M_m| (the gradient is linear in M), over
     the Hessian's smaller |eigenvalue| (first order, dp = H^-1 dg). Measured
     on 6,000 points of 2,000 random problems against 50 digits, the true
-    error stayed below 0.7 of it. Mk (10, P) per point."""
+    error stayed below 0.65 of it. Mk (10, P) per point."""
     k = kernels("numpy")
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     sx, sy = np.zeros(x.shape), np.zeros(x.shape)
