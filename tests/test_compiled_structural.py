@@ -185,9 +185,12 @@ def test_the_engine_uses_it_with_the_same_optimum(monkeypatch):
     rho = rng.uniform(0.2, 1.5, 60)
     lo, hi = -rng.uniform(20, 60, 60), rng.uniform(10, 35, 60)
     fast = engine.solve(rho, lo, hi, 40, structural="optimum")
-    monkeypatch.setenv("KINSYM_NO_COMPILED", "1")
+    real = S.compiled  # the structural kernel off, the engine's points the same
+    monkeypatch.setattr(S, "compiled", lambda name="_cstructural": (
+        None if name == "_cstructural" else real(name)))
     assert S.compiled() is None
     ref = engine.solve(rho, lo, hi, 40, structural="optimum")
+    assert np.array_equal(fast.points.x, ref.points.x)
     a, b = fast.structural, ref.structural
     assert np.array_equal(a.optimum, b.optimum) and (a.optimum >= 0).sum() > 30
     assert np.array_equal(a.evaluated, b.evaluated)
