@@ -77,6 +77,7 @@ class _Float(NamedTuple):
     disc_radius: np.ndarray
     n_complex: np.ndarray
     n_distinct: np.ndarray
+    octic_err: np.ndarray  # (9, c) >= |octic - that of the exact data|
 
 
 def _solve_float(rho, lo, hi, n: int) -> _Float:
@@ -123,7 +124,7 @@ def _solve_float_compiled(mod, rho, lo, hi, n: int) -> _Float:
                     kind=pts[:, 5].astype(int), ev_lo=pts[:, 6].copy(),
                     ev_hi=pts[:, 7].copy(), ill=np.zeros(k, bool))
     return _Float(points, roots.n_real, esc, r.T, M.T, roots.y, roots.radius,
-                  roots.n_complex, per[:, 0].astype(int))
+                  roots.n_complex, per[:, 0].astype(int), err.T)
 
 
 def _solve_float_numpy(rho, lo, hi, n: int) -> _Float:
@@ -152,7 +153,7 @@ def _solve_float_numpy(rho, lo, hi, n: int) -> _Float:
     pts = Points(case=pc, x=px, y=py, residual=res, z=z, kind=kinds.kind,
                  ev_lo=kinds.ev_lo, ev_hi=kinds.ev_hi, ill=np.zeros(pc.size, bool))
     return _Float(pts, roots.n_real, esc, octic.r, M, roots.y, roots.radius,
-                  roots.n_complex, n_dist)
+                  roots.n_complex, n_dist, octic.err)
 
 
 def solve(rho, lo, hi, n: int, digits: int | None = None, *,
@@ -174,10 +175,12 @@ def solve(rho, lo, hi, n: int, digits: int | None = None, *,
     n_real, n_cx = np.zeros(c, dtype=int), np.zeros(c, dtype=int)
     n_dist, esc = np.zeros(c, dtype=int), np.zeros(c, dtype=int)
     octic, moms = np.zeros((c, 9)), np.zeros((c, 10))
+    octic_err = np.full((c, 9), np.inf)
     parts = []
     if digits is None:
         f = _solve_float(rho, lo, hi, n)
         n_real, esc, n_dist, n_cx = f.n_real, f.escalated, f.n_distinct, f.n_complex
+        octic_err = f.octic_err.T
         octic, moms, dy, drad = f.octic.T.copy(), f.moments.T.copy(), f.disc_y, \
             f.disc_radius
         todo = np.flatnonzero(esc)
@@ -215,7 +218,8 @@ def solve(rho, lo, hi, n: int, digits: int | None = None, *,
     dy[todo], drad[todo] = np.inf, np.inf
     if certificates:
         for i in np.flatnonzero(~failed & (route == 0)):
-            certs[int(i)] = disc_certificate(dy[i], drad[i], int(n_cx[i]), moms[i])
+            certs[int(i)] = disc_certificate(dy[i], drad[i], int(n_cx[i]), moms[i],
+                                             octic[i, 8], octic_err[i, 8])
     pts = Points.cat(parts)
     lk = point_links(pts.x, pts.y)
     tail = structural_all if structural == "all" else structural_optimum

@@ -14,6 +14,7 @@ from kinsym.errors import NumericalError
 from kinsym.fourbar import certify
 from kinsym.fourbar.certify import Certificate
 from kinsym.fourbar.engine.octic import Octic
+from kinsym.fourbar.kernels import origin_hessian_terms
 
 __all__ = ["Roots", "float_roots", "disc_certificate"]
 
@@ -51,13 +52,41 @@ def float_roots(o: Octic, M: np.ndarray) -> Roots:
     return Roots(ys, rad, n_real, n_cx, proven)
 
 
+def _origin_simple(M: np.ndarray) -> bool:
+    """:func:`certify.origin_simple`, decided in float64 where the Hessian's
+    determinant at the origin is clear of its rounding (it is linear in the
+    moments, with small integer coefficients), else exactly."""
+    h, a = [], []
+    for P in origin_hessian_terms():
+        terms = [c * math.prod(float(M[j]) ** e for j, e in enumerate(k) if e)
+                 for k, c in P.items()]
+        h.append(math.fsum(terms))  # correctly rounded
+        a.append(sum(abs(t) for t in terms))
+    if all(map(math.isfinite, h + a)):
+        u = 2.0**-53
+        e = [u * (abs(v) + 4 * w) for v, w in zip(h, a, strict=True)]  # each term
+        # rounds once (integer times a float, at most one product)
+        det = h[0] * h[2] - h[1] * h[1]
+        bound = (abs(h[0]) * e[2] + abs(h[2]) * e[0] + e[0] * e[2]
+                 + 2 * abs(h[1]) * e[1] + e[1] * e[1]
+                 + 4 * u * (abs(h[0] * h[2]) + h[1] * h[1])) * 1.01
+        if abs(det) > bound:
+            return True
+    return certify.origin_simple(M)
+
+
 def disc_certificate(y: np.ndarray, radius: np.ndarray, n_complex: int,
-                     M: np.ndarray) -> Certificate:
-    """The certificate of one float case's discs: y, radius (8,), M (10,)."""
+                     M: np.ndarray, r0: float | None = None,
+                     r0_err: float | None = None) -> Certificate:
+    """The certificate of one float case's discs: y, radius (8,), M (10,).
+    ``r0``, ``r0_err``: the float octic's constant term and a bound on its
+    distance from that of M; where |r0| exceeds it, r0 != 0 needs no exact
+    evaluation."""
     real = [(math.nextafter(v - r, -math.inf), math.nextafter(v + r, math.inf), 1)
             for v, r in zip(y, radius, strict=True) if np.isfinite(v)]
+    clear = r0 is not None and r0_err is not None and abs(r0) > r0_err
     return Certificate(method=certify.DISCS, degree=8, n_real=len(real),
                        n_complex=int(n_complex), intervals=real,
-                       r0_is_zero=certify.r0_is_zero(M),
+                       r0_is_zero=False if clear else certify.r0_is_zero(M),
                        complex_multiplicity=int(n_complex),
-                       origin_simple=certify.origin_simple(M))
+                       origin_simple=_origin_simple(M))
