@@ -880,8 +880,10 @@ ENGINE_TEMPLATE = r"""/* kinsym.fourbar._cengine: the float64 engine stages, per
  * (16) with its rigorous error bound (its own rounding plus the data's,
  * mapped through the octic's gradient with a second-order remainder); then
  * x from the cubics (12)-(13), Newton on (11), the kind from the Hessian and
- * z from the data (10a). Cases it cannot decide are the caller's (the
- * Python tiers: double-double and exact discs, the Arb rerun).
+ * z from the data (10a); and the octic's roots with their inclusion discs
+ * (certify.disc_roots' discs around Aberth-Ehrlich centres). Cases it
+ * cannot decide are the caller's (the Python tiers: the discs around
+ * LAPACK's centres, then double-double and exact ones, the Arb rerun).
  * Built without FMA contraction (-ffp-contract=off).
  */
 #define PY_SSIZE_T_CLEAN
@@ -986,15 +988,18 @@ static void table_row(const double *mono, int start, int end, const int *idx,
     int j, n = end - start, full = 1;
     for (j = 0; j < n; j++) {
         double t = mono[idx[start + j]] * coef[start + j];
-        tmp[j] = t;
+        if (out)
+            tmp[j] = t;
         tmpa[j] = fabs(t);
     }
     while (full < n)
         full <<= 1;
-    *out = pw(tmp, n);
+    if (out)
+        *out = pw(tmp, n);
     *outa = pw(tmpa, n);
     if (full < slots || n == 0) {
-        *out = *out + 0.0;
+        if (out)
+            *out = *out + 0.0;
         *outa = *outa + 0.0;
     }
 }
@@ -1013,7 +1018,7 @@ static void octic_terms(const double *m, double *r, double *ra, double *scr)
                   OCT_SLOTS, scr, scr + OCT_SLOTS, &r[i], &ra[i]);
 }
 
-/* certify.octic_gradient for one case: G, G+ (90 = 9 x 10) */
+/* certify.octic_gradient for one case: G, G+ (90 = 9 x 10); G NULL: G+ only */
 static void octic_gradient(const double *m, double *G, double *Gp, double *scr)
 {
     double d3[GR_NTRIP], d2[GR_NDUO], mono[GR_NMONO];
@@ -1026,7 +1031,7 @@ static void octic_gradient(const double *m, double *G, double *Gp, double *scr)
         mono[i] = d3[GR_PAIR[i][0]] * d2[GR_PAIR[i][1]];
     for (i = 0; i < 90; i++)
         table_row(mono, GR_START[i], GR_START[i + 1], GR_IDX, GR_COEF, GR_SLOTS,
-                  scr, scr + GR_SLOTS, &G[i], &Gp[i]);
+                  scr, scr + GR_SLOTS, G ? &G[i] : NULL, &Gp[i]);
 }
 
 static const int PAIR_A[10] = {0, 0, 0, 0, 1, 1, 1, 2, 2, 3};
@@ -1250,7 +1255,7 @@ static void data_term(Scratch *s, const double *Ms, int e, const double *Mlo,
 {
     const Py_ssize_t n = s->n, B = s->blk;
     const double u = U_;
-    double G[90], Gp[90], Gu[90], S[9][4][4], Sp[9][4][4], Ml[10], G2[90], Gl[90];
+    double G[90], Gp[90], Gu[90], S[9][4][4], Sp[9][4][4], Ml[10], Gl[90];
     double first[9] = {0}, quad[10] = {0}, common[9][5], common_err[9][5];
     double theta[5] = {COMMON1_0, COMMON1_1, COMMON1_2, COMMON1_3, COMMON2};
     double back, sc, gd, up, sigma[10], lo[10], box[10], t[10];
@@ -1343,7 +1348,7 @@ static void data_term(Scratch *s, const double *Ms, int e, const double *Mlo,
         box[m] = ldexp(Mbox[m], -e);
         Ml[m] = fabs(Ms[m]) + LIFT * box[m];
     }
-    octic_gradient(Ml, G2, Gl, s->scr);
+    octic_gradient(Ml, NULL, Gl, s->scr);
     for (k = 0; k < 9; k++) {
         double known, second, R2;
         for (p = 0; p < 5; p++)
@@ -1768,7 +1773,7 @@ static int aberth(const double *a, cplx *z)
     for (it = 0; it < 100 && left > 0; it++) {
         for (i = 0; i < 8; i++) {
             cplx v = {a[0], 0.0}, dv = {0.0, 0.0}, ratio, s = {0.0, 0.0}, w, den;
-            double az = cabs_(z[i]), h = fabs(a[0]);
+            double az = sqrt(z[i].re * z[i].re + z[i].im * z[i].im), h = fabs(a[0]);
             if (done[i])
                 continue;
             for (k = 1; k <= 8; k++) {
@@ -1777,20 +1782,19 @@ static int aberth(const double *a, cplx *z)
                 v.re += a[k];
                 h = h * az + fabs(a[k]);
             }
-            if (cabs_(v) <= 32 * U_ * h) {
+            if (v.re * v.re + v.im * v.im <= (32 * U_ * h) * (32 * U_ * h)) {
                 done[i] = 1;
                 left--;
                 continue;
             }
             ratio = cdiv(v, dv);
-            for (j = 0; j < 8; j++) {
-                cplx d, one = {1.0, 0.0};
-                if (j == i)
+            for (j = 0; j < 8; j++) { /* s += 1 / (z_i - z_j) */
+                double dr = z[i].re - z[j].re, di = z[i].im - z[j].im;
+                double q = dr * dr + di * di;
+                if (j == i || !(q > 0))
                     continue;
-                d = csub(z[i], z[j]);
-                if (d.re == 0 && d.im == 0)
-                    continue;
-                s = cadd(s, cdiv(one, d));
+                s.re += dr / q;
+                s.im -= di / q;
             }
             den.re = 1.0 - (ratio.re * s.re - ratio.im * s.im);
             den.im = -(ratio.re * s.im + ratio.im * s.re);
@@ -1798,7 +1802,7 @@ static int aberth(const double *a, cplx *z)
             if (!isfinite(w.re) || !isfinite(w.im))
                 return 0;
             z[i] = csub(z[i], w);
-            if (cabs_(w) <= 1e-16 * (1 + cabs_(z[i]))) {
+            if (fabs(w.re) + fabs(w.im) <= 1e-16 * (1 + az)) {
                 done[i] = 1;
                 left--;
             }

@@ -6,6 +6,7 @@ exactly one root of every octic within the coefficients' error bound."""
 from __future__ import annotations
 
 import math
+from functools import cache
 from typing import NamedTuple
 
 import numpy as np
@@ -52,25 +53,35 @@ def float_roots(o: Octic, M: np.ndarray) -> Roots:
     return Roots(ys, rad, n_real, n_cx, proven)
 
 
+@cache
+def _origin_terms() -> tuple[tuple[tuple[int, float], ...], ...]:
+    """hxx, hxy, hyy at the origin as ((moment index, coefficient), ...):
+    linear in the moments (:func:`kinsym.fourbar.kernels.origin_hessian_terms`)."""
+    out = []
+    for P in origin_hessian_terms():
+        if any(sum(k) != 1 for k in P):
+            return ()
+        out.append(tuple((k.index(1), float(c)) for k, c in P.items()))
+    return tuple(out)
+
+
 def _origin_simple(M: np.ndarray) -> bool:
     """:func:`certify.origin_simple`, decided in float64 where the Hessian's
-    determinant at the origin is clear of its rounding (it is linear in the
-    moments, with small integer coefficients), else exactly."""
-    h, a = [], []
-    for P in origin_hessian_terms():
-        terms = [c * math.prod(float(M[j]) ** e for j, e in enumerate(k) if e)
-                 for k, c in P.items()]
-        h.append(math.fsum(terms))  # correctly rounded
-        a.append(sum(abs(t) for t in terms))
-    if all(map(math.isfinite, h + a)):
+    determinant at the origin is clear of its rounding, else exactly."""
+    rows = _origin_terms()
+    if rows:
         u = 2.0**-53
-        e = [u * (abs(v) + 4 * w) for v, w in zip(h, a, strict=True)]  # each term
-        # rounds once (integer times a float, at most one product)
+        h, e = [], []
+        for row in rows:
+            terms = [c * float(M[j]) for j, c in row]  # one rounding each
+            v = math.fsum(terms)  # correctly rounded
+            h.append(v)
+            e.append(u * (abs(v) + 2 * sum(abs(t) for t in terms)))
         det = h[0] * h[2] - h[1] * h[1]
         bound = (abs(h[0]) * e[2] + abs(h[2]) * e[0] + e[0] * e[2]
                  + 2 * abs(h[1]) * e[1] + e[1] * e[1]
                  + 4 * u * (abs(h[0] * h[2]) + h[1] * h[1])) * 1.01
-        if abs(det) > bound:
+        if math.isfinite(bound) and abs(det) > bound:
             return True
     return certify.origin_simple(M)
 
