@@ -28,7 +28,7 @@ $(STAMP): pyproject.toml constraints.txt setup.py
 $(EXT): $(STAMP) $(wildcard kinsym/fourbar/_c*.c)
 	for c in $(filter %.c,$^); do m=$$(basename $$c .c); \
 	    test -n "$$(find kinsym/fourbar -name "$$m*.so" -newer $$c)" || \
-	    { $(PY) -m pip install --quiet --no-deps -e . && break; }; done
+	    { $(PY) -m pip install --quiet --no-deps -e . || exit 1; break; }; done
 	touch $(EXT)
 
 test: $(STAMP) $(EXT)
