@@ -8,8 +8,8 @@ from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
 
 # results must not depend on the CPU: no FMA contraction, no fast-math, no
-# -march=native
-GCC_FLAGS = ["-O2", "-ffp-contract=off", "-fno-fast-math", "-std=c99"]
+# -march=native (-O3 vectorizes independent lanes only: no reassociation)
+GCC_FLAGS = ["-O3", "-ffp-contract=off", "-fno-fast-math", "-std=c99"]
 
 
 class BuildExt(build_ext):

@@ -1255,7 +1255,8 @@ static void data_term(Scratch *s, const double *Ms, int e, const double *Mlo,
 {
     const Py_ssize_t n = s->n, B = s->blk;
     const double u = U_;
-    double G[90], Gp[90], Gu[90], S[9][4][4], Sp[9][4][4], Ml[10], Gl[90];
+    /* St[a][b][k]: _sym's S_k[a, b], k last (see the loop over points) */
+    double G[90], Gp[90], Gu[90], St[4][4][9], Spt[4][4][9], Ml[10], Gl[90];
     double first[9] = {0}, quad[10] = {0}, common[9][5], common_err[9][5];
     double theta[5] = {COMMON1_0, COMMON1_1, COMMON1_2, COMMON1_3, COMMON2};
     double back, sc, gd, up, sigma[10], lo[10], box[10], t[10];
@@ -1271,9 +1272,9 @@ static void data_term(Scratch *s, const double *Ms, int e, const double *Mlo,
     for (k = 0; k < 9; k++)
         for (m = 0; m < 10; m++) {
             double two = PAIR_A[m] == PAIR_B[m] ? 2 : 1;
-            S[k][PAIR_A[m]][PAIR_B[m]] = S[k][PAIR_B[m]][PAIR_A[m]]
+            St[PAIR_A[m]][PAIR_B[m]][k] = St[PAIR_B[m]][PAIR_A[m]][k]
                 = G[k * 10 + m] * two;
-            Sp[k][PAIR_A[m]][PAIR_B[m]] = Sp[k][PAIR_B[m]][PAIR_A[m]]
+            Spt[PAIR_A[m]][PAIR_B[m]][k] = Spt[PAIR_B[m]][PAIR_A[m]][k]
                 = Gp[k * 10 + m] * two;
         }
     blocks = (int)((n + POINTS - 1) / POINTS);
@@ -1285,7 +1286,10 @@ static void data_term(Scratch *s, const double *Ms, int e, const double *Mlo,
     for (i0 = 0; i0 < n; i0 += POINTS) {
         Py_ssize_t P = n - i0 < POINTS ? n - i0 : POINTS;
         for (i = 0; i < P; i++) {
+            /* every k at once (the same operations in the same order for
+               each k: a loop the compiler may vectorize) */
             double W[4], Wa[4], J1[4], J2[4], q[4];
+            double g1[9], g2[9], g1p[9], g2p[9], hq[9];
             for (a = 0; a < 4; a++) {
                 W[a] = s->W[a * n + i0 + i] * sc;
                 Wa[a] = fabs(W[a]);
@@ -1293,26 +1297,33 @@ static void data_term(Scratch *s, const double *Ms, int e, const double *Mlo,
                 J2[a] = s->J2[a * n + i0 + i] * sc;
                 q[a] = s->q[a * n + i0 + i] * sc;
             }
-            for (k = 0; k < 9; k++) {
-                double g1 = 0.0, g2 = 0.0, g1p = 0.0, g2p = 0.0, hq = 0.0;
-                for (a = 0; a < 4; a++) {
-                    double h = 0.0 + S[k][a][0] * W[0];
-                    double hp = 0.0 + Sp[k][a][0] * Wa[0];
-                    for (bb = 1; bb < 4; bb++) {
-                        h = h + S[k][a][bb] * W[bb];
-                        hp = hp + Sp[k][a][bb] * Wa[bb];
-                    }
-                    g1 = g1 + h * J1[a];
-                    g2 = g2 + h * J2[a];
-                    g1p = g1p + hp * fabs(J1[a]);
-                    g2p = g2p + hp * fabs(J2[a]);
-                    hq = hq + (fabs(h) + GR_GTOT * hp) * q[a];
+            for (k = 0; k < 9; k++)
+                g1[k] = g2[k] = g1p[k] = g2p[k] = hq[k] = 0.0;
+            for (a = 0; a < 4; a++) {
+                double h[9], hp[9], aj1 = fabs(J1[a]), aj2 = fabs(J2[a]);
+                for (k = 0; k < 9; k++) {
+                    h[k] = 0.0 + St[a][0][k] * W[0];
+                    hp[k] = 0.0 + Spt[a][0][k] * Wa[0];
                 }
-                s->g1[k * B + i] = g1;
-                s->g2[k * B + i] = g2;
-                s->g1p[k * B + i] = g1p;
-                s->g2p[k * B + i] = g2p;
-                s->hq[k * B + i] = hq;
+                for (bb = 1; bb < 4; bb++)
+                    for (k = 0; k < 9; k++) {
+                        h[k] = h[k] + St[a][bb][k] * W[bb];
+                        hp[k] = hp[k] + Spt[a][bb][k] * Wa[bb];
+                    }
+                for (k = 0; k < 9; k++) {
+                    g1[k] = g1[k] + h[k] * J1[a];
+                    g2[k] = g2[k] + h[k] * J2[a];
+                    g1p[k] = g1p[k] + hp[k] * aj1;
+                    g2p[k] = g2p[k] + hp[k] * aj2;
+                    hq[k] = hq[k] + (fabs(h[k]) + GR_GTOT * hp[k]) * q[a];
+                }
+            }
+            for (k = 0; k < 9; k++) {
+                s->g1[k * B + i] = g1[k];
+                s->g2[k * B + i] = g2[k];
+                s->g1p[k * B + i] = g1p[k];
+                s->g2p[k * B + i] = g2p[k];
+                s->hq[k * B + i] = hq[k];
             }
         }
         for (k = 0; k < 9; k++) {
