@@ -12,6 +12,12 @@ A case the float64 stages cannot decide (discs that overlap, a residual, a
 count or a kind in doubt) reruns the whole pipeline from the data on the
 high-precision route (:mod:`.precise`), and says why.
 
+Where the C extension ``kinsym.fourbar._cengine`` is built (generated from
+the derivation by ``scripts/gen_ckernels.py``), the float64 stages run in it
+per case, with the same constants, arithmetic and escalation decisions; the
+numpy stages here are the reference and the fallback (KINSYM_NO_COMPILED=1),
+and the discs' Python tiers take the cases whose compiled discs meet.
+
 ``synthesize`` calls it with one case, ``synthesize_batch`` with many. No
 stage reads or writes a global precision (FLINT's process-wide
 ``flint.ctx.prec``, mpmath's ``mpmath.mp``): precision is an argument or a
