@@ -11,26 +11,36 @@ import numpy as np
 
 from kinsym.errors import NumericalError
 from kinsym.fourbar import certify
+from kinsym.fourbar.engine import data as data_stage
+from kinsym.fourbar.engine import octic as octic_stage
+from kinsym.fourbar.engine import polish as polish_stage
 from kinsym.fourbar.engine.data import float_data
-from kinsym.fourbar.engine.kind import KIND_DOUBT, float_kinds, relative_residual
+from kinsym.fourbar.engine.kind import (
+    KIND_DOUBT,
+    POINT_TOL,
+    float_kinds,
+    forward_error,
+    relative_residual,
+)
 from kinsym.fourbar.engine.links import point_links
 from kinsym.fourbar.engine.moments import design_error, float_moments
-from kinsym.fourbar.engine.octic import float_octic
+from kinsym.fourbar.engine.octic import Octic, float_octic
 from kinsym.fourbar.engine.polish import distinct_y, polish
 from kinsym.fourbar.engine.precise import solve_mp
 from kinsym.fourbar.engine.results import Points, Solution
-from kinsym.fourbar.engine.roots import disc_certificate, float_roots
+from kinsym.fourbar.engine.roots import Roots, disc_certificate, float_roots
 from kinsym.fourbar.engine.structural import N_EVAL, structural_all, structural_optimum
 from kinsym.fourbar.engine.xcubic import x_candidates
+from kinsym.fourbar.structural import compiled
 
 __all__ = ["solve", "ESCALATION", "ESCALATION_DIGITS", "DISCS", "RESIDUAL",
-           "COUNT", "KIND", "FLOAT_REL_TOL", "points_of_moments"]
+           "COUNT", "KIND", "CONDITION", "FLOAT_REL_TOL", "points_of_moments"]
 
 ESCALATION_DIGITS = 30
 FLOAT_REL_TOL = 1e-8  # float64 points above this relative residual: escalate
 
 # why a case left float64 (bit flags)
-DISCS, RESIDUAL, COUNT, KIND = 1, 2, 4, 8
+DISCS, RESIDUAL, COUNT, KIND, CONDITION = 1, 2, 4, 8, 16
 ESCALATION = {
     DISCS: "the octic's inclusion discs overlap within the data's rounding (a "
     "near-double root, a near-singular data set or a tiny rho)",
@@ -38,7 +48,23 @@ ESCALATION = {
     COUNT: "float64 polished fewer distinct points than the proven real roots",
     KIND: f"a Hessian eigenvalue below {KIND_DOUBT:g} of the size of its terms "
     "left the kind in doubt",
+    CONDITION: "a float64 point's forward error estimate (the gradient's noise "
+    "from the moments' rounding over the Hessian's smaller eigenvalue) exceeded "
+    f"{POINT_TOL:g} of its size",
 }
+
+
+# the compiled kernel is these reference functions' arithmetic: where one of
+# them has been replaced (an instrumented run), the numpy stages run instead
+_REFERENCE = {(certify, "disc_roots"): certify.disc_roots,
+              (certify, "octic_with_bound"): certify.octic_with_bound,
+              (octic_stage, "data_term"): octic_stage.data_term,
+              (data_stage, "data_errors"): data_stage.data_errors,
+              (polish_stage, "newton"): polish_stage.newton}
+
+
+def _reference_intact() -> bool:
+    return all(getattr(m, name) is f for (m, name), f in _REFERENCE.items())
 
 
 class _Float(NamedTuple):
@@ -51,11 +77,58 @@ class _Float(NamedTuple):
     disc_radius: np.ndarray
     n_complex: np.ndarray
     n_distinct: np.ndarray
+    octic_err: np.ndarray  # (9, c) >= |octic - that of the exact data|
 
 
 def _solve_float(rho, lo, hi, n: int) -> _Float:
     """The float64 stages: data -> moments -> octic -> roots -> x -> polish
-    -> kind and z, and why a case cannot be decided here (ESCALATION)."""
+    -> kind and z, and why a case cannot be decided here (ESCALATION): the
+    compiled kernel (``kinsym.fourbar._cengine``, generated from the
+    derivation) where it is built, else the numpy reference stages."""
+    mod = compiled("_cengine")
+    if mod is None or not _reference_intact():
+        return _solve_float_numpy(rho, lo, hi, n)
+    return _solve_float_compiled(mod, rho, lo, hi, n)
+
+
+def _solve_float_compiled(mod, rho, lo, hi, n: int) -> _Float:
+    """:func:`_solve_float_numpy`'s stages, the same arithmetic per case in
+    C (data, moments, the octic and its bound; then x, Newton, kind, z),
+    the roots' proof between them by the same discs and tiers
+    (:func:`float_roots`)."""
+    c = rho.size
+    M, Mlo, sig, box = (np.empty((c, 10)) for _ in range(4))
+    r, err, shift = (np.empty((c, 9)) for _ in range(3))
+    W = np.empty((c, 4, n))
+    ys, rad, cnt = np.empty((c, 8)), np.empty((c, 8)), np.empty((c, 3))
+    rho, lo, hi = (np.ascontiguousarray(v, dtype=float) for v in (rho, lo, hi))
+    mod.front(c, n, rho, lo, hi, M, Mlo, sig, box, r, err, shift, W, ys, rad, cnt)
+    roots = Roots(ys, rad, cnt[:, 0].astype(int), cnt[:, 1].astype(int),
+                  cnt[:, 2] != 0)
+    todo = np.flatnonzero(~roots.proven)
+    if todo.size:  # the discs around other centres, then the tiers
+        sub = float_roots(Octic(r.T[:, todo], err.T[:, todo], shift.T[:, todo]),
+                          M.T[:, todo])
+        for dst, src in zip(roots, sub, strict=True):
+            dst[todo] = src
+    pts = np.empty((24 * c, 9))
+    per = np.empty((c, 2))
+    k = mod.back(c, n, FLOAT_REL_TOL, POINT_TOL, M, box,
+                 np.ascontiguousarray(roots.y, dtype=float),
+                 roots.n_real.astype(float), roots.proven.astype(float), W, pts, per)
+    pts = pts[:k]
+    proven = roots.proven
+    esc = np.where(proven, 0, DISCS) | per[:, 1].astype(int)
+    points = Points(case=pts[:, 0].astype(int), x=pts[:, 1].copy(),
+                    y=pts[:, 2].copy(), residual=pts[:, 3].copy(), z=pts[:, 4].copy(),
+                    kind=pts[:, 5].astype(int), ev_lo=pts[:, 6].copy(),
+                    ev_hi=pts[:, 7].copy(), ill=np.zeros(k, bool))
+    return _Float(points, roots.n_real, esc, r.T, M.T, roots.y, roots.radius,
+                  roots.n_complex, per[:, 0].astype(int), err.T)
+
+
+def _solve_float_numpy(rho, lo, hi, n: int) -> _Float:
+    """The numpy reference stages (KINSYM_NO_COMPILED=1, or no extension)."""
     c = rho.size
     data = float_data(rho, lo, hi, n)
     mom = float_moments(data)
@@ -75,10 +148,12 @@ def _solve_float(rho, lo, hi, n: int) -> _Float:
     n_dist = distinct_y(pc, py, c, pol.tol)
     esc |= np.where(proven & (n_dist != roots.n_real), COUNT, 0)
     esc |= np.where(np.bincount(pc, weights=kinds.doubt, minlength=c) > 0, KIND, 0)
+    loose = ~(forward_error(px, py, Mk, kinds.ev_lo, kinds.ev_hi) <= POINT_TOL)
+    esc |= np.where(np.bincount(pc, weights=loose, minlength=c) > 0, CONDITION, 0)
     pts = Points(case=pc, x=px, y=py, residual=res, z=z, kind=kinds.kind,
                  ev_lo=kinds.ev_lo, ev_hi=kinds.ev_hi, ill=np.zeros(pc.size, bool))
     return _Float(pts, roots.n_real, esc, octic.r, M, roots.y, roots.radius,
-                  roots.n_complex, n_dist)
+                  roots.n_complex, n_dist, octic.err)
 
 
 def solve(rho, lo, hi, n: int, digits: int | None = None, *,
@@ -100,10 +175,12 @@ def solve(rho, lo, hi, n: int, digits: int | None = None, *,
     n_real, n_cx = np.zeros(c, dtype=int), np.zeros(c, dtype=int)
     n_dist, esc = np.zeros(c, dtype=int), np.zeros(c, dtype=int)
     octic, moms = np.zeros((c, 9)), np.zeros((c, 10))
+    octic_err = np.full((c, 9), np.inf)
     parts = []
     if digits is None:
         f = _solve_float(rho, lo, hi, n)
         n_real, esc, n_dist, n_cx = f.n_real, f.escalated, f.n_distinct, f.n_complex
+        octic_err = f.octic_err.T
         octic, moms, dy, drad = f.octic.T.copy(), f.moments.T.copy(), f.disc_y, \
             f.disc_radius
         todo = np.flatnonzero(esc)
@@ -141,7 +218,8 @@ def solve(rho, lo, hi, n: int, digits: int | None = None, *,
     dy[todo], drad[todo] = np.inf, np.inf
     if certificates:
         for i in np.flatnonzero(~failed & (route == 0)):
-            certs[int(i)] = disc_certificate(dy[i], drad[i], int(n_cx[i]), moms[i])
+            certs[int(i)] = disc_certificate(dy[i], drad[i], int(n_cx[i]), moms[i],
+                                             octic[i, 8], octic_err[i, 8])
     pts = Points.cat(parts)
     lk = point_links(pts.x, pts.y)
     tail = structural_all if structural == "all" else structural_optimum
