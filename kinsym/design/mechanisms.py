@@ -40,7 +40,8 @@ from kinsym.errors import InputError
 __all__ = ["MECHANISMS", "TRAPEZOID_BETA_DEG", "ERROR_DEFINITION",
            "TRANSMISSION_DEFINITION", "HardpointDesign", "design_trapezoid",
            "design_rack", "parse_box", "rack_box", "joint_positions",
-           "comparison_rows", "MECHANISM_NAMES"]
+           "comparison_rows", "MECHANISM_NAMES", "error_curve",
+           "tolerance_study"]
 
 MECHANISMS = ("focal-sixbar", "trapezoid", "rack-and-pinion")
 MECHANISM_NAMES = {"focal-sixbar": "focal six-bar (Sec. 3)",
@@ -112,6 +113,7 @@ class HardpointDesign:
     extra: dict[str, Any] = field(default_factory=dict)
     source: Any = field(default=None, repr=False)
     notes: list[str] = field(default_factory=list)
+    target_fn: Any = field(default=None, repr=False)  # outer(inner), rad
 
     @property
     def buildable(self) -> bool:
@@ -126,6 +128,7 @@ class HardpointDesign:
                   {"check": "packaging box", "ok": True,
                    "value": "inside the box (a constraint of the optimum)"}]
         return {"buildable": ok,
+                "mu_min_deg": self.mu_min_limit_deg,
                 "reason": "" if ok else f"transmission angle {mu:.2f} deg < "
                 f"--mu-min {self.mu_min_limit_deg:g} deg; to change: a smaller "
                 "--mu-min, a wider box or a smaller --max-inner",
@@ -246,7 +249,8 @@ def design_trapezoid(wheelbase: float, track: float, max_inner_deg: float, *,
                          {"tie_rod": tie, "arm": arm},
                          {"arm": list(box.arm),
                           "beta_deg": list(TRAPEZOID_BETA_DEG)},
-                         {"beta_deg": beta_deg, "a2_t": a2}, cert)
+                         {"beta_deg": beta_deg, "a2_t": a2}, cert,
+                         target_fn=_target_fn(None, wheelbase, track)[1])
     # the left turn at both arms; the right turn is its mirror image
     mx = math.radians(max_inner_deg)
     hd.min_transmission_angle_deg = 90.0 - _peak(
@@ -308,7 +312,7 @@ def design_rack(wheelbase: float, track: float, max_inner_deg: float, *,
     from kinsym.rack import rack_and_pinion
 
     box = rack_box() if box is None else box
-    fn, _ = _target_fn(target, wheelbase, track)
+    fn, full = _target_fn(target, wheelbase, track)
     r = rack_and_pinion(track, wheelbase, max_inner_deg=max_inner_deg,
                         mu_min_deg=mu_min_deg, box=box, target=fn)
     hp = {k: [float(v) for v in p] for k, p in r.hardpoints_m.items()}
@@ -323,7 +327,7 @@ def design_rack(wheelbase: float, track: float, max_inner_deg: float, *,
         {"rack_stroke": float(r.rack_stroke_m), "tie_rod": float(r.tie_rod_m),
          "arm": arm},
         {"arm": list(box.arm), "offset": list(box.offset),
-         "joint": list(box.joint)}, extra, r)
+         "joint": list(box.joint)}, extra, r, target_fn=full)
 
 
 def _rot(p, k, ang):
@@ -371,6 +375,47 @@ def joint_positions(hd: HardpointDesign, inner_deg, turn: str = "left"
             out[k] = hp[k] + np.stack([shift, np.zeros_like(shift)], axis=-1)
     out["delta_L"], out["delta_R"] = np.degrees(dL), np.degrees(dR)
     return out
+
+
+def error_curve(hd: HardpointDesign, n: int = 181) -> dict[str, np.ndarray]:
+    """The steering error (deg) over inner angles 0..max (deg) of the left
+    turn and of the right turn, from the kernels that stated the design."""
+    di = np.radians(np.linspace(0.0, hd.max_inner_deg, n))
+    want = hd.target_fn(di)
+    if hd.mechanism == "rack-and-pinion":
+        from kinsym.rack import simulate
+
+        m = simulate(hd.source.design, di, want)
+        # a right turn's angles are negative: its outer magnitude minus the
+        # target's is -(outer_right + target)
+        left, right = m.error_left, -m.error_right
+    else:
+        js = joint_positions(hd, np.degrees(di), "left")
+        left = np.radians(js["delta_R"]) - want
+        right = left  # the mirror image of the left turn
+    return {"inner_deg": np.degrees(di), "left_turn_deg": np.degrees(left),
+            "right_turn_deg": np.degrees(right)}
+
+
+def tolerance_study(hd: HardpointDesign, tolerance: str, *,
+                    toe_set: bool = False, samples: int = 20_000, seed: int = 0):
+    """The Monte Carlo of :mod:`kinsym.tolerance` for a trapezoid (a
+    :class:`kinsym.tolerance.ToleranceStudy`). Raises InputError naming a
+    mechanism kinsym.tolerance does not model."""
+    from kinsym.tolerance import monte_carlo, spec_for, trapezoid_from_point
+
+    if hd.mechanism != "trapezoid":
+        raise InputError(f"--tolerance with --mechanism {hd.mechanism} is not "
+                         "supported (kinsym.tolerance does not model it); "
+                         "allowed: --mechanism focal-sixbar or trapezoid")
+    ex = hd.extra
+    cp = SimpleNamespace(a1=1.0, a2=ex["a2_t"], a3=ex["a3_t"], a4=ex["a2_t"],
+                         beta_deg=ex["beta_deg"])
+    lo = -hd.max_inner_deg
+    mech = trapezoid_from_point(cp, hd.track_m, hd.wheelbase_m,
+                                (lo, ex["phi1_range_deg"][1]), "trapezoid")
+    return monte_carlo(mech, spec_for(mech, tolerance), toe_set=toe_set,
+                       samples=samples, seed=seed)
 
 
 def comparison_rows(design=None, trapezoid: HardpointDesign | None = None,

@@ -72,7 +72,8 @@ from kinsym.spherical import synthesize as spherical_synthesize
 __all__ = ["VehicleDesign", "Candidate", "DesignRefusal", "design_vehicle",
            "phi1_range_deg", "rules", "BALANCE_MAX", "REDUCTION", "RULES",
            "MAX_INNER_RANGE", "ROOTS", "STAGES", "DRIVE_ERROR_LIMIT_DEG",
-           "N_RANGE", "RHO_RANGE", "LENGTH_RANGE_M", "check_rho"]
+           "N_RANGE", "RHO_RANGE", "LENGTH_RANGE_M", "check_rho",
+           "check_vehicle"]
 
 BALANCE_MAX = 5.0  # longest / shortest link of the built mechanism
 REDUCTION = 2.0  # N of the N:1 drive (Sec. 1)
@@ -267,6 +268,13 @@ def _in_unit(check, unit: str):
 
 _length = _in_unit(partial(check_interval, closed=True), "metres")
 _angle = _in_unit(check_interval, "degrees")
+
+
+def check_vehicle(wheelbase: float, track: float, max_inner_deg: float,
+                  n: int = 40) -> tuple[float, float, float, int]:
+    """The vehicle inputs of :func:`design_vehicle`, checked (every problem in
+    one InputError naming the parameter, its value, the range and the unit)."""
+    return _check(wheelbase, track, max_inner_deg, n)
 
 
 def _check(wheelbase, track, max_inner_deg, n):

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +19,11 @@ from kinsym.fmt import fixed
 from kinsym.markdown_table import table
 
 __all__ = ["write_design", "markdown", "text_summary", "write_joints_csv",
-           "write_dxf", "FILES", "CSV_STEPS"]
+           "write_dxf", "FILES", "CSV_STEPS", "HARDPOINT_FILES",
+           "hardpoint_markdown", "hardpoint_text", "comparison_lines",
+           "write_hardpoint_dxf", "write_hardpoint_files",
+           "write_hardpoint_design", "tolerance_lines", "certificate_lines",
+           "tolerance_text"]
 
 FILES = ("design.md", "design.json", "joints.csv", "design.png", "design.svg",
          "design.gif")
@@ -305,10 +310,15 @@ def write_dxf(d: VehicleDesign, path: str | Path) -> Path:
 
 
 def write_design(d: VehicleDesign, out_dir: str | Path, progress=None,
-                 dxf: bool = False) -> list[Path]:
+                 dxf: bool = False, *, extra_md: list[str] | None = None,
+                 extra_json: dict | None = None, more=None) -> list[Path]:
     """Write FILES into ``out_dir`` all or nothing (:mod:`kinsym.export`:
     a temporary folder beside it, renamed into place once every file is
     complete); return their final paths.
+
+    ``extra_md`` lines are appended to design.md, ``extra_json`` merged into
+    design.json, and ``more(folder)`` writes further files into the same
+    temporary folder and returns their names.
 
     Raises InputError for an ``out_dir`` that cannot be a folder and
     OutputWriteError (``out_dir`` left as it was) when a write fails.
@@ -322,8 +332,12 @@ def write_design(d: VehicleDesign, out_dir: str | Path, progress=None,
     with atomic_folder(out) as tmp:
         paths = [tmp / f for f in FILES]
         step("writing design.md, design.json, joints.csv")
-        paths[0].write_text(markdown(d))
-        paths[1].write_text(json.dumps(d.to_dict(), indent=2))
+        md = markdown(d)
+        if extra_md:
+            md += "\n" + "\n".join(extra_md).rstrip("\n") + "\n"
+        paths[0].write_text(md)
+        paths[1].write_text(json.dumps({**d.to_dict(), **(extra_json or {})},
+                                       indent=2))
         write_joints_csv(d, paths[2])
         step("drawing design.png and design.svg")
         fig, _axes = plot_design(d, name=None)
@@ -343,4 +357,274 @@ def write_design(d: VehicleDesign, out_dir: str | Path, progress=None,
         if dxf:
             write_dxf(d, tmp / "design.dxf")
             names.append("design.dxf")
+        if more is not None:
+            names += more(tmp)
     return [out / f for f in names]
+
+
+# -- the trapezoid and the rack-and-pinion ------------------------------------
+
+HARDPOINT_FILES = ("design.md", "design.json", "design.png")
+
+
+def _mm(p) -> str:
+    return f"{p[0] * 1000:.1f}, {p[1] * 1000:.1f}"
+
+
+def hardpoint_markdown(hd, extra: list[str] | None = None,
+                       title: bool = True) -> str:
+    """The one-page summary of a trapezoid or rack-and-pinion
+    (:class:`kinsym.design.mechanisms.HardpointDesign`)."""
+    from kinsym.design.mechanisms import (
+        ERROR_DEFINITION,
+        MECHANISM_NAMES,
+        TRANSMISSION_DEFINITION,
+    )
+
+    d = hd.to_dict()
+    stem = hd.mechanism if not title else "design"
+    L = ([f"# Steering design: {MECHANISM_NAMES[hd.mechanism]}, wheelbase "
+          f"{hd.wheelbase_m:g} m, track {hd.track_m:g} m, max inner "
+          f"{hd.max_inner_deg:g} deg", ""] if title else
+         [f"## {MECHANISM_NAMES[hd.mechanism]}", ""])
+    L += [f"![{hd.mechanism}]({stem}.png)", ""]
+    v = d["buildability"]
+    head = ("**Buildable.**" if v["buildable"] else
+            f"**NOT BUILDABLE**: {v['reason']}")
+    L += [head, ""]
+    L += table(("check", "verdict", "value"),
+               [(c["check"], "ok" if c["ok"] else "FAILS", c["value"])
+                for c in v["checks"]])
+    L += ["", f"**Maximum steering error: {fixed(hd.max_error_deg, 4)} deg** "
+          f"({ERROR_DEFINITION}).", "",
+          f"Least transmission angle: {fixed(hd.min_transmission_angle_deg, 2)} "
+          f"deg ({TRANSMISSION_DEFINITION}; limit "
+          f"{fixed(hd.mu_min_limit_deg, 1)} deg).", "",
+          "Hardpoints straight ahead (mm; x lateral, positive right; y "
+          "forward; kingpins at (-t/2, 0) and (t/2, 0)):", ""]
+    L += table(("point", "x, y (mm)"), [(k, _mm(p))
+                                        for k, p in hd.hardpoints_m.items()])
+    L += ["", *table(("length", "mm"), [(k.replace("_", " "), f"{v * 1000:.1f}")
+                                        for k, v in hd.lengths_m.items()]), ""]
+    L += ["Packaging box (units of the kingpin track t): "
+          + "; ".join(f"{k} [{lo:g}, {hi:g}]" for k, (lo, hi) in hd.box.items())
+          + ".", ""]
+    ex = d
+    if hd.mechanism == "trapezoid":
+        L += [f"Design: beta = {fixed(ex['beta_deg'], 4)} deg, a2 = "
+              f"{fixed(ex['a2_t'], 5)} t, a3 = {fixed(ex['a3_t'], 5)} t (Sec. 2, "
+              f"a1 = t); {ex['design_rule']}. Sec. 2 structural error over that "
+              f"range at most {fixed(ex['structural_max_deg'], 4)} deg.", ""]
+    else:
+        L += ["Every local optimum found in the box (best first):", ""]
+        L += table(("#", "max error (deg)", "mu_min (deg)", "seed"),
+                   [(i, fixed(o["max_error_deg"], 4),
+                     fixed(o["min_transmission_angle_deg"], 2), o["seed"])
+                    for i, o in enumerate(ex["local_optima"])])
+        fam = ex["cognate_family_p"]
+        L += ["", f"Least-squares critical points: {ex['critical_points']}. "
+              + ("Cognate family in the box (steers identically): p in "
+                 f"[{fixed(fam[0], 4)}, {fixed(fam[1], 4)}] t." if fam else
+                 "No cognate family member other than the optimum fits the box."),
+              ""]
+    L += ["Rules:", ""] + [f"- {r}" for r in v["rules"]]
+    L += [f"- note: {n}" for n in hd.notes]
+    L += ["", *(extra or [])]
+    return "\n".join(L).rstrip("\n") + "\n"
+
+
+def hardpoint_text(hd) -> str:
+    """A few lines for the terminal."""
+    from kinsym.design.mechanisms import MECHANISM_NAMES
+
+    v = hd.buildability()
+    L = [f"mechanism: {MECHANISM_NAMES[hd.mechanism]}",
+         "buildable: yes" if v["buildable"] else
+         f"buildable: NO (written anyway): {v['reason']}",
+         f"max steering error {fixed(hd.max_error_deg, 4)} deg (outer - target "
+         f"outer at the same inner angle, inner 0..{hd.max_inner_deg:g} deg, "
+         "both turns)",
+         f"least transmission angle {fixed(hd.min_transmission_angle_deg, 2)} deg "
+         f"(limit {fixed(hd.mu_min_limit_deg, 1)} deg)",
+         ", ".join(f"{k.replace('_', ' ')} {v * 1000:.1f} mm"
+                   for k, v in hd.lengths_m.items()),
+         "hardpoints straight ahead (mm; x right, y forward): "
+         + "; ".join(f"{k} {_mm(p)}" for k, p in hd.hardpoints_m.items())]
+    if hd.mechanism == "rack-and-pinion":
+        L.append(f"local optima in the box: {len(hd.extra['local_optima'])}")
+    else:
+        L.append(f"design beta = {fixed(hd.extra['beta_deg'], 4)} deg, a2 = "
+                 f"{fixed(hd.extra['a2_t'], 5)} t (Sec. 2, a1 = t)")
+    L += [f"note: {n}" for n in hd.notes]
+    return "\n".join(L)
+
+
+def comparison_lines(rows: list[dict]) -> list[str]:
+    """The mechanisms side by side, as Markdown table lines."""
+    from kinsym.design.mechanisms import ERROR_DEFINITION
+
+    out = table(("mechanism", "max error (deg)", "mu_min (deg)", "buildable",
+                 "stroke / links"),
+                [(r["mechanism"], _num(r.get("max_error_deg"), 4),
+                  _num(r.get("min_transmission_angle_deg"), 2),
+                  "-" if "error" in r else ("yes" if r["buildable"] else "no"),
+                  r.get("error") or r["size"]) for r in rows])
+    return out + ["", f"max error: {ERROR_DEFINITION}; mu_min: the least "
+                  "transmission angle from dead centre over the built loops.", ""]
+
+
+def write_hardpoint_dxf(hd, path: str | Path) -> Path:
+    """A trapezoid or rack-and-pinion as a DXF drawing in mm (ezdxf,
+    kinsym[cad]): LINKS the arms and tie rods straight ahead, GROUND the
+    kingpin line, RACK the rack between its joints, JOINTS a 5 mm circle at
+    every hardpoint, LEFT_LOCK and RIGHT_LOCK the links at the locks, TEXT
+    each link's name and length."""
+    import ezdxf
+
+    from kinsym.design.mechanisms import joint_positions
+
+    doc = ezdxf.new("R2010", setup=True)
+    doc.units = ezdxf.units.MM
+    msp = doc.modelspace()
+    for name, colour in (("LINKS", 5), ("GROUND", 7), ("RACK", 2), ("JOINTS", 1),
+                         ("LEFT_LOCK", 3), ("RIGHT_LOCK", 6), ("TEXT", 7)):
+        doc.layers.add(name, color=colour)
+    rack = "R_L" in hd.hardpoints_m
+    links = [("K_L", "A_L"), ("K_R", "A_R")] + (
+        [("A_L", "R_L"), ("A_R", "R_R")] if rack else [("A_L", "A_R")])
+    mx = hd.max_inner_deg
+    poses = {"LINKS": (joint_positions(hd, [0.0], "left"), 0),
+             "LEFT_LOCK": (joint_positions(hd, [mx], "left"), 0),
+             "RIGHT_LOCK": (joint_positions(hd, [mx], "right"), 0)}
+    for layer, (js, i) in poses.items():
+        def at(k, js=js, i=i):
+            return (float(js[k][i][0]) * 1000.0, float(js[k][i][1]) * 1000.0)
+
+        for u, v in links:
+            msp.add_line(at(u), at(v), dxfattribs={"layer": layer})
+            if layer == "LINKS":
+                (x0, y0), (x1, y1) = at(u), at(v)
+                msp.add_text(f"{u}-{v} = {math.hypot(x1 - x0, y1 - y0):.2f} mm",
+                             height=8.0, dxfattribs={"layer": "TEXT"}
+                             ).set_placement(((x0 + x1) / 2, (y0 + y1) / 2))
+        if rack:
+            msp.add_line(at("R_L"), at("R_R"), dxfattribs={
+                "layer": "RACK" if layer == "LINKS" else layer})
+    js = poses["LINKS"][0]
+    msp.add_line(tuple(js["K_L"][0] * 1000.0), tuple(js["K_R"][0] * 1000.0),
+                 dxfattribs={"layer": "GROUND"})
+    for k in hd.hardpoints_m:
+        msp.add_circle(tuple(js[k][0] * 1000.0), radius=5.0,
+                       dxfattribs={"layer": "JOINTS"})
+    path = Path(path)
+    doc.saveas(path)
+    return path
+
+
+def write_hardpoint_files(hd, folder: Path, stem: str, *, dxf: bool = False,
+                          extra_md: list[str] | None = None,
+                          extra_json: dict | None = None, title: bool = True
+                          ) -> list[str]:
+    """``stem``.md, .json, .png (and .dxf) of one trapezoid or rack into
+    ``folder``; return the names written."""
+    import matplotlib.pyplot as plt
+
+    from kinsym.plotting.design import plot_hardpoint_design
+
+    names = [f"{stem}.md", f"{stem}.json", f"{stem}.png"]
+    md = hardpoint_markdown(hd, extra_md, title=title)
+    if stem != "design":
+        md = md.replace("(design.png)", f"({stem}.png)")
+    (folder / names[0]).write_text(md)
+    (folder / names[1]).write_text(json.dumps(
+        {**hd.to_dict(), **(extra_json or {})}, indent=2, allow_nan=False))
+    fig, _axes = plot_hardpoint_design(hd, name=None)
+    try:
+        fig.savefig(folder / names[2], dpi=100)
+    finally:
+        plt.close(fig)
+    if dxf:
+        write_hardpoint_dxf(hd, folder / f"{stem}.dxf")
+        names.append(f"{stem}.dxf")
+    return names
+
+
+def write_hardpoint_design(hd, out_dir: str | Path, *, dxf: bool = False,
+                           extra_md: list[str] | None = None,
+                           extra_json: dict | None = None) -> list[Path]:
+    """HARDPOINT_FILES (and design.dxf) of a trapezoid or rack into
+    ``out_dir``, all or nothing (:func:`kinsym.export.atomic_folder`)."""
+    out = check_out_dir("out", out_dir)
+    with atomic_folder(out) as tmp:
+        names = write_hardpoint_files(hd, tmp, "design", dxf=dxf,
+                                      extra_md=extra_md, extra_json=extra_json)
+    return [out / f for f in names]
+
+
+def tolerance_lines(block: dict, rows: list[dict]) -> list[str]:
+    """The ``tolerance`` block and the ranked sensitivity table
+    (:func:`kinsym.tolerance.sensitivity_table`) as Markdown lines."""
+    m = block["max_error_deg"]
+    L = ["## Tolerances", "",
+         f"{block['mechanism']}: {block['class']}, {block['mode']}, "
+         f"{block['samples']} seeded Monte Carlo samples. Maximum steering "
+         f"error p50 {fixed(m['p50'], 3)}, p95 {fixed(m['p95'], 3)}, p99 "
+         f"{fixed(m['p99'], 3)}, max {fixed(m['max'], 3)} deg; sd at the widest "
+         f"angle: first order {fixed(block['first_order_sd_deg'], 4)}, Monte "
+         f"Carlo {fixed(block['monte_carlo_sd_deg'], 4)} deg.", "",
+         "Which dimension matters (first-order share of the variance at the "
+         "widest angle):", ""]
+    L += table(("dimension", "partial", "unit", "+- tolerance", "|partial x T| "
+                "(deg)", "share (%)"),
+               [(r["dimension"], fixed(r["partial"], 4), r["unit"],
+                 fixed(r["tolerance"], 3) + (" deg" if r["unit"] == "deg/deg"
+                                             else " mm"),
+                 fixed(r["contribution_deg"], 4),
+                 fixed(r["variance_share_percent"], 1)) for r in rows])
+    return L + [""]
+
+
+def certificate_lines(cert: dict, least_squares: dict | None) -> list[str]:
+    """The certified minimax [L, U] beside the least-squares optimum, as
+    lines (Markdown-safe text)."""
+    box = cert["box"]
+    mu = "" if cert["mu_min_deg"] is None else \
+        f", mu >= {fixed(cert['mu_min_deg'], 1)} deg"
+    L = [f"Certified minimax of the trapezoid (Sec. 2 structural error over "
+         f"phi1 in [{fixed(cert['phi1_range_deg'][0], 4)}, "
+         f"{fixed(cert['phi1_range_deg'][1], 4)}] deg) over beta in "
+         f"[{box['beta_deg'][0]:g}, {box['beta_deg'][1]:g}] deg, a2 in "
+         f"[{box['a2'][0]:g}, {box['a2'][1]:g}] (a1 = 1){mu}: max error in "
+         f"[{cert['lower_deg']:.6f}, {cert['upper_deg']:.6f}] deg "
+         f"({'closed' if cert['closed'] else 'not closed'}; proven), attained "
+         f"by beta = {cert['design']['beta_deg']:.6f} deg, a2 = "
+         f"{cert['design']['a2']:.6f}."]
+    if least_squares is not None and least_squares["max_error_deg"] is not None:
+        ls = least_squares
+        inside = (box["beta_deg"][0] <= ls["beta_deg"] <= box["beta_deg"][1]
+                  and box["a2"][0] <= ls["a2"] <= box["a2"][1])
+        L.append(f"Least-squares optimum (Sec. 2 global minimum of z, beta = "
+                 f"{ls['beta_deg']:.4f} deg, a2 = {ls['a2']:.4f}"
+                 + ("" if inside else "; outside the box: the theoretical "
+                    "four-bar, whose arms the six-bar shortens")
+                 + f"): max error {ls['max_error_deg']:.6f} deg over the same "
+                 "range.")
+    if isinstance(cert.get("proof_log"), str):
+        L.append(f"Proof log: {cert['proof_log']} (kinsym verify-minimax "
+                 f"{cert['proof_log']}).")
+    return L
+
+
+def tolerance_text(block: dict) -> str:
+    """The tolerance block in one line for the terminal (the six-bar's line
+    names no mechanism, as it always has)."""
+    m = block["max_error_deg"]
+    mech = block.get("mechanism", "")
+    of = "" if mech.startswith("focal six-bar") else f" of the {mech}"
+    return (f"tolerance {block['class']}{of} ({block['mode']}, {block['samples']} "
+            "samples): max steering error p50 " + ", p95 ".join(
+                fixed(m[k], 3) for k in ("p50", "p95"))
+            + f", p99 {fixed(m['p99'], 3)}, max {fixed(m['max'], 3)} deg; sd at "
+            f"left wheel {fixed(block['sd_at_left_wheel_deg'], 1)} deg: first "
+            f"order {fixed(block['first_order_sd_deg'], 3)}, Monte Carlo "
+            f"{fixed(block['monte_carlo_sd_deg'], 3)} deg")

@@ -25,7 +25,7 @@ from kinsym.plotting.style import COLORS, finish, house_style, label, new_axes
 __all__ = ["plot_design", "plot_candidate_errors", "plot_ackermann",
            "plot_drawing", "animate_design", "animate_linkage",
            "linkage_animation", "design_animation", "design_animation_manifest",
-           "text_boxes", "overlapping_texts"]
+           "text_boxes", "overlapping_texts", "plot_hardpoint_design"]
 
 _SIX = (("A", "P"), ("P", "F"), ("S", "F"), ("D", "Q"), ("Q", "F"))
 _FOUR = (("A", "B"), ("B", "C"), ("D", "C"))
@@ -421,3 +421,58 @@ def animate_design(design, path, *, frames: int = 24, fps: int = 8,
     """:func:`animate_linkage` of a vehicle design's six-bar over its
     steering range. Returns the path."""
     return design_animation(design, path, frames=frames, fps=fps, dpi=dpi).path
+
+
+def plot_hardpoint_design(hd, name: str | None = None):
+    """Two panels of a trapezoid or rack-and-pinion
+    (:class:`kinsym.design.mechanisms.HardpointDesign`): the linkage straight
+    ahead and at both locks with the tyres (mm; x lateral, y forward), and
+    its steering error over the inner angle on both turns. Returns
+    (fig, axes)."""
+    from kinsym.design.mechanisms import MECHANISM_NAMES, error_curve, joint_positions
+
+    house_style()
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.8))
+    ax = axes[0]
+    rack = "R_L" in hd.hardpoints_m
+    links = [("K_L", "A_L"), ("K_R", "A_R")] + (
+        [("A_L", "R_L"), ("R_L", "R_R"), ("R_R", "A_R")] if rack
+        else [("A_L", "A_R")])
+    mx = hd.max_inner_deg
+    for (turn, inner), colour, lw, text in (
+            (("left", 0.0), COLORS[0], 2.2, "straight ahead"),
+            (("left", mx), COLORS[1], 1.0, f"left lock ({mx:g} deg inner)"),
+            (("right", mx), COLORS[2], 1.0, f"right lock ({mx:g} deg inner)")):
+        js = joint_positions(hd, [inner], turn)
+        z = {k: complex(*(js[k][0] * 1000.0)) for k in hd.hardpoints_m}
+        drawn = _links(ax, z, links, color=colour, lw=lw, marker="o", ms=3)
+        drawn[0].set_label(text)
+        for K, key in (("K_L", "delta_L"), ("K_R", "delta_R")):
+            _wheel(ax, z[K], -float(js[key][0]), 632.0, 205.0, color=colour,
+                   lw=0.6, ls=":")
+    z0 = {k: complex(*(np.asarray(p) * 1000.0)) for k, p in hd.hardpoints_m.items()}
+    for k, p in z0.items():
+        ax.annotate(k.replace("_", ""), (p.real, p.imag), xytext=(4, 4),
+                    textcoords="offset points", fontsize=8)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel(label("x, lateral", "mm"))
+    ax.set_ylabel(label("y, forward", "mm"))
+    ax.set_title(f"{MECHANISM_NAMES[hd.mechanism]}\nleast transmission angle "
+                 f"{fixed(hd.min_transmission_angle_deg, 1)} deg", fontsize=9)
+    ax.legend(fontsize=7, loc="lower center")
+    cur = error_curve(hd)
+    ax = axes[1]
+    ax.plot(cur["inner_deg"], cur["left_turn_deg"], color=COLORS[0],
+            label="left turn")
+    ax.plot(cur["inner_deg"], cur["right_turn_deg"], color=COLORS[3], ls="--",
+            label="right turn")
+    ax.axhline(0, color="0.5", lw=0.8)
+    ax.set_xlabel(label("inner wheel angle", "deg"))
+    ax.set_ylabel(label("steering error", "deg"))
+    ax.set_title(f"outer - target outer at the same inner angle: max "
+                 f"{fixed(hd.max_error_deg, 4)} deg", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.suptitle(f"wheelbase {hd.wheelbase_m:g} m, track {hd.track_m:g} m, max "
+                 f"inner {mx:g} deg")
+    fig.tight_layout()
+    return finish(fig, axes, name)
