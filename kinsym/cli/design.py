@@ -388,7 +388,7 @@ def _run_mechanisms(args, mech: str) -> dict | str:
                 _refuse(hd.buildability()["reason"])
         cert = cert_block = None
         if args.certify_minimax:
-            cert = trap.extra["certificate"]
+            cert = trap.certificate
             if args.minimax_log is not None:
                 cert.write_log(args.minimax_log)
             cert_block = cert.to_dict(proof_log=args.minimax_log)

@@ -114,6 +114,7 @@ class HardpointDesign:
     source: Any = field(default=None, repr=False)
     notes: list[str] = field(default_factory=list)
     target_fn: Any = field(default=None, repr=False)  # outer(inner), rad
+    certificate: Any = field(default=None, repr=False)  # MinimaxCertificate
 
     @property
     def buildable(self) -> bool:
@@ -201,8 +202,8 @@ def design_trapezoid(wheelbase: float, track: float, max_inner_deg: float, *,
     """The minimax trapezoid for the vehicle inside the box's arm limits
     (units of t) with beta in TRAPEZOID_BETA_DEG and the transmission limit.
     With ``certify`` the full certificate (:class:`kinsym.minimax.
-    MinimaxCertificate`) is kept in ``extra['certificate']`` (its design is
-    the one built); otherwise only its incumbent is computed. Only 100 %
+    MinimaxCertificate`) is kept in ``certificate`` (its design is the one
+    built); otherwise only its incumbent is computed. Only 100 %
     Ackermann: the certificate is defined on the steering condition (3a)."""
     from kinsym.design.steering_range import phi1_range_deg
     from kinsym.minimax import certify_minimax, range_bound
@@ -266,7 +267,7 @@ def design_trapezoid(wheelbase: float, track: float, max_inner_deg: float, *,
         "[{:g}, {:g}] deg and the arm limits, with the transmission limit".format(
             *TRAPEZOID_BETA_DEG)})
     if certify:
-        hd.extra["certificate"] = cert
+        hd.certificate = cert
     return hd
 
 
