@@ -90,7 +90,7 @@ def test_rack_hardpoints_resimulated_independently(rack_run):
     assert abs(err - r["max_error_deg"]) <= 1e-4
     assert abs(mu - r["min_transmission_angle_deg"]) <= 1e-4
     assert math.isclose(stroke, r["rack_stroke_m"], rel_tol=1e-6)
-    assert r["min_transmission_angle_deg"] >= MU - 1e-9 and r["buildable"]
+    assert r["min_transmission_angle_deg"] >= MU - M.MU_TOL_DEG and r["buildable"]
 
 
 def test_trapezoid_hardpoints_resimulated_independently(trap_run):
@@ -100,7 +100,7 @@ def test_trapezoid_hardpoints_resimulated_independently(trap_run):
     err, mu, _ = simulate(hp, WB, MI)
     assert abs(err - r["max_error_deg"]) <= 1e-4
     assert abs(mu - r["min_transmission_angle_deg"]) <= 1e-4
-    assert r["min_transmission_angle_deg"] >= MU - 1e-6
+    assert r["min_transmission_angle_deg"] >= MU - M.MU_TOL_DEG
 
 
 @pytest.mark.parametrize("key", ["rack", "trap"])
@@ -183,10 +183,19 @@ def test_trapezoid_tolerance_block_and_sensitivity_table(trap_run):
     assert "share (%)" in head
 
 
-def test_compare_side_by_side(cli, designs):
-    rc, text, err = cli("--compare", "--no-refine", "--json")
+@pytest.fixture(scope="module")
+def all_run(cli, tmp_path_factory):
+    """--compare with the certificate, a tolerance study and every file."""
+    out = tmp_path_factory.mktemp("all")
+    rc, text, err = cli("--compare", "--no-refine", "--json", "--certify-minimax",
+                        "--out", str(out), "--tolerance", "ISO2768-c",
+                        "--tolerance-samples", "200")
     assert rc == 0, err
-    d = json.loads(text)
+    return json.loads(text), out, text
+
+
+def test_compare_side_by_side(all_run):
+    d, _out, text = all_run
     assert d["mechanism"] == "all"
     assert {"focal_sixbar", "trapezoid", "rack_and_pinion"} <= set(d)
     rows = {r["mechanism"]: r for r in d["comparison"]}
@@ -198,6 +207,28 @@ def test_compare_side_by_side(cli, designs):
     assert rows["focal-sixbar"]["max_error_deg"] == six
     assert "rack stroke" in rows["rack-and-pinion"]["size"]
     assert "NaN" not in text
+
+
+def test_compare_files_and_blocks(all_run):
+    d, out, _ = all_run
+    names = {p.rsplit("/", 1)[-1] for p in d["files"]}
+    assert {"design.md", "design.json", "trapezoid.md", "trapezoid.png",
+            "rack-and-pinion.md", "rack-and-pinion.json"} <= names
+    on_disk = json.loads((out / "design.json").read_text())
+    assert on_disk["rack_and_pinion"]["hardpoints_m"] == \
+        d["rack_and_pinion"]["hardpoints_m"]
+    assert on_disk["comparison"] == d["comparison"]
+    md = (out / "design.md").read_text()
+    assert "## The mechanisms side by side" in md and "## Certified minimax" in md
+    # the six-bar's and the trapezoid's tolerance studies, each ranked
+    assert md.count("## Tolerances") == 2 and "| AP (m) |" in md
+    assert d["tolerance"]["mechanism"] == "focal six-bar (built)"
+    assert d["trapezoid_tolerance"]["mechanism"] == "trapezoid (built)"
+    c = d["minimax_certificate"]
+    ls = c["least_squares"]
+    g = d["focal_sixbar"]["candidates"]
+    assert ls["max_error_deg"] is not None and g  # from the six-bar's synthesis
+    assert "(rack-and-pinion.png)" in (out / "rack-and-pinion.md").read_text()
 
 
 def test_compare_text(cli):
@@ -240,3 +271,27 @@ def test_subprocess_refusal_as_users_run_it():
     assert p.returncode == 2 and p.stdout == ""
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and "--rack-offset=0.3 0.2" in lines[0]
+
+
+@pytest.mark.parametrize("name", M.MECHANISMS[1:])
+def test_poses_keep_every_link_length(designs, name):
+    """The drawing's and the DXF's lock poses: arms rigid, tie rods of
+    constant length, the rack a translation, on both turns."""
+    hd = designs[name]
+    hp = hd.hardpoints_m
+    links = [("K_L", "A_L"), ("K_R", "A_R")] + (
+        [("A_L", "R_L"), ("A_R", "R_R"), ("R_L", "R_R")] if "R_L" in hp
+        else [("A_L", "A_R")])
+    for turn in ("left", "right"):
+        js = M.joint_positions(hd, [0.0, MI / 2, MI], turn)
+        for u, v in links:
+            want = math.dist(hp[u], hp[v])
+            for i in range(3):
+                assert math.isclose(math.dist(js[u][i], js[v][i]), want,
+                                    rel_tol=1e-9), (turn, u, v, i)
+        inner = js["delta_L"] if turn == "left" else -js["delta_R"]
+        outer = js["delta_R"] if turn == "left" else -js["delta_L"]
+        assert list(inner) == pytest.approx([0.0, MI / 2, MI])
+        assert 0 < outer[1] < inner[1] and 0 < outer[2] < inner[2]
+        if "R_L" in hp:
+            assert js["R_L"][2][1] == pytest.approx(hp["R_L"][1])

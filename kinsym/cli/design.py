@@ -167,13 +167,9 @@ def _check_mechanism_flags(args, mech: str) -> None:
         raise InputError("--minimax-log given without --certify-minimax; "
                          "allowed: --minimax-log together with --certify-minimax")
     if args.certify_minimax and mech == "rack-and-pinion":
-        import kinsym.minimax as mm
-
-        if not hasattr(mm, "certify_rack_minimax"):
-            raise InputError("--certify-minimax with --mechanism rack-and-pinion "
-                             "is not supported (kinsym.minimax certifies the "
-                             "trapezoid); allowed: --mechanism trapezoid, "
-                             "focal-sixbar or all")
+        raise InputError("--certify-minimax with --mechanism rack-and-pinion is "
+                         "not supported (the certificate is the trapezoid's); "
+                         "allowed: --mechanism trapezoid, focal-sixbar or all")
 
 
 def _run_sixbar(args) -> dict | str:
@@ -268,6 +264,13 @@ def _hardpoint_tolerance(args, hd):
     return block, sensitivity_table(study)
 
 
+def _rack_tolerance() -> bool:
+    """kinsym.tolerance models the rack and pinion."""
+    import kinsym.tolerance as tol
+
+    return hasattr(tol, "rack_mechanism")
+
+
 def _least_squares(args, cert, d=None) -> dict | None:
     """The Sec. 2 least-squares optimum (global minimum of z) and its max
     structural error over the certificate's range."""
@@ -316,12 +319,10 @@ def _run_mechanisms(args, mech: str) -> dict | str:
     cli_block(args)  # the tolerance flags, checked before any work
     if args.tolerance is not None and mech == "rack-and-pinion":
         import kinsym.tolerance as tol
+        from kinsym.design.mechanisms import NO_RACK_TOLERANCE
 
         if not hasattr(tol, "rack_mechanism"):
-            raise InputError("--tolerance with --mechanism rack-and-pinion is not "
-                             "supported (kinsym.tolerance does not model the rack "
-                             "and pinion); allowed: --mechanism focal-sixbar, "
-                             "trapezoid or all")
+            raise InputError(NO_RACK_TOLERANCE)
     writes = args.out is not None
     if args.dxf:
         if not writes:
@@ -396,6 +397,7 @@ def _run_mechanisms(args, mech: str) -> dict | str:
             cert_block["least_squares"] = _least_squares(args, cert, d)
         tol_six = _sixbar_tolerance(args, d) if d is not None else None
         tol_trap = _hardpoint_tolerance(args, trap) if "trapezoid" in want else None
+        tol_rack = _hardpoint_tolerance(args, rack) if _rack_tolerance() else None
         rows = comparison_rows(d, trap if "trapezoid" in want else None, rack)
         for name, why in failed.items():
             rows.append({"mechanism": name, "error": why})
@@ -409,21 +411,21 @@ def _run_mechanisms(args, mech: str) -> dict | str:
                    *X.certificate_lines(cert_block, cert_block["least_squares"]),
                    ""]
             js["minimax_certificate"] = cert_block
-        for t in (tol_six, tol_trap):
-            if t is not None:
-                md += X.tolerance_lines(*t)
-        if tol_six is not None:
-            js["tolerance"] = tol_six[0]
-        elif tol_trap is not None:
-            js["tolerance"] = tol_trap[0]
+        tols = [t for t in (tol_six, tol_trap, tol_rack) if t is not None]
+        for t in tols:
+            md += X.tolerance_lines(*t)
+        if tols:  # the mechanism asked for; the others beside it in 'all'
+            js["tolerance"] = tols[0][0]
         if tol_six is not None and tol_trap is not None:
             js["trapezoid_tolerance"] = tol_trap[0]
+        if tol_rack is not None and len(tols) > 1:
+            js["rack_and_pinion_tolerance"] = tol_rack[0]
         paths = []
         if writes:
             bar.step("writing the files")
             paths = _write(args, mech, d, trap, rack, md, js)
     return _report(args, mech, d, trap if "trapezoid" in want else None, rack,
-                   rows, js, cert_block, paths, (tol_six, tol_trap))
+                   rows, js, cert_block, paths, tols)
 
 
 def _write(args, mech, d, trap, rack, md, js):

@@ -41,7 +41,7 @@ __all__ = ["MECHANISMS", "TRAPEZOID_BETA_DEG", "ERROR_DEFINITION",
            "TRANSMISSION_DEFINITION", "HardpointDesign", "design_trapezoid",
            "design_rack", "parse_box", "rack_box", "joint_positions",
            "comparison_rows", "MECHANISM_NAMES", "error_curve",
-           "tolerance_study"]
+           "tolerance_study", "MU_TOL_DEG", "NO_RACK_TOLERANCE"]
 
 MECHANISMS = ("focal-sixbar", "trapezoid", "rack-and-pinion")
 MECHANISM_NAMES = {"focal-sixbar": "focal six-bar (Sec. 3)",
@@ -57,6 +57,13 @@ TRANSMISSION_DEFINITION = ("angle between tie rod and steering arm at the "
                            "arm's ball joint, folded to min(mu, 180 - mu), "
                            "over the whole travel")
 _REFINE_GRID = 4001
+#: the optimisers hold the transmission limit on a grid of the travel; between
+#: its points the angle may dip below it by this much (deg) and still pass
+MU_TOL_DEG = 0.01
+NO_RACK_TOLERANCE = ("--tolerance with --mechanism rack-and-pinion is not "
+                     "supported (kinsym.tolerance does not model the rack and "
+                     "pinion); allowed: --mechanism focal-sixbar, trapezoid or "
+                     "all")
 
 
 def rack_box(arm=None, offset=None, joint=None):
@@ -118,14 +125,15 @@ class HardpointDesign:
 
     @property
     def buildable(self) -> bool:
-        return self.min_transmission_angle_deg >= self.mu_min_limit_deg - 1e-9
+        return self.min_transmission_angle_deg >= \
+            self.mu_min_limit_deg - MU_TOL_DEG
 
     def buildability(self) -> dict:
         ok = self.buildable
         mu = self.min_transmission_angle_deg
         checks = [{"check": "transmission angle", "ok": ok,
                    "value": f"{mu:.2f} deg from dead centre (limit "
-                   f"{self.mu_min_limit_deg:g} deg)"},
+                   f"{self.mu_min_limit_deg:g} deg, to {MU_TOL_DEG:g} deg)"},
                   {"check": "packaging box", "ok": True,
                    "value": "inside the box (a constraint of the optimum)"}]
         return {"buildable": ok,
@@ -351,8 +359,10 @@ def joint_positions(hd: HardpointDesign, inner_deg, turn: str = "left"
         from kinsym.rack import simulate
 
         m = simulate(hd.source.design, di, np.zeros_like(di))
+        # the rack's travel along +x (units of t) and the outer wheel's
+        # angle as a magnitude (a right turn's angles are negative)
         s = m.s_left if turn == "left" else m.s_right
-        outer = m.outer_left if turn == "left" else m.outer_right
+        outer = m.outer_left if turn == "left" else -m.outer_right
     else:
         from kinsym.minimax.search import errors
 
@@ -370,8 +380,7 @@ def joint_positions(hd: HardpointDesign, inner_deg, turn: str = "left"
            "A_L": _rot(hp["A_L"], hp["K_L"], dL),
            "A_R": _rot(hp["A_R"], hp["K_R"], dR)}
     if s is not None:
-        # the rack's travel (units of t) along +x at a left turn; mirrored
-        shift = t * np.asarray(s, float) * (1.0 if turn == "left" else -1.0)
+        shift = t * np.asarray(s, float)
         for k in ("R_L", "R_R"):
             out[k] = hp[k] + np.stack([shift, np.zeros_like(shift)], axis=-1)
     out["delta_L"], out["delta_R"] = np.degrees(dL), np.degrees(dR)
@@ -400,11 +409,20 @@ def error_curve(hd: HardpointDesign, n: int = 181) -> dict[str, np.ndarray]:
 
 def tolerance_study(hd: HardpointDesign, tolerance: str, *,
                     toe_set: bool = False, samples: int = 20_000, seed: int = 0):
-    """The Monte Carlo of :mod:`kinsym.tolerance` for a trapezoid (a
-    :class:`kinsym.tolerance.ToleranceStudy`). Raises InputError naming a
+    """The Monte Carlo of :mod:`kinsym.tolerance` for a trapezoid, or a rack
+    and pinion where kinsym.tolerance models it (``rack_mechanism``), as a
+    :class:`kinsym.tolerance.ToleranceStudy`. Raises InputError naming a
     mechanism kinsym.tolerance does not model."""
+    import kinsym.tolerance as T
     from kinsym.tolerance import monte_carlo, spec_for, trapezoid_from_point
 
+    if hd.mechanism == "rack-and-pinion":
+        make = getattr(T, "rack_mechanism", None)
+        if make is None:
+            raise InputError(NO_RACK_TOLERANCE)
+        mech = make(hd.source, label="rack and pinion")
+        return monte_carlo(mech, spec_for(mech, tolerance), toe_set=toe_set,
+                           samples=samples, seed=seed)
     if hd.mechanism != "trapezoid":
         raise InputError(f"--tolerance with --mechanism {hd.mechanism} is not "
                          "supported (kinsym.tolerance does not model it); "
