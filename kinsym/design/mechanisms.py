@@ -57,6 +57,7 @@ TRANSMISSION_DEFINITION = ("angle between tie rod and steering arm at the "
                            "arm's ball joint, folded to min(mu, 180 - mu), "
                            "over the whole travel")
 _REFINE_GRID = 4001
+_WIDEN = 4  # widenings of the trapezoid's range to its travel, at most
 #: the optimisers hold the transmission limit on a grid of the travel; between
 #: its points the angle may dip below it by this much (deg) and still pass
 MU_TOL_DEG = 0.01
@@ -228,18 +229,25 @@ def design_trapezoid(wheelbase: float, track: float, max_inner_deg: float, *,
     lo, hi = phi1_range_deg(rho, max_inner_deg)
     kw = {"beta_deg": TRAPEZOID_BETA_DEG, "a2": tuple(box.arm),
           "mu_min_deg": mu_min_deg}
-    cert = certify_minimax(rho, (lo, hi), **kw, max_boxes=1)
     # the travel is inner 0..max on both turns: on the right turn the left
     # wheel goes to where the linkage's own inner angle reaches the maximum,
-    # past hi when the linkage lags; the range is widened to it, so that the
-    # transmission limit holds over the whole travel
-    reach = _right_lock_phi1(cert.beta_deg, cert.a2, rho, max_inner_deg, hi)
-    widen = reach > hi
-    if widen:
-        hi = reach + 0.05
-    if certify or widen:
-        cert = certify_minimax(rho, (lo, hi), **kw,
-                               **({} if certify else {"max_boxes": 1}))
+    # past hi when the linkage lags. The range is widened to the built
+    # design's reach (each widening moves the design a little, so again until
+    # it holds), so that the transmission limit holds over the whole travel
+    for full in (False, True) if certify else (False,):
+        for _ in range(_WIDEN):
+            cert = certify_minimax(rho, (lo, hi), **kw,
+                                   **({} if full else {"max_boxes": 1}))
+            reach = _right_lock_phi1(cert.beta_deg, cert.a2, rho,
+                                     max_inner_deg, hi)
+            covered = reach <= hi
+            if covered:
+                break
+            searched, hi = hi, reach + 0.05
+    hd_note = "" if covered else (
+        f"the design's right-turn travel reaches phi1 = {reach:.4f} deg, past "
+        f"the range searched ({searched:.4f} deg): the transmission limit is "
+        "proven up to there")
     beta_deg, a2 = cert.beta_deg, cert.a2
     _b, a3 = _trapezoid_links(beta_deg, a2)
     cp = SimpleNamespace(a1=1.0, a2=a2, a3=a3, a4=a2, beta_deg=beta_deg)
@@ -259,7 +267,8 @@ def design_trapezoid(wheelbase: float, track: float, max_inner_deg: float, *,
                          {"arm": list(box.arm),
                           "beta_deg": list(TRAPEZOID_BETA_DEG)},
                          {"beta_deg": beta_deg, "a2_t": a2}, cert,
-                         target_fn=_target_fn(None, wheelbase, track)[1])
+                         target_fn=_target_fn(None, wheelbase, track)[1],
+                         notes=[hd_note] if hd_note else [])
     # the left turn at both arms; the right turn is its mirror image
     mx = math.radians(max_inner_deg)
     hd.min_transmission_angle_deg = 90.0 - _peak(
