@@ -17,9 +17,11 @@ from _vector_loop import simulate
 from kinsym.cli import main
 from kinsym.design import mechanisms as M
 
-CAR = ("--wheelbase", "2.6", "--track", "1.2", "--max-inner", "40",
-       "--mu-min", "30")
-WB, TR, MI, MU = 2.6, 1.2, 40.0, 30.0
+# Duditia's specification (track / wheelbase 0.46, inner 40 deg) at mu_min 35,
+# where the trapezoid's transmission limit is active at the end of the travel
+CAR = ("--wheelbase", "3.4783", "--track", "1.6", "--max-inner", "40",
+       "--mu-min", "35")
+WB, TR, MI, MU = 3.4783, 1.6, 40.0, 35.0
 
 
 @pytest.fixture(scope="module")

@@ -275,6 +275,7 @@ def design_trapezoid(wheelbase: float, track: float, max_inner_deg: float, *,
         lambda d: 90.0 - _trapezoid_mu(hd, np.degrees(d)), 0.0, mx)
     _e, _ok, phi2 = errors(np.array([br]), np.array([a2]), rho,
                            np.radians(np.array([lo])))
+    lo, hi = cert.phi1_deg  # the range the design was searched over
     hd.extra.update({
         "a3_t": a3, "phi1_range_deg": [lo, hi],
         "structural_max_deg": cert.upper_deg,
