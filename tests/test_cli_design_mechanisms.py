@@ -258,6 +258,8 @@ def test_compare_text(cli):
     (["--mechanism", "trapezoid", "--minimax-log", "x.json"], "--minimax-log"),
     (["--mechanism", "trapezoid", "--mu-min", "95"], "--mu-min"),
     (["--mechanism", "stroke"], "--mechanism"),
+    (["--mechanism", "all", "--max-inner", "85"],
+     "--max-inner=85.0 is out of range for the rack and pinion"),
 ])
 def test_bad_input_one_line_exit_2(cli, args, needle):
     rc, text, err = cli(*args)

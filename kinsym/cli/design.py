@@ -6,7 +6,9 @@ from kinsym.cli.help import HelpFormatter
 from kinsym.export import check_out_dir
 from kinsym.progress import Progress
 
-__all__ = ["register", "run"]
+__all__ = ["register", "run", "RACK_MAX_INNER_DEG"]
+
+RACK_MAX_INNER_DEG = 80.0  # kinsym.rack.rack_and_pinion's range
 
 
 def register(subparsers) -> None:
@@ -339,6 +341,9 @@ def _run_mechanisms(args, mech: str) -> dict | str:
                        front_overhang_m=args.front_overhang).checked()
     target = parse_target(args.target, wb, tr)
     want = MECHANISMS if mech == "all" else (mech,)
+    if "rack-and-pinion" in want and mi > RACK_MAX_INNER_DEG:
+        raise InputError(f"--max-inner={mi!r} is out of range for the rack and "
+                         f"pinion; allowed: (0, {RACK_MAX_INNER_DEG:g}) degrees")
     if args.certify_minimax and not target.is_paper:
         raise InputError(f"--certify-minimax with --target {target.spec}; allowed: "
                          "--target ackermann:100 (the certificate is defined on "

@@ -35,7 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from kinsym.errors import InputError
+from kinsym.errors import InputError, NumericalError
 
 __all__ = ["MECHANISMS", "TRAPEZOID_BETA_DEG", "ERROR_DEFINITION",
            "TRANSMISSION_DEFINITION", "HardpointDesign", "design_trapezoid",
@@ -236,8 +236,17 @@ def design_trapezoid(wheelbase: float, track: float, max_inner_deg: float, *,
     # it holds), so that the transmission limit holds over the whole travel
     for full in (False, True) if certify else (False,):
         for _ in range(_WIDEN):
-            cert = certify_minimax(rho, (lo, hi), **kw,
-                                   **({} if full else {"max_boxes": 1}))
+            try:
+                cert = certify_minimax(rho, (lo, hi), **kw,
+                                       **({} if full else {"max_boxes": 1}))
+            except NumericalError:
+                raise NumericalError(
+                    f"no trapezoid with beta in [{TRAPEZOID_BETA_DEG[0]:g}, "
+                    f"{TRAPEZOID_BETA_DEG[1]:g}] deg and an arm of "
+                    f"{box.arm[0]:g}..{box.arm[1]:g} t assembles over the "
+                    f"travel with a transmission angle of at least "
+                    f"{mu_min_deg:g} deg; to change: a smaller --max-inner, a "
+                    "smaller --mu-min or a wider --arm-length") from None
             reach = _right_lock_phi1(cert.beta_deg, cert.a2, rho,
                                      max_inner_deg, hi)
             covered = reach <= hi
