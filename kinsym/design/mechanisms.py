@@ -345,10 +345,18 @@ def design_rack(wheelbase: float, track: float, max_inner_deg: float, *,
                         mu_min_deg=mu_min_deg, box=box, target=fn)
     hp = {k: [float(v) for v in p] for k, p in r.hardpoints_m.items()}
     arm = math.dist(hp["A_L"], hp["K_L"])
-    d = r.as_dict()
+    # kinsym.rack's own JSON where it gives one (the family's members, how
+    # the critical points' completeness is proven)
+    d = r.to_json() if hasattr(r, "to_json") else r.as_dict()
     extra = {"design_t": list(r.design), "local_optima": d["local_optima"],
              "cognate_family_p": None if r.family_p is None else list(r.family_p),
              "critical_points": len(r.critical_points.points)}
+    if "family" in d:
+        extra["cognate_family"] = d["family"]
+    if "critical_points" in d:
+        extra["critical_points_proof"] = {
+            k: d["critical_points"][k] for k in ("complete", "proof")
+            if k in d["critical_points"]}
     return HardpointDesign(
         "rack-and-pinion", wheelbase, track, max_inner_deg, mu_min_deg, hp,
         float(r.max_error_deg), float(r.min_transmission_angle_deg),

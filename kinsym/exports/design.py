@@ -418,11 +418,15 @@ def hardpoint_markdown(hd, extra: list[str] | None = None,
     else:
         L += ["Every local optimum found in the box (best first):", ""]
         L += table(("#", "max error (deg)", "mu_min (deg)", "seed"),
-                   [(i, fixed(o["max_error_deg"], 4),
-                     fixed(o["min_transmission_angle_deg"], 2), o["seed"])
+                   [(i, _num(o["max_error_deg"], 4),
+                     _num(o["min_transmission_angle_deg"], 2), o["seed"])
                     for i, o in enumerate(ex["local_optima"])])
         fam = ex["cognate_family_p"]
-        L += ["", f"Least-squares critical points: {ex['critical_points']}. "
+        proof = ex.get("critical_points_proof") or {}
+        state = "complete" if proof.get("complete") else "completeness not proven"
+        L += ["", f"Least-squares critical points: {ex['critical_points']}"
+              + (f" ({state}: {proof['proof']})" if proof.get("proof") else "")
+              + ". "
               + ("Cognate family in the box (steers identically): p in "
                  f"[{fixed(fam[0], 4)}, {fixed(fam[1], 4)}] t." if fam else
                  "No cognate family member other than the optimum fits the box."),
