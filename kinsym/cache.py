@@ -40,6 +40,7 @@ cache.
 from __future__ import annotations
 
 import hashlib
+import importlib.util
 import inspect
 import json
 import os
@@ -56,8 +57,8 @@ if TYPE_CHECKING:  # sympy is imported only when an entry is loaded or derived
     import sympy as sp
 
 __all__ = ["CacheWarning", "cache_dir", "cache_key", "cached_expressions",
-           "enabled", "recording", "shipped_document", "source_key",
-           "SHIPPED_DIR"]
+           "enabled", "generated_kernels", "generated_key", "recording",
+           "shipped_document", "source_key", "SHIPPED_DIR"]
 
 _FORMAT = 2
 MAX_FILE_BYTES = 64 * 2**20  # the largest derivation file is well below 1 MB
@@ -351,3 +352,41 @@ def _checked(exprs, validate):
     if validate is not None:
         validate(exprs)
     return exprs
+
+
+# -- generated kernel code ---------------------------------------------------------
+
+
+def generated_key(name: str, deriving: Iterable[str]) -> str:
+    """The key of the generated kernels ``name``: the SHA-256 of the deriving
+    modules' source files, read as text (nothing is imported, so a key check
+    needs no sympy); "" when one of them has no source file."""
+    h = hashlib.sha256(f"{name}\0".encode())
+    for mod in deriving:
+        spec = importlib.util.find_spec(mod)
+        if spec is None or spec.origin is None:
+            return ""
+        with open(spec.origin, encoding="utf-8") as fh:
+            h.update(mod.encode() + b"\0" + fh.read().encode())
+    return h.hexdigest()[:24]
+
+
+def generated_kernels(name: str, deriving: Iterable[str],
+                      namespace: Callable[[str], object]) -> dict | None:
+    """{kernel name: function} from the shipped generated code
+    ``SHIPPED_DIR/<name>.py`` (written by ``scripts/derive_shipped.py`` with
+    :func:`kinsym.derived.kernel_source`) while its key is
+    :func:`generated_key` of ``deriving``, else None (the caller then
+    lambdifies the derivation). ``namespace(n)`` gives the numeric function
+    ``n`` that the printed code calls (numpy's ``sin``, ...)."""
+    path = SHIPPED_DIR / f"{name}.py"
+    if not path.is_file():
+        return None
+    spec = importlib.util.spec_from_file_location(f"kinsym._derived.{name}", path)
+    if spec is None or spec.loader is None:
+        return None
+    gen = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(gen)  # package code, written by derive_shipped.py
+    if getattr(gen, "KEY", None) != generated_key(name, deriving):
+        return None
+    return gen.build(**{n: namespace(n) for n in gen.NAMES})

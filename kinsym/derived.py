@@ -18,17 +18,21 @@ replaced with one warning.  Kernels are built with
 from __future__ import annotations
 
 import dataclasses
+import inspect
 import random
+import re
 import typing
 from collections.abc import Callable, Iterable
 from types import ModuleType
 from typing import ClassVar, TypeVar
 
+import mpmath
 import sympy as sp
 
 from kinsym.cache import cached_expressions
 
-__all__ = ["Derivation", "PointCheck", "check_form", "is_zero", "kernel", "load"]
+__all__ = ["Derivation", "PointCheck", "check_form", "is_zero", "kernel",
+           "kernel_source", "load"]
 
 #: a residual decided at random rational points, exactly in its arithmetic:
 #: for identities too large to prove symbolically in every process (Sec. 2's
@@ -67,17 +71,77 @@ def _point(symbols: list[sp.Symbol], signs: list[int],
     return out
 
 
+class _Unsupported(Exception):
+    """A node that :func:`_value` does not evaluate (sympy then does)."""
+
+
+_FUNCS = {sp.sin: "sin", sp.cos: "cos", sp.tan: "tan", sp.cot: "cot",
+          sp.exp: "exp", sp.log: "log", sp.atan: "atan", sp.asin: "asin",
+          sp.acos: "acos", sp.atan2: "atan2", sp.re: "re", sp.im: "im",
+          sp.conjugate: "conj", sp.Abs: "fabs"}
+
+
+def _value(expr: sp.Basic, at: dict, ctx: mpmath.ctx_mp.MPContext, memo: dict):
+    """``expr`` at ``at`` ({symbol: mpf}) in the fixed precision of ``ctx``,
+    node by node (a shared subexpression once): the same arithmetic as
+    sympy's Floats at that precision, without building any expression."""
+    got = memo.get(expr)
+    if got is not None:
+        return got
+    if expr.is_Symbol:
+        val = at[expr]
+    elif expr.is_Rational:
+        val = ctx.mpf(expr.p) / expr.q
+    elif expr.is_Float:
+        val = ctx.mpf(str(expr))
+    elif expr is sp.I:
+        val = ctx.mpc(0, 1)
+    elif expr is sp.pi:
+        val = +ctx.pi
+    elif expr.is_Add or expr.is_Mul:
+        args = [_value(x, at, ctx, memo) for x in expr.args]
+        val = ctx.fsum(args) if expr.is_Add else ctx.fprod(args)
+    elif expr.is_Pow:
+        base, ex = (_value(x, at, ctx, memo) for x in expr.args)
+        val = ctx.sqrt(base) if expr.exp == sp.S.Half else ctx.power(base, ex)
+    elif type(expr) in _FUNCS:
+        f = getattr(ctx, _FUNCS[type(expr)])
+        val = f(*(_value(x, at, ctx, memo) for x in expr.args))
+    else:
+        raise _Unsupported(type(expr).__name__)
+    memo[expr] = val
+    return val
+
+
+def _at(r: sp.Expr, at: dict) -> complex | sp.Expr:
+    """r at the rationals ``at`` with 45 digits: node by node in mpmath
+    (:func:`_value`), or through sympy's Floats where a node is not one that
+    :func:`_value` knows."""
+    ctx = mpmath.MPContext()
+    ctx.dps = _DIGITS
+    try:
+        return _value(r, {s: ctx.mpf(q.p) / q.q for s, q in at.items()}, ctx, {})
+    except _Unsupported:
+        return sp.N(r.xreplace({s: sp.Float(q, _DIGITS) for s, q in at.items()}),
+                    _DIGITS)
+
+
 def _near_zero(r: sp.Expr, rng: random.Random, points: int) -> bool:
-    """r vanishes at ``points`` random rational points (45 digits; as Floats,
-    several times faster than exact rationals); every real symbol takes both
-    signs among them."""
+    """r vanishes at ``points`` random rational points (45 digits, see
+    :func:`_at`); every real symbol takes both signs among them."""
     free = sorted(r.free_symbols, key=str)
     signs = [rng.choice((-1, 1)) for _ in free]
     for k in range(points):
         at = _point(free, [(-1) ** k * g for g in signs], rng)
-        v = sp.N(r.xreplace({s: sp.Float(q, _DIGITS) for s, q in at.items()}),
-                 _DIGITS)
-        if not v.is_number or v.has(sp.nan, sp.zoo) or abs(v) > _TOL:
+        try:
+            v = _at(r, at)
+        except (ZeroDivisionError, ValueError):  # a pole or a log of 0
+            return False
+        if isinstance(v, sp.Basic):
+            if not v.is_number or v.has(sp.nan, sp.zoo):
+                return False
+            v = complex(v)
+        if not mpmath.isfinite(v) or abs(v) > float(_TOL):
             return False
     return True
 
@@ -240,3 +304,34 @@ def kernel(args, expr, modules="numpy", *, cse=True, **options) -> Callable:
     rounding bound counts its operations); ``options`` go to lambdify (a
     printer)."""
     return sp.lambdify(args, expr, modules=modules, cse=cse, **options)
+
+
+def _code_names(code) -> set[str]:
+    names = set(code.co_names)
+    for c in code.co_consts:
+        if inspect.iscode(c):
+            names |= _code_names(c)
+    return names
+
+
+def kernel_source(key: str, kernels: dict[str, Callable], origin: str) -> str:
+    """The text of a generated kernel module (read by
+    :func:`kinsym.cache.generated_kernels`): the printed source of each
+    :func:`kernel` in ``kernels``, inside ``build(<numeric functions>)``,
+    with ``KEY = key`` (:func:`kinsym.cache.generated_key`) and ``NAMES``,
+    the numeric functions the code calls. ``origin`` names the derivation."""
+    names = sorted(set().union(*(_code_names(f.__code__) for f in kernels.values())))
+    out = [f'"""Generated by scripts/derive_shipped.py from {origin}; do not '
+           'edit."""', "", "# ruff: noqa", "", f"KEY = {key!r}",
+           f"NAMES = {tuple(names)!r}", "", "", f"def build({', '.join(names)}):"]
+    for name, f in kernels.items():
+        src = inspect.getsource(f)
+        if not src.startswith("def _lambdifygenerated("):
+            raise TypeError(f"unexpected lambdified source for {name}")
+        src = f"def {name}(" + src[len("def _lambdifygenerated("):]
+        for i, d in enumerate(dict.fromkeys(re.findall(r"_Dummy_\d+", src))):
+            src = re.sub(rf"\b{d}\b", f"_arg{i}", src)  # stable names
+        out += ["    " + line if line else line for line in src.splitlines()]
+        out.append("")
+    out += ["    return {" + ", ".join(f"{n!r}: {n}" for n in kernels) + "}", ""]
+    return "\n".join(out)

@@ -60,6 +60,19 @@ def generated_text() -> str:
     return lambdified.generated_source(kernels.generated_key(), kernels.mp_dispatch())
 
 
+def generated_texts() -> dict[str, str]:
+    """{file name: text} of every generated kernel module: Sec. 2's, and the
+    others printed by :func:`kinsym.derived.kernel_source`."""
+    from kinsym.derived import kernel_source
+    from kinsym.design import steering_range
+
+    out = {GENERATED: generated_text()}
+    for mod, origin in ((steering_range, "kinsym.design.derive"),):
+        key = cache.generated_key(mod.GENERATED, mod.DERIVING)
+        out[f"{mod.GENERATED}.py"] = kernel_source(key, mod.fresh_kernels(), origin)
+    return out
+
+
 def _text(doc: dict) -> str:
     return json.dumps(doc, sort_keys=True, separators=(",", ":")) + "\n"
 
@@ -81,9 +94,10 @@ def main(argv: list[str] | None = None) -> int:
                 stale.append(name)
         extra = sorted(p.stem for p in directory.glob("*.json")
                        if p.stem not in docs)
-        code = directory / GENERATED
-        if not code.is_file() or code.read_text() != generated_text():
-            stale.append(GENERATED)
+        for name, text in generated_texts().items():
+            code = directory / name
+            if not code.is_file() or code.read_text() != text:
+                stale.append(name)
         if stale or extra:
             print("kinsym/_derived/ is not the fresh derivation (stale: "
                   f"{stale}, unknown: {extra}); run scripts/derive_shipped.py",
@@ -97,8 +111,9 @@ def main(argv: list[str] | None = None) -> int:
     for name, doc in docs.items():
         Path(directory / f"{name}.json").write_text(_text(doc))
         print(f"wrote {directory.name}/{name}.json ({doc['key']})")
-    (directory / GENERATED).write_text(generated_text())
-    print(f"wrote {directory.name}/{GENERATED}")
+    for name, text in generated_texts().items():
+        (directory / name).write_text(text)
+        print(f"wrote {directory.name}/{name}")
     return 0
 
 

@@ -23,7 +23,7 @@ import sympy as sp
 
 from kinsym import _exprdata, cache
 from kinsym.design import derive as design
-from kinsym.fourbar import derivation
+from kinsym.fourbar import derivation, derive_freudenstein, derive_steering
 from kinsym.symbols import max_inner as delta
 from kinsym.symbols import phi1, phi2, rho
 from tests._cache import derive_fourbar
@@ -157,7 +157,7 @@ def test_lying_fourbar_file_is_refused_and_replaced(user_cache, fresh_fourbar, l
 
 @pytest.mark.parametrize("lie", RANGE_LIES)
 def test_lying_range_file_is_refused_and_replaced(user_cache, fresh_range, lie):
-    modules = (derivation.symbols, design.derive_steering, design)
+    modules = (derivation.symbols, derive_steering, design)
     path = _forge(user_cache, "design-range", modules,
                   _lying_range(fresh_range, lie))
     _replaced_once(path, lambda: cache.cached_expressions(
@@ -169,7 +169,7 @@ def test_lying_refine_file_is_refused_and_replaced(user_cache):
     from kinsym.refine import derive as refine
 
     fresh = refine.derive_sensitivities().exprs()
-    modules = (derivation.symbols, refine.derive_freudenstein, refine)
+    modules = (derivation.symbols, derive_freudenstein, refine)
     lie = {**fresh, "dphi2_dx": -fresh["dphi2_dx"]}
     path = _forge(user_cache, "refine-sensitivities", modules, lie)
     _replaced_once(path, lambda: cache.cached_expressions(
@@ -225,7 +225,7 @@ def test_lying_files_are_never_read_beside_the_shipped_data(tmp_path, monkeypatc
                                                              fresh_range):
     monkeypatch.setenv("KINSYM_CACHE_DIR", str(tmp_path))
     monkeypatch.delenv("KINSYM_NO_CACHE", raising=False)
-    modules = (derivation.symbols, design.derive_steering, design)
+    modules = (derivation.symbols, derive_steering, design)
     _forge(tmp_path, "fourbar", derivation._MODULES,
            _lying_fourbar(fresh_fourbar, "a2 sign"))
     _forge(tmp_path, "design-range", modules, _lying_range(fresh_range, "hi"))
@@ -257,7 +257,7 @@ def test_lying_files_never_change_the_cli(tmp_path, fresh_fourbar, fresh_range,
     env = {"KINSYM_CACHE_DIR": str(tmp_path)}
     reference = _run(["-c", CLI, "", *argv], {**env, "KINSYM_NO_CACHE": "1"})
     assert reference.returncode == 0, reference.stderr
-    modules = (derivation.symbols, design.derive_steering, design)
+    modules = (derivation.symbols, derive_steering, design)
 
     def forge():
         _forge(tmp_path, "fourbar", derivation._MODULES,
@@ -412,7 +412,7 @@ def _copy_shipped(tmp_path, monkeypatch, edit) -> Path:
 
 
 def _range():
-    modules = (derivation.symbols, design.derive_steering, design)
+    modules = (derivation.symbols, derive_steering, design)
     return cache.cached_expressions("design-range", _derive_range, modules,
                                     validate=design.check_range)
 
@@ -451,10 +451,12 @@ SECTIONS = {"fourbar": ("kinsym.fourbar.derivation", "fourbar_derivation"),
 
 
 @pytest.mark.slow
-def test_warm_loads_cost_no_more_than_three_times_sec2s(tmp_path):
+def test_warm_loads_cost_no_more_than_one_and_a_half_times_sec2s(tmp_path):
     """Process CPU time of each section's warm load (its own process, modules
-    imported first), against Sec. 2's: a spot check, not a symbolic proof.
-    The best of two runs, so one scheduling hiccup cannot decide."""
+    imported first), against Sec. 2's: a spot check at random rational points
+    that states each identity without re-deriving (no solve, no coefficient
+    extraction), never a symbolic proof. The best of two runs, so one
+    scheduling hiccup cannot decide."""
     env = {"KINSYM_CACHE_DIR": str(tmp_path)}
 
     def cpu(name):
@@ -465,7 +467,7 @@ def test_warm_loads_cost_no_more_than_three_times_sec2s(tmp_path):
 
     sec2 = cpu("fourbar")
     for name in ("focal", "spherical", "design", "refine"):
-        assert cpu(name) <= 3 * sec2, name
+        assert cpu(name) <= 1.5 * sec2, name
 
 
 def test_derived_load_replaces_a_wrong_or_incomplete_file(user_cache):
@@ -543,7 +545,7 @@ def test_no_cache_derives_afresh_past_the_shipped_data(tmp_path, monkeypatch,
         calls.append(1)
         return design.derive_range().exprs()
 
-    modules = (derivation.symbols, design.derive_steering, design)
+    modules = (derivation.symbols, derive_steering, design)
     assert (cache.SHIPPED_DIR / "design-range.json").is_file()
     got = cache.cached_expressions("design-range", derive, modules,
                                    validate=design.check_range)

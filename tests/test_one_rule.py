@@ -164,20 +164,6 @@ def test_one_markdown_table_writer():
 # --- the sections' public APIs --------------------------------------------------
 
 BEYOND = ("design", "refine", "charts", "explorer")
-# (module, private section module) still reaching in: the derivation steps build
-# on fourbar's derivation object; built.py reads spherical's cos_mu kernel;
-# limits.py reads RHO_MAX from fourbar.data, chart.py the batch status codes
-STILL_PRIVATE = {
-    ("kinsym/charts/chart.py", "kinsym.fourbar.batch"),
-    ("kinsym/design/built.py", "kinsym.spherical.kernels"),
-    ("kinsym/design/derive.py", "kinsym.fourbar.derivation"),
-    ("kinsym/design/derive.py", "kinsym.fourbar.derive_steering"),
-    ("kinsym/design/limits.py", "kinsym.fourbar.data"),
-    ("kinsym/refine/derive.py", "kinsym.fourbar.derivation"),
-    ("kinsym/refine/derive.py", "kinsym.fourbar.derive_freudenstein"),
-}
-
-
 def _private_section_imports() -> set[tuple[str, str]]:
     """(file, module) for every import, function-level ones included (the one
     walker, tests/_imports.py), of a section's module other than its package
@@ -207,7 +193,7 @@ def test_beyond_the_paper_imports_only_public_section_apis():
     for internal in ("kinsym.fourbar.kernels", "kinsym.fourbar.structural",
                      "kinsym.fourbar.engine", "kinsym.focal.position"):
         assert not [f for f, m in found if m == internal], internal
-    assert found == STILL_PRIVATE  # shrink the list when one is switched
+    assert found == set()
 
 
 def test_public_reexports_are_the_section_functions():
@@ -219,3 +205,14 @@ def test_public_reexports_are_the_section_functions():
     assert isinstance(fb.kernels, type(math))  # the submodule stays reachable
     for name in fb.__all__:
         assert hasattr(fb, name), name
+    import kinsym.spherical as sph
+    from kinsym.fourbar import derivation, derive_freudenstein, derive_steering
+    from kinsym.spherical import kernels as sk
+
+    assert fb.f_xy is derive_freudenstein.f_xy
+    assert fb.steering_condition is derive_steering.steering_condition
+    assert fb.steering_reference is derivation.steering_reference
+    assert fb.BATCH_REASONS is fb.batch.REASONS
+    assert sph.spherical_kernels is sk.kernels
+    with pytest.raises(AttributeError, match="no_such_name"):
+        fb.no_such_name  # noqa: B018

@@ -17,7 +17,7 @@ import numpy as np
 from kinsym.charts.grid import check_values, phi1_limit_deg, range_for_max_inner
 from kinsym.design.limits import N_RANGE as DESIGN_N_RANGE
 from kinsym.errors import InputError, check_int, collect
-from kinsym.fourbar import batch, synthesize_chunks
+from kinsym.fourbar import BATCH_REASONS, synthesize_chunks
 
 __all__ = ["ChartData", "design_chart", "QUANTITIES", "REASON_SLUGS", "N_RANGE",
            "CSV_COLUMNS", "write_csv"]
@@ -33,16 +33,11 @@ QUANTITIES = {
     "rms_err": ("error_rms_deg", "rms structural error (deg)"),
 }
 RANGE_INVALID = "range_invalid"
-REASON_SLUGS = {
-    batch.OK: "ok",
-    batch.NO_MINIMUM: "no_minimum",
-    batch.NO_ACCEPTABLE_MINIMUM: "no_acceptable_minimum",
-    batch.CERTIFY_FAILED: "certify_failed",
-    batch.ROOT_COUNT_MISMATCH: "root_count_mismatch",
-    batch.NON_FINITE: "non_finite",
-    batch.UNDECIDED: "count_undecided",
-}
-REASON_TEXT = {REASON_SLUGS[k]: v for k, v in batch.REASONS.items()} | {
+# the batch's status codes in order (ok, no minimum, ..., undecided) -> slug
+REASON_SLUGS = dict(zip(sorted(BATCH_REASONS), (
+    "ok", "no_minimum", "no_acceptable_minimum", "certify_failed",
+    "root_count_mismatch", "non_finite", "count_undecided"), strict=True))
+REASON_TEXT = {REASON_SLUGS[k]: v for k, v in BATCH_REASONS.items()} | {
     RANGE_INVALID: "phi1 range not admissible: hi >= acot(rho) or lo <= -90 deg"}
 CSV_COLUMNS = ("rho", "max_inner_deg", "lo_deg", "hi_deg", "valid", "reason",
                "beta_deg", "a2", "a3", "rms_err_deg", "max_err_deg", "n_real",

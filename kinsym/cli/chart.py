@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from kinsym.cli.help import HelpFormatter
+from kinsym.cli.help import add_json, add_out, add_quiet, subcommand
 from kinsym.errors import InputError, check_int, collect
 from kinsym.export import atomic_folder, check_out_dir
 
@@ -17,8 +17,8 @@ def register(sub) -> None:
     from kinsym.charts.grid import COUNT_MAX
     from kinsym.design.limits import RHO_RANGE
 
-    p = sub.add_parser(
-        "chart",
+    p = subcommand(
+        sub, "chart",
         help="design charts of the optimum four-bar over (rho, max inner angle)",
         description="Synthesize the global optimum of Sec. 2.3 on a grid of rho "
         "and maximum inner-wheel angle m (range lo = -m, hi where phi2 = m) and "
@@ -26,7 +26,6 @@ def register(sub) -> None:
         "A valid cell is one where 'kinsym design' succeeds. With --scheduler "
         "the cells are synthesized on a Dask cluster (optional extra "
         "kinsym[dask]).",
-        formatter_class=HelpFormatter,
     )
     spec = f"START:STOP:COUNT (COUNT 2..{COUNT_MAX}) or one value"
     p.add_argument("--rho", default="0.3:0.8:101",
@@ -39,19 +38,15 @@ def register(sub) -> None:
                    help=f"data points per cell, uniform in phi1, "
                    f"{N_RANGE[0]}..{N_RANGE[1]} (kinsym design needs >= "
                    f"{N_RANGE[0]})")
-    p.add_argument("--out", default="build/chart", metavar="DIR",
-                   help="output folder for chart.csv and chart_<quantity>.png "
-                   "(written all or nothing: the files appear together, or the "
-                   "folder is left as it was)")
+    add_out(p, "output folder for chart.csv and chart_<quantity>.png",
+            default="build/chart")
     p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
                    help="Dask scheduler to run the cells on (needs kinsym[dask]); "
                    "none: run on this machine")
     p.add_argument("--workers", type=int, default=1,
                    help="threads on this machine (without --scheduler)")
-    p.add_argument("--quiet", action="store_true",
-                   help="no progress bar (it is shown only on a terminal)")
-    p.add_argument("--json", action="store_true",
-                   help="print paths and counts as JSON")
+    add_quiet(p)
+    add_json(p, "print paths and counts as JSON")
     p.set_defaults(run=run)
 
 

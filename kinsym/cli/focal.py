@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+from kinsym.cli.help import add_json, subcommand
 from kinsym.errors import InputError
 from kinsym.jsoninput import LongNumber, read_json
 
@@ -15,8 +16,8 @@ UNITS = {"beta_deg": "in degrees", "phi1_deg": "in degrees", "phi1": "in degrees
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser(
-        "focal", help="focal six-bar equivalent of a four-bar (Sec. 3)",
+    p = subcommand(
+        subparsers, "focal", help="focal six-bar equivalent of a four-bar (Sec. 3)",
         description="Synthesize the focal six-bar APFSDQF (eqs. 19a-20), simulate "
         "it against the four-bar and report transmission quality (eq. 30).")
     from kinsym.focal.synthesis import PAPER_EXAMPLE, STEERING_RANGE_DEG
@@ -43,7 +44,7 @@ def register(subparsers) -> None:
     p.add_argument("--index", type=int, default=None,
                    help="critical point index in that JSON (dimensionless); "
                    "default its global_minimum")
-    p.add_argument("--json", action="store_true", help="print JSON (no units change)")
+    add_json(p, "print JSON (no units change)")
     p.set_defaults(run=run)
 
 

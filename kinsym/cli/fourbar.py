@@ -6,7 +6,7 @@ import argparse
 import math
 from typing import TYPE_CHECKING
 
-from kinsym.cli.help import HelpFormatter
+from kinsym.cli.help import add_json, subcommand
 from kinsym.errors import InputError
 
 if TYPE_CHECKING:
@@ -46,15 +46,14 @@ def register(sub) -> None:
     from kinsym.fourbar.paper import DUDITA
     from kinsym.fourbar.synthesis import DIGITS_RANGE
 
-    p = sub.add_parser(
-        "fourbar",
+    p = subcommand(
+        sub, "fourbar",
         help="all critical points of the steering four-bar (paper Sec. 2)",
         description="Synthesize the symmetric steering four-bar by the octic "
         "route: every real critical point of the least-squares design error, "
         "classified, polished and turned into link lengths. The number of real "
         "roots of the octic is always proven by inclusion discs; --certify "
         "prints that proof.",
-        formatter_class=HelpFormatter,
     )
     p.add_argument("--rho", type=_real, required=True,
                    help="b/a, kingpin track over wheelbase (dimensionless, eq. 3b)")
@@ -64,9 +63,10 @@ def register(sub) -> None:
     p.add_argument("--n", type=_int, default=DUDITA["n"],
                    help="number of data points, uniform in phi1, ends included")
     p.add_argument("--digits", type=_digits, default=50,
-                   help=f"precision of the whole pipeline in decimal digits (Arb) "
-                   f"({DIGITS_RANGE[0]}..{DIGITS_RANGE[1]}), or 'none' for the "
-                   "float64 fast path")
+                   help="decimal digits of the high-precision route (Arb ball "
+                   f"arithmetic, {DIGITS_RANGE[0]}..{DIGITS_RANGE[1]}), or 'none' "
+                   "for the float64 route; on both the real-root count is proven "
+                   "by inclusion discs")
     p.add_argument("--a1", type=_real, default=1.0,
                    help="kingpin distance AD in metres; the link lengths are in "
                    "its unit")
@@ -92,7 +92,7 @@ def register(sub) -> None:
                    help="write the proof log there (kinsym verify-minimax "
                    "re-checks it); the JSON then names the path instead of "
                    "holding the log")
-    p.add_argument("--json", action="store_true", help="print JSON")
+    add_json(p)
     p.set_defaults(run=run)
 
 

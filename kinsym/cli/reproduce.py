@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sys
 
+from kinsym.cli.help import add_out, subcommand
 from kinsym.errors import require_extra
 from kinsym.export import check_out_dir
 
@@ -11,19 +12,18 @@ __all__ = ["register", "run"]
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser(
-        "reproduce", help="execute the notebooks and write the reproduction report",
+    p = subcommand(
+        subparsers, "reproduce",
+        help="execute the notebooks and write the reproduction report",
         description="Execute notebooks/NN-*.ipynb in order (copies in OUT/notebooks, "
         "figures in OUT/figures) and write OUT/REPORT.md and OUT/REPORT.html: every "
         "paper number side by side with kinsym's, errata, differences and their "
         "explanations, then the executed notebooks as its chapters. Exit code 1 "
         "if a notebook fails.")
-    p.add_argument("--out", default="build", metavar="DIR",
-                   help="output folder for notebooks/, figures/ and REPORT.md "
-                   "(a path; default build)")
+    add_out(p, "output folder for notebooks/, figures/ and REPORT.md (a path)",
+            default="build", atomic=False)
     p.add_argument("--notebooks", default="notebooks", metavar="DIR",
-                   help="folder with the NN-*.ipynb notebooks (a path; default "
-                   "notebooks)")
+                   help="folder with the NN-*.ipynb notebooks (a path)")
     p.add_argument("--report-only", action="store_true",
                    help="skip notebook execution; build the report from OUT/"
                    "notebooks of an earlier run, else from the committed "

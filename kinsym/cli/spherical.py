@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from kinsym.cli.help import HelpFormatter
+from kinsym.cli.help import add_json, add_quiet, subcommand
 from kinsym.errors import check_int, check_positive
 
 __all__ = ["register", "run", "format_table"]
@@ -15,9 +15,9 @@ UNITS = {"theta0": "in degrees", "gamma0": "in degrees", "alpha1": "in degrees",
 def register(subparsers) -> None:
     from kinsym.spherical.pairs import K_PAPER  # the section: imported here
 
-    p = subparsers.add_parser(
-        "spherical", help="synthesise the spherical four-bar drive (Sec. 4)",
-        formatter_class=HelpFormatter,
+    p = subcommand(
+        subparsers, "spherical",
+        help="synthesise the spherical four-bar drive (Sec. 4)",
         description="Least-squares spherical four-bar (eqs. 34-36) driving the "
                     "focal six-bar's link SF; Table 2 (given offsets) or Table 3 "
                     "(--optimize-offsets). Prints a table; --json for JSON.")
@@ -38,10 +38,8 @@ def register(subparsers) -> None:
                    "takes seconds)")
     p.add_argument("--grid-step", type=float, default=30.0,
                    help="start-grid step of the global offset search in deg")
-    p.add_argument("--quiet", action="store_true",
-                   help="no progress bar (it is shown only on a terminal)")
-    p.add_argument("--json", action="store_true",
-                   help="print JSON (angles in deg) instead of the table")
+    add_quiet(p)
+    add_json(p, "print JSON (angles in deg) instead of the table")
     p.set_defaults(run=run)
 
 

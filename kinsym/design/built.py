@@ -17,7 +17,7 @@ import numpy as np
 
 from kinsym.focal import fourbar_sigma2, gamma_from_phi1, joints, transmission_angles
 from kinsym.fourbar import fourbar_kernels
-from kinsym.spherical.kernels import kernels as spherical_kernels
+from kinsym.spherical import spherical_kernels
 
 __all__ = ["THRESHOLDS", "EXPLAIN", "explain_label", "sixbar_lengths_mm",
            "joint_states",

@@ -24,6 +24,7 @@ wheelbase, eq. 3b), with the vehicle symbols of :mod:`kinsym.symbols`.
 from __future__ import annotations
 
 import functools
+import inspect
 import random
 from dataclasses import dataclass
 from functools import cache
@@ -32,8 +33,7 @@ import sympy as sp
 
 from kinsym import symbols
 from kinsym.derived import Derivation, PointCheck, check_form, load
-from kinsym.fourbar import derive_steering
-from kinsym.fourbar.derivation import steering_reference
+from kinsym.fourbar import steering_condition, steering_reference
 from kinsym.symbols import kingpin_track, max_inner, phi1, phi2, rho, wheelbase
 
 __all__ = ["SteeringRange", "derive_range", "range_expressions", "range_ends",
@@ -44,7 +44,7 @@ delta = max_inner  # maximum inner-wheel angle (rad)
 
 def symmetry_residual() -> sp.Expr:
     """S(-phi2, -phi1) - S(phi1, phi2), simplified: 0 (step 1)."""
-    S = derive_steering.steering_condition()
+    S = steering_condition()
     mirrored = S.subs({phi1: -phi2, phi2: -phi1}, simultaneous=True)
     return sp.simplify(sp.expand_trig(mirrored - S))
 
@@ -129,7 +129,7 @@ def _holds(name: str, e: dict[str, sp.Expr], rng: random.Random) -> bool:
 
 def derive_range() -> SteeringRange:
     """Steps 3-4 (no cache): phi1 of phi2, and the range ends for delta."""
-    S = sp.expand_trig(derive_steering.steering_condition())
+    S = sp.expand_trig(steering_condition())
     T = sp.Symbol("T", real=True)  # tan(phi1)
     lin = sp.expand(S.subs(sp.sin(phi1), T * sp.cos(phi1)) / sp.cos(phi1))
     (t_sol,) = sp.solve(lin, T)
@@ -152,7 +152,7 @@ def range_expressions() -> SteeringRange:
     from kinsym.design import derive as this
 
     return load(SteeringRange, "design-range", derive_range,
-                (symbols, derive_steering, this))
+                (symbols, inspect.getmodule(steering_condition), this))
 
 
 def range_ends() -> tuple[sp.Expr, sp.Expr]:

@@ -7,7 +7,7 @@ n from here (a small module: the chart does not import the design pipeline).
 from __future__ import annotations
 
 from kinsym.errors import InputError
-from kinsym.fourbar.data import RHO_MAX
+from kinsym.fourbar import RHO_MAX
 
 __all__ = ["LENGTH_RANGE_M", "N_RANGE", "RHO_RANGE", "check_rho"]
 

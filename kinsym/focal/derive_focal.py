@@ -64,12 +64,16 @@ def _P_Q():
     return m * u, d + n * v
 
 
+def _sf(F: sp.Expr, g: sp.Expr) -> sp.Expr:
+    """|N|^2 - r^2 |Den|^2 - kappa g u v conj(u v) with F - s = N/Den, in the
+    unknowns s, kappa and r^2 (unexpanded)."""
+    N, den = sp.fraction(sp.together(F - s))
+    return N * _conj(N) - _r2 * den * _conj(den) - kappa * g * u * v * _conj(u * v)
+
+
 def _sf_identity(F: sp.Expr, g: sp.Expr) -> dict[tuple[int, int], sp.Expr]:
-    """Laurent coefficients of |N|^2 - r^2 |Den|^2 - kappa g u v conj(u v), in
-    the unknowns s, kappa and r^2."""
-    N, den = (sp.expand(x) for x in sp.fraction(sp.together(F - s)))
-    h = N * _conj(N) - _r2 * den * _conj(den) - kappa * g * u * v * _conj(u * v)
-    return _coeffs(sp.expand(h))
+    """Laurent coefficients of :func:`_sf`."""
+    return _coeffs(sp.expand(_sf(F, g)))
 
 
 @dataclass(frozen=True)
@@ -104,9 +108,10 @@ class FocalEquivalent(Derivation):
     def links(self) -> dict[sp.Symbol, sp.Expr]:
         return {m: self.m, n: self.n, p: self.p, q: self.q}
 
-    def residuals(self):
+    def _both(self) -> dict[str, sp.Expr]:
+        """The identities that the proof and the spot check state alike."""
         P, Q = _P_Q()
-        out: dict[str, sp.Expr | bool] = {
+        out: dict[str, sp.Expr] = {
             "closure (eq. 4)": self.closure - (_abs2(d + b * v - a * u) - c**2),
             "focal ansatz": sp.together(Q - self.F + (q / p) * (v / u) * (P - self.F)),
             "g (|Q-P|^2 - |pu+qv|^2)": self.g - (_abs2(Q - P) - _abs2(p * u + q * v)),
@@ -115,27 +120,56 @@ class FocalEquivalent(Derivation):
         for name, X, k in (("PF", P, p), ("QF", Q, q)):
             out[f"|{name}|^2 - {k}^2 = {k}^2 g/|pu+qv|^2"] = (
                 _abs2(X - self.F) - k**2 - k**2 * self.g / w)
+        out["(19b) s/(d-s) = mp/(nq)"] = self.s / (d - self.s) - m * p / (n * q)
+        links = self._links_at_mu()
+        for h, e in zip(HARMONICS[:3], self.conditions[:3], strict=True):
+            out[f"lengths solve (19a) {h}"] = e.subs(links)
+        out["lengths solve (19b)"] = links[p] / links[q] - mu * links[n] / links[m]
+        for i, root in enumerate(self.lambda_roots):
+            out[f"lambda root {i}"] = self.quadratic.subs(lambda_, root)
+        out["r^2 = (20)"] = self.r**2 - self.r2.subs(self.links())
+        return out
+
+    def _links_at_mu(self) -> dict[sp.Symbol, sp.Expr]:
+        return {k: e.subs(s, d * mu / (1 + mu)) for k, e in self.links().items()}
+
+    def _solved(self) -> dict[sp.Symbol, sp.Expr]:
+        return {s: self.s, kappa: self.kappa, _r2: self.r2}
+
+    def residuals(self):
+        out: dict[str, sp.Expr | bool] = dict(self._both())
         cf = _coeffs(self.closure - lambda_ * self.g)
         for h, e in zip(HARMONICS, self.conditions, strict=True):
             out[f"(19a) harmonic {h}"] = cf.get(h, 0) - e
             out[f"(19a) conjugate {h}"] = cf.get((-h[0], -h[1]), 0) - e
         out["(19a) no other harmonic"] = len(cf) == 7
-        sol = {s: self.s, kappa: self.kappa, _r2: self.r2}
         for h, e in _sf_identity(self.F, self.g).items():
-            out[f"|SF| = r, harmonic {h}"] = e.subs(sol)
-        out["(19b) s/(d-s) = mp/(nq)"] = self.s / (d - self.s) - m * p / (n * q)
-        links = {k: e.subs(s, d * mu / (1 + mu)) for k, e in self.links().items()}
-        for h, e in zip(HARMONICS[:3], self.conditions[:3], strict=True):
-            out[f"lengths solve (19a) {h}"] = e.subs(links)
-        out["lengths solve (19b)"] = links[p] / links[q] - mu * links[n] / links[m]
+            out[f"|SF| = r, harmonic {h}"] = e.subs(self._solved())
+        links = self._links_at_mu()
         const = sp.numer(sp.together(sp.expand(self.conditions[3].subs(links))))
         ratio = sp.cancel(const / self.quadratic)
         out["(19a) constant harmonic = quadratic"] = ratio != 0 and not ratio.has(
             lambda_)
         out["quadratic of degree 2"] = sp.degree(self.quadratic, lambda_) == 2
+        return out
+
+    def spot_residuals(self):
+        """The same identities for loaded data, free of coefficient
+        extraction: a Laurent polynomial in u, v vanishes coefficient by
+        coefficient iff it vanishes at every (u, v), so (19a) harmonic by
+        harmonic is one identity (its 7 terms), |SF| = r another; and the
+        quadratic's roots are those of the constant harmonic."""
+        out: dict[str, sp.Expr | bool] = dict(self._both())
+        # HARMONICS ends with the constant one, (0, 0)
+        *pairs, (_, e0) = zip(HARMONICS, self.conditions, strict=True)
+        laurent = e0 + sum(e * (u**i * v**j + u**-i * v**-j) for (i, j), e in pairs)
+        out["(19a) harmonic by harmonic"] = self.closure - lambda_ * self.g - laurent
+        out["|SF| = r"] = _sf(self.F, self.g).subs(self._solved())
+        const = self.conditions[3].subs(self._links_at_mu())
         for i, root in enumerate(self.lambda_roots):
-            out[f"lambda root {i}"] = self.quadratic.subs(lambda_, root)
-        out["r^2 = (20)"] = self.r**2 - self.r2.subs(self.links())
+            out[f"(19a) constant harmonic at lambda root {i}"] = const.subs(
+                lambda_, root)
+        out["quadratic of degree 2"] = sp.degree(self.quadratic, lambda_) == 2
         return out
 
 

@@ -17,6 +17,7 @@ design error (10a) is a *weighted* structural error with weight f_phi2^2.
 from __future__ import annotations
 
 import functools
+import inspect
 import random
 from dataclasses import dataclass
 from functools import cache
@@ -25,7 +26,7 @@ import sympy as sp
 
 from kinsym import symbols
 from kinsym.derived import Derivation, PointCheck, check_form, load
-from kinsym.fourbar import derive_freudenstein
+from kinsym.fourbar import f_xy
 from kinsym.symbols import phi1, phi2, x, y
 
 __all__ = ["Sensitivities", "derive_sensitivities", "sensitivities",
@@ -78,19 +79,19 @@ def _form_holds(name: str, ex: sp.Expr) -> bool:
 def _at_points(got: sp.Expr, want: sp.Expr | None, rng: random.Random) -> bool:
     """got = want exactly at two random rational points (each coordinate and
     angle of both signs); ``want`` None: f of the linkage's loop closure."""
-    from kinsym.fourbar.derivation import _freudenstein_geometric, _rat, _unit
+    from kinsym.fourbar import freudenstein_geometric, random_rational, rational_unit
 
     signs = [rng.choice((-1, 1)) for _ in range(4)]
     for k in (1, -1):
-        X, Y, t1, t2 = (k * g * abs(_rat(rng)) for g in signs)
-        (c1, s1), (c2, s2) = _unit(t1), _unit(t2)
+        X, Y, t1, t2 = (k * g * abs(random_rational(rng)) for g in signs)
+        (c1, s1), (c2, s2) = rational_unit(t1), rational_unit(t2)
         at = {sp.cos(phi1): c1, sp.sin(phi1): s1, sp.cos(phi2): c2,
               sp.sin(phi2): s2}
 
         def val(ex, at=at, X=X, Y=Y):
             return ex.xreplace(at).xreplace({x: X, y: Y})
 
-        ref = (_freudenstein_geometric(X, Y, c1, s1, c2, s2) if want is None
+        ref = (freudenstein_geometric(X, Y, c1, s1, c2, s2) if want is None
                else val(want))
         if val(got) != ref:
             return False
@@ -104,7 +105,7 @@ def derive_sensitivities() -> Sensitivities:
     2. Partials f_x, f_y, f_phi2 (sympy ``diff``).
     3. Implicit differentiation: d phi2/d(x, y) = -f_(x, y) / f_phi2.
     """
-    f = derive_freudenstein.f_xy()
+    f = f_xy()
     fx, fy, fp = (sp.diff(f, v) for v in (x, y, phi2))
     return Sensitivities(f=f, f_x=fx, f_y=fy, f_phi2=fp, dphi2_dx=-fx / fp,
                          dphi2_dy=-fy / fp)
@@ -120,7 +121,7 @@ def sensitivities() -> Sensitivities:
     from kinsym.refine import derive as this
 
     return load(Sensitivities, "refine-sensitivities", derive_sensitivities,
-                (symbols, derive_freudenstein, this))
+                (symbols, inspect.getmodule(f_xy), this))
 
 
 def check_implicit(var: sp.Symbol = x) -> sp.Expr:

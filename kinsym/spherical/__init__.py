@@ -6,6 +6,7 @@ mobility, synthesis, offsets.  Tables 2 and 3 are :func:`synthesize` and
 :func:`optimize_offsets`.
 """
 
+from kinsym.spherical.kernels import kernels as spherical_kernels
 from kinsym.spherical.mobility import Mobility, full_rotation, mobility
 from kinsym.spherical.offsets import canonical_offsets, optimize_offsets
 from kinsym.spherical.pairs import (
@@ -37,6 +38,7 @@ from kinsym.spherical.vehicle import (
 )
 
 __all__ = [
+    "spherical_kernels",
     "K_PAPER", "PHI1_RANGE_DEG", "Branches", "IOPairs", "Mobility",
     "SphericalLinkage", "SynthesisResult", "Vehicle", "alphas_from_k",
     "canonical_offsets", "curvature", "default_gamma_source", "evaluate",

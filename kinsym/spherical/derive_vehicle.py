@@ -35,16 +35,24 @@ class VehicleRotation(Derivation):
     cot_phi2: sp.Expr
     phi1_of_kappa: sp.Expr
 
-    def residuals(self):
-        eq2 = derive_steering.steering_condition_cot().subs(
-            {sp.cot(theta_e): 1 / sp.tan(phi1), sp.cot(theta_i): self.cot_phi2})
+    def _geometry(self) -> dict[str, sp.Expr]:
         return {
             "wheel-1 axis through (R, 0)": sp.tan(phi1) * (self.R + b / 2) - a,
             "kappa = 1/R": self.kappa * self.R - 1,
             "wheel-2 axis through (R, 0)": a * self.cot_phi2 - (self.R - b / 2),
-            "steering condition (eq. 2)": eq2,
             "inverse of (32)": self.kappa.subs(phi1, self.phi1_of_kappa) - kappa,
         }
+
+    def residuals(self):
+        eq2 = derive_steering.steering_condition_cot().subs(
+            {sp.cot(theta_e): 1 / sp.tan(phi1), sp.cot(theta_i): self.cot_phi2})
+        return {**self._geometry(), "steering condition (eq. 2)": eq2}
+
+    def spot_residuals(self):
+        # eq. (2) without solving it again: its definition, eq. (1), (b +
+        # DE)/a = cot(theta_e) with DE = a cot(theta_i), in the wheels' angles
+        eq1 = (b + a * self.cot_phi2) / a - 1 / sp.tan(phi1)
+        return {**self._geometry(), "steering condition (eq. 1)": eq1}
 
 
 def derive() -> VehicleRotation:
