@@ -92,3 +92,60 @@ def test_eq6_matches_section_2():
 
 def test_harmonics_cover_the_printed_ratios():
     assert len(derive_focal.HARMONICS) == len(der.printed_19a())
+
+
+def test_node_by_node_value_is_sympys_float_value():
+    """The spot check's evaluator (mpmath, node by node) against sympy's
+    own 45-digit evaluation, on every node type it knows; a node it does
+    not know goes through sympy."""
+    import random as _random
+
+    import sympy as sp
+
+    from kinsym import derived
+
+    x, y = sp.symbols("x y", real=True)
+    at = {x: sp.Rational(7, 5), y: sp.Rational(-3, 11)}
+    exprs = [x**3 * y - sp.Rational(2, 3) * x / y + sp.sqrt(x),
+             sp.exp(sp.I * x) * sp.conjugate(sp.exp(sp.I * y)) + sp.pi * y,
+             sp.atan2(y, x) + sp.atan(x) - sp.asin(y) + sp.acos(y / 2),
+             sp.sin(x) ** 2 + sp.cos(x) ** 2 + sp.tan(y) * sp.cot(y),
+             sp.re(sp.exp(sp.I * x)) + sp.im(x + sp.I * y) + sp.Abs(y) + sp.log(x),
+             (x + y) ** sp.Rational(3, 2), sp.Float("0.25", 45) * x]
+    for e in exprs:
+        want = complex(sp.N(e.xreplace(at), 45))
+        assert abs(complex(derived._at(e, at)) - want) <= 1e-40 * max(1, abs(want))
+    floor = sp.floor(x) - 1  # not a node of the evaluator: sympy evaluates it
+    assert derived._at(floor, at) == 0
+    rng = _random.Random(0)
+    assert derived._near_zero(sp.sin(x) ** 2 + sp.cos(x) ** 2 - 1, rng, 2)
+    assert not derived._near_zero(sp.sin(x) - sp.cos(x), rng, 2)
+    assert not derived._near_zero(1 / (x - x), rng, 2)  # zoo, never "zero"
+    assert not derived._near_zero(sp.log(x * 0), rng, 2)
+
+
+def test_loaded_focal_and_spherical_spot_checks_catch_each_changed_identity():
+    """The spot forms (no coefficient extraction, eq. 1 for eq. 2) refuse a
+    loaded step whose field is off, naming the identity it breaks."""
+    import dataclasses
+    import random as _random
+
+    import sympy as sp
+
+    from kinsym.focal import derive_focal
+    from kinsym.focal.derivation import derivation
+    from kinsym.spherical.derivation import derivation as spherical
+
+    eq = derivation().equivalent
+    for field, bad in (("conditions", (eq.conditions[0] + derive_focal.u,
+                                       *eq.conditions[1:])),
+                       ("kappa", eq.kappa * 2), ("quadratic", eq.quadratic + 1),
+                       ("lambda_roots", (eq.lambda_roots[0] * 2,
+                                         eq.lambda_roots[1]))):
+        lie = dataclasses.replace(eq, **{field: bad})
+        assert lie.failures(_random.Random(1), nested=False), field
+    veh = spherical().vehicle
+    lie = dataclasses.replace(veh, cot_phi2=veh.cot_phi2 + sp.Rational(1, 9))
+    bad = lie.failures(_random.Random(1), nested=False)
+    assert "VehicleRotation.steering condition (eq. 1)" in bad
+    assert not veh.failures(_random.Random(1), nested=False)

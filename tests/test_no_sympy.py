@@ -115,3 +115,51 @@ def test_a_stale_generated_module_is_not_used(monkeypatch):
         monkeypatch.undo()
         K.generated.cache_clear()
     assert K.generated() is not None
+
+
+def test_the_chart_imports_no_sympy(tmp_path):
+    """``kinsym chart`` reads the design's input rule and steering range
+    (the shipped generated kernel) without the design pipeline."""
+    res = _fresh("import sys\nfrom kinsym.cli import main\n"
+                 "code = main(['chart', '--rho', '0.4:0.5:2', '--max-inner', "
+                 f"'40:45:2', '--n', '10', '--quiet', '--out', {str(tmp_path)!r}])\n"
+                 "print(code, 'sympy' in sys.modules, file=sys.stderr)")
+    assert res.returncode == 0, res.stderr
+    assert res.stderr.strip() == "0 False"
+    assert (tmp_path / "chart.csv").is_file()
+
+
+def test_generated_range_kernel_is_current_and_equals_the_lambdified_one(
+        monkeypatch):
+    """The shipped range kernel is the derivation's printed code: the same
+    numbers as the lambdified kernel; with a stale key it is not used."""
+    from kinsym import cache
+    from kinsym.design import steering_range as sr
+
+    gen = cache.generated_kernels(sr.GENERATED, sr.DERIVING,
+                                  lambda n: getattr(np, n))
+    assert gen is not None
+    rng = np.random.default_rng(5)
+    d, r = rng.uniform(0.01, 1.5, 50), rng.uniform(1e-6, 10, 50)
+    assert np.array_equal(gen["hi"](d, r), sr.fresh_kernels()["hi"](d, r))
+    monkeypatch.setattr(cache, "generated_key", lambda name, deriving: "0" * 24)
+    assert cache.generated_kernels(sr.GENERATED, sr.DERIVING,
+                                   lambda n: getattr(np, n)) is None
+    assert cache.generated_kernels("no-such-kernels", sr.DERIVING, id) is None
+
+
+def test_the_design_package_names_resolve_on_first_use():
+    """The lazy design package gives every public name; ``buildability`` is
+    the function even after its submodule was imported (as when eager)."""
+    res = _fresh("import sys\nimport kinsym.design as d\n"
+                 "from kinsym.design import limits, steering_range\n"
+                 "print('sympy' in sys.modules)\n"
+                 "import kinsym.design.buildability, kinsym.design.vehicle\n"
+                 "from kinsym.design import buildability\n"
+                 "print(callable(buildability) and buildability.__module__)\n"
+                 "print(all(hasattr(d, n) for n in d.__all__))\n"
+                 "try:\n    d.no_such_name\nexcept AttributeError as e:\n"
+                 "    print('no_such_name' in str(e))\n")
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.split() == ["False", "kinsym.design.buildability", "True",
+                                  "True"]
