@@ -35,6 +35,11 @@ warning), and the entry goes on to the user cache. A cache that cannot be
 used at all (no home directory, a read-only directory, a FIFO or a directory
 in place of a file) is skipped with one warning; results never depend on the
 cache.
+
+Kernels can ship too, as the printed code of their lambdified derivation
+(:func:`generated_kernels`, ``kinsym/_derived/<name>.py``, package code like
+the modules beside it): used while its key, the text of the deriving
+modules, is current, so that a numeric computation needs no sympy.
 """
 
 from __future__ import annotations

@@ -1,5 +1,6 @@
 """Write the derivations shipped with the package, ``kinsym/_derived/*.json``
-and the Sec. 2 kernels' generated numeric code, ``fourbar_kernels.py``.
+and the kernels' generated numeric code (Sec. 2's ``fourbar_kernels.py``, the
+steering range's ``design_kernels.py``).
 
 Every cached entry is derived afresh and proven (``kinsym.cache.recording``),
 then written as data (``kinsym.cache.shipped_document``), keyed by the

@@ -1,3 +1,4 @@
 """Derivations shipped with the package: expression tables (``*.json``) and
-the Sec. 2 kernels' generated numeric code (``fourbar_kernels.py``), all
+the kernels' generated numeric code (``fourbar_kernels.py`` for Sec. 2,
+``design_kernels.py`` for the steering range), all
 written by ``scripts/derive_shipped.py``."""

@@ -60,7 +60,8 @@ def explore(rho: float, lo: float, hi: float, n: int = 40, *,
     rho : b/a (eq. 3b), 0 < rho <= 10.
     lo, hi : phi1 range in degrees, -90 < lo < 0 < hi < acot(rho).
     n : data points, uniform in phi1, ends included (>= 3).
-    digits : None = float64 fast path (interactive), else mpmath polishing.
+    digits : None = the float64 route (interactive), else the high-precision
+        route at that many digits (the real-root count is proven on both).
     draw : also build the figures "linkage" (global optimum, Fig. 3, at
         phi1 = 0 and phi1 = hi), "errors" (Fig. 4 analogue) and "octic".
 

@@ -18,7 +18,6 @@ __all__ = ["TITLE", "assumptions", "comparisons", "errata", "q_max"]
 
 TITLE = "Replacement of the Four-Bar Linkage with Its Focal Six-Bar Equivalent"
 SEC = "3"
-DEVIATION = "|θ2 - σ2|"  # the quantity plot_io_deviation draws
 
 
 def assumptions() -> list[str]:
