@@ -38,6 +38,23 @@ def modules(root: Path = ROOT) -> dict[str, Path]:
     return mods
 
 
+def statements(source: str, pkg: str = "") -> list[tuple[str, tuple[str, ...]]]:
+    """(module, names) of every import in ``source``, function-level ones
+    included: ``import a.b`` is ("a.b", ()), ``from a import b, c`` is ("a",
+    ("b", "c")), a relative one resolved against the package ``pkg``."""
+    out = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Import):
+            out += [(a.name, ()) for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                up = pkg.split(".")[: len(pkg.split(".")) - node.level + 1]
+                base = ".".join(up + ([base] if base else []))
+            out.append((base, tuple(a.name for a in node.names)))
+    return out
+
+
 def imported(path: Path, module: str, known: dict | None = None) -> set[str]:
     """Every dotted name that ``module`` (read from ``path``) imports.
     ``from a import b`` gives ``a.b`` when that is a module of ``known`` (the
@@ -45,16 +62,9 @@ def imported(path: Path, module: str, known: dict | None = None) -> set[str]:
     known = modules() if known is None else known
     pkg = module if path.name == "__init__.py" else module.rsplit(".", 1)[0]
     out = set()
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-        if isinstance(node, ast.Import):
-            out |= {a.name for a in node.names}
-        elif isinstance(node, ast.ImportFrom):
-            base = node.module or ""
-            if node.level:
-                up = pkg.split(".")[: len(pkg.split(".")) - node.level + 1]
-                base = ".".join(up + ([base] if base else []))
-            out |= {f"{base}.{a.name}" if f"{base}.{a.name}" in known else base
-                    for a in node.names}
+    for base, names in statements(path.read_text(encoding="utf-8"), pkg):
+        out |= {f"{base}.{n}" if f"{base}.{n}" in known else base
+                for n in names} if names else {base}
     return out
 
 

@@ -3,7 +3,6 @@ Sec. 4's transmission quality, and the layering around them."""
 
 from __future__ import annotations
 
-import ast
 import hashlib
 import importlib
 import importlib.util
@@ -230,17 +229,18 @@ def test_notebooks_read_the_domain_not_the_report():
     (the report presents the notebooks), and notebook 03's audit keys are
     the audit's."""
     from kinsym.paper import sec2
+    from tests._imports import statements
 
     assert NOTEBOOKS
     for path in NOTEBOOKS:
-        for node in ast.walk(ast.parse(_notebook_code(path))):
-            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith(
-                    "kinsym"):
-                assert not node.module.startswith("kinsym.report"), path.name
-                mod = importlib.import_module(node.module)
-                for a in node.names:
-                    assert hasattr(mod, a.name) or importlib.util.find_spec(
-                        f"{node.module}.{a.name}"), (path.name, node.module, a.name)
+        for module, names in statements(_notebook_code(path)):
+            if module.split(".")[0] != "kinsym":
+                continue
+            assert not module.startswith("kinsym.report"), path.name
+            mod = importlib.import_module(module)
+            for name in names:
+                assert hasattr(mod, name) or importlib.util.find_spec(
+                    f"{module}.{name}"), (path.name, module, name)
     code = _notebook_code(ROOT.parent / "notebooks" / "03-numerical-examples.ipynb")
     used = set(re.findall(r'\bA\["(\w+)"\]', code))
     assert used and used <= set(sec2.audit().as_dict())
