@@ -305,7 +305,9 @@ def test_checker_rejects_altered_claims_and_design(dud_1d):
 @pytest.mark.parametrize("mutate", [
     lambda d: d.pop("boxes"),
     lambda d: d.update(format="something else"),
-    lambda d: d.update(version=2),
+    lambda d: d.update(version=3),
+    lambda d: d["boxes"][0].update(weights=["x"]),
+    lambda d: d["boxes"][0].update(weights=[1.0] * 70),
     lambda d: d["problem"].update(rho="0.46"),
     lambda d: d["problem"].update(phi1_deg=[10.0, -10.0]),
     lambda d: d["boxes"][0].update(beta_deg=[1.0]),

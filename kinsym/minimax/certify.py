@@ -54,6 +54,7 @@ from kinsym.minimax.verify import (
     arb_kernels,
     box_lower_bound,
     check_precision,
+    combined_lower_bound,
     excluded_at,
     lower_float,
     to_rad,
@@ -69,7 +70,11 @@ DEFAULT_BOX = {"beta_deg": (-60.0, -5.0), "a2": (0.05, 0.5)}
 _GRID = 201  # phi1 points of a box centre's float error curve
 _TOP = 3  # peaks of the centre's curve added as witnesses
 _KEEP = 6  # witnesses carried to a child
-_MIN_REL = 1e-13  # a box narrower than this (relative) is not split
+_MIN_REL = 1e-13
+_PEAKS = 6  # peaks of the centre's curve in the combined bound
+_SINGLE = 3  # witnesses tried one at a time
+_COMB_MAX = 5  # angles of the combined bound (the largest |e| at the centre)
+_KEEP_COMB = 8  # a box narrower than this (relative) is not split
 
 
 @dataclass
@@ -293,6 +298,32 @@ def _incumbent(rho, phi1_deg, bb, aa, cos_mu_max, cmax_arb):
                   for b, a, s, f in tried]
 
 
+def _combined(k, ws: list[float], b, a, cb: float, ca: float, rho: float):
+    """(lower_deg, weights) of the combined bound of the box over the angles
+    ``ws`` (deg): the weights from the float linearisation at the centre
+    (:func:`kinsym.minimax.search.chebyshev_weights`), the bound in Arb
+    (:func:`kinsym.minimax.verify.combined_lower_bound`); None when it does
+    not apply (a witness where the box does not assemble smoothly)."""
+    model = search.linear_model(math.radians(cb), ca, rho, np.radians(ws))
+    if model is None:
+        return None
+    e, J = model
+    top = np.argsort(-np.abs(e), kind="stable")[:_COMB_MAX]
+    top = top[np.abs(e[top]) >= 0.25 * np.abs(e[top[0]])]
+    ws, e, J = [ws[i] for i in top], e[top], J[top]
+    h = np.array([math.radians(0.5 * (b[1] - b[0])), 0.5 * (a[1] - a[0])])
+    w, val = search.chebyshev_weights(e, J, h)
+    if not val > 0:
+        return None
+    keep = np.abs(w) > 1e-12 * np.max(np.abs(w))
+    w = np.where(keep, w, 0.0)
+    lb = combined_lower_bound(k, ws, [float(v) for v in w], b, a, rho)
+    if lb is None:
+        return None
+    return (max(0.0, lower_float(lb * 180 / arb.pi() * (1 - arb(2) ** -40))),
+            ws, w)
+
+
 def certify_minimax(rho: float, phi1_deg: tuple[float, float] = DUDITA["phi1_deg"],
                     *, beta_deg: tuple[float, float] = DEFAULT_BOX["beta_deg"],
                     a2: tuple[float, float] = DEFAULT_BOX["a2"],
@@ -346,8 +377,8 @@ def certify_minimax(rho: float, phi1_deg: tuple[float, float] = DUDITA["phi1_deg
 
     final: list[dict] = []
     n_ex = 0
-    stack: list[tuple[tuple[float, float], tuple[float, float], list[float]]] = [
-        (bb, aa, [])]
+    stack: list[tuple[tuple[float, float], tuple[float, float], list[float],
+                      list[float]]] = [(bb, aa, [], [])]
     processed = 0
     scale_b = max(bb[1] - bb[0], 1e-300)
     scale_a = max(aa[1] - aa[0], 1e-300)
@@ -356,7 +387,7 @@ def certify_minimax(rho: float, phi1_deg: tuple[float, float] = DUDITA["phi1_deg
         return max(0.0, lower_float(lb * 180 / arb.pi() * (1 - arb(2) ** -40)))
 
     while stack:
-        b, a, inherited = stack.pop()
+        b, a, inherited, comb_inh = stack.pop()
         processed += 1
         cb, ca = 0.5 * (b[0] + b[1]), 0.5 * (a[0] + a[1])
         e, ok, p2 = search.errors(np.radians([cb]), np.array([ca]), rho, phi)
@@ -403,7 +434,7 @@ def certify_minimax(rho: float, phi1_deg: tuple[float, float] = DUDITA["phi1_deg
             ws.insert(0, inherited[0])
         best_lb, best_w = None, None
         goal = arb(U - tol) * arb.pi() / 180
-        for w in ws:
+        for w in ws[:_SINGLE]:
             lb = box_lower_bound(k, w, b, a, rho)
             if lb is None:
                 best_lb, best_w = None, w
@@ -422,6 +453,20 @@ def certify_minimax(rho: float, phi1_deg: tuple[float, float] = DUDITA["phi1_deg
             final.append({"beta_deg": list(b), "a2": list(a), "lower_deg": L_box,
                           "witness_phi1_deg": [best_w]})
             continue
+        # the peaks together: the linearised Chebyshev bound
+        peaks_w = list(dict.fromkeys(
+            [_clip(math.degrees(t), lo_r, hi_r) for t in
+             search.peaks(row, phi, _PEAKS)] + comb_inh))[:_KEEP_COMB]
+        comb = _combined(k, peaks_w, b, a, cb, ca, rho)
+        if comb is not None and comb[0] > L_box:
+            L_box, comb_ws, comb_w = comb
+            comb_inh = [w for w, wt in zip(comb_ws, comb_w, strict=True) if wt]
+            if L_box >= U - tol:
+                final.append({"beta_deg": list(b), "a2": list(a),
+                              "lower_deg": L_box,
+                              "witness_phi1_deg": list(comb_ws),
+                              "weights": [float(v) for v in comb_w]})
+                continue
         # a promising centre: polish it into a new incumbent
         f_c = float(np.max(np.abs(row))) if ok[0] else math.inf
         if math.degrees(f_c) < U - tol / 2:
@@ -464,7 +509,7 @@ def certify_minimax(rho: float, phi1_deg: tuple[float, float] = DUDITA["phi1_deg
             m = 0.5 * (a[0] + a[1])
             kids = [(b, (a[0], m)), (b, (m, a[1]))]
         for kb, ka in kids:
-            stack.append((kb, ka, keep))
+            stack.append((kb, ka, keep, comb_inh))
 
     lows = [bx["lower_deg"] for bx in final if "lower_deg" in bx]
     L = min(lows) if lows else U

@@ -36,7 +36,9 @@ __all__ = ["MinimaxDerivation", "derive_minimax", "minimax_derivation",
 
 _FIELDS = ("P", "Q", "R", "P_beta", "P_a2", "Q_beta", "Q_a2", "R_beta", "R_a2",
            "a3", "u", "v", "f", "f_phi1", "f_phi2", "f_beta",
-           "f_a2", "f_11", "f_12", "f_22", "ideal_1", "ideal_2", "cos_mu")
+           "f_a2", "f_11", "f_12", "f_22", "ideal_1", "ideal_2", "cos_mu",
+           "Pn", "Qn", "Rn", "Pn_beta", "Pn_a2", "Qn_beta", "Qn_a2", "Rn_beta",
+           "Rn_a2")
 
 
 @dataclass(frozen=True)
@@ -47,7 +49,10 @@ class MinimaxDerivation(Derivation):
     its partials ``f_phi1, f_phi2, f_beta, f_a2, f_11, f_12, f_22`` (1 = phi1,
     2 = phi2); ``ideal_1, ideal_2`` the first two phi1-derivatives of
     atan2(v, u); ``cos_mu`` the transmission angle's cosine (phi1, beta,
-    a2)."""
+    a2); ``Pn, Qn, Rn`` = (P, Q, R) / a2 (every term of P, Q, R carries a2:
+    the same direction and ratio R / |P, Q| for a2 > 0, without the common
+    factor that widens their enclosures over a box) and their partials
+    ``Pn_beta, ..., Rn_a2``."""
 
     SYMBOLS = (phi1, phi2, beta, a2, rho)
 
@@ -74,6 +79,15 @@ class MinimaxDerivation(Derivation):
     ideal_1: sp.Expr
     ideal_2: sp.Expr
     cos_mu: sp.Expr
+    Pn: sp.Expr
+    Qn: sp.Expr
+    Rn: sp.Expr
+    Pn_beta: sp.Expr
+    Pn_a2: sp.Expr
+    Qn_beta: sp.Expr
+    Qn_a2: sp.Expr
+    Rn_beta: sp.Expr
+    Rn_a2: sp.Expr
 
     def residuals(self) -> dict[str, sp.Expr | bool]:
         """Forms (arithmetic, sin and cos only), then the identities: f against
@@ -92,6 +106,10 @@ class MinimaxDerivation(Derivation):
         for n in ("P", "Q", "R"):
             for var, tag in ((beta, "beta"), (a2, "a2")):
                 out[f"{n}_{tag}"] = e[f"{n}_{tag}"] - sp.diff(e[n], var)
+        for n in ("P", "Q", "R"):
+            out[f"{n}n a2 = {n}"] = sp.expand(e[f"{n}n"] * a2 - e[n])
+            for var, tag in ((beta, "beta"), (a2, "a2")):
+                out[f"{n}n_{tag}"] = e[f"{n}n_{tag}"] - sp.diff(e[f"{n}n"], var)
         for name, var in (("f_phi1", phi1), ("f_phi2", phi2), ("f_beta", beta),
                           ("f_a2", a2)):
             out[name] = e[name] - sp.diff(f, var)
@@ -165,7 +183,22 @@ def derive_minimax() -> MinimaxDerivation:
         f_12=sp.diff(f, phi1, phi2), f_22=sp.diff(f, phi2, 2),
         ideal_1=sp.simplify(sp.diff(ideal, phi1)),
         ideal_2=sp.simplify(sp.diff(ideal, phi1, 2)),
-        cos_mu=sp.simplify(cos_mu.xreplace({a3: a3v, a4: a2})))
+        cos_mu=sp.simplify(cos_mu.xreplace({a3: a3v, a4: a2})),
+        **_normalised(P, Q, R))
+
+
+def _normalised(P: sp.Expr, Q: sp.Expr, R: sp.Expr) -> dict[str, sp.Expr]:
+    """(P, Q, R) / a2 and their partials in beta and a2."""
+    out = {}
+    for n, ex in (("P", P), ("Q", Q), ("R", R)):
+        q, r = sp.div(sp.Poly(ex, a2), sp.Poly(a2, a2))
+        if not r.is_zero:
+            raise ArithmeticError(f"{n} of eq. (9a) has a term without a2")
+        en = sp.expand(q.as_expr())
+        out[f"{n}n"] = en
+        out[f"{n}n_beta"] = sp.diff(en, beta)
+        out[f"{n}n_a2"] = sp.diff(en, a2)
+    return out
 
 
 check_minimax = MinimaxDerivation.check_loaded  # the loaded-data check

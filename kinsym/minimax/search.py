@@ -15,7 +15,8 @@ import numpy as np
 
 from kinsym.minimax.kernels import float_kernels
 
-__all__ = ["errors", "max_errors", "peaks", "local_minimax", "N_GRID"]
+__all__ = ["errors", "max_errors", "peaks", "local_minimax", "N_GRID",
+           "linear_model", "chebyshev_weights"]
 
 N_GRID = 401  # phi1 grid of the local minimax; its peaks are refined
 
@@ -188,3 +189,72 @@ def local_minimax(beta0: float, a20: float, rho: float, phi1_deg, *,
             if np.all(radius <= 1e-13 * np.maximum(1.0, np.abs(v))):
                 break
     return float(v[0]), float(v[1])
+
+
+def linear_model(beta: float, a2: float, rho: float, phi: np.ndarray):
+    """(e, J): the error (rad) of one design at the angles ``phi`` and its
+    derived slopes in (beta rad, a2), -f_(beta, a2) / f_phi2 (eq. 9a); None
+    when the design does not assemble at every angle."""
+    e, J, ok = _ej(np.array([beta, a2], float), rho, np.asarray(phi, float), None)
+    if not ok or not np.all(np.isfinite(J)):
+        return None
+    return e, J
+
+
+def chebyshev_weights(e: np.ndarray, J: np.ndarray, h: np.ndarray):
+    """Signed weights w (one per angle) maximising the dual of the
+    linearised Chebyshev problem min over |d| <= h of max_j |e_j + J_j d|:
+
+        D(w) = (sum_j w_j e_j - sum_k |sum_j w_j J_jk| h_k) / sum_j |w_j|,
+
+    a lower bound of that minimum for every w (and equal to it at the
+    optimum, by LP duality). D is concave and piecewise linear on the simplex
+    of the 2n pieces +-(e_j + J_j d); its maximum sits on a vertex: one
+    piece, two pieces with one sum_j w_j J_jk = 0, or three with both. Every
+    vertex is enumerated (n is a handful of peaks). Returns (w, D)."""
+    n = e.size
+    c = np.concatenate([e, -e])
+    G = np.vstack([J, -J])
+    h = np.asarray(h, float)
+    best_val, best_lam = -np.inf, None
+
+    def take(lam):  # lam (m, 2n) rows on the simplex
+        nonlocal best_val, best_lam
+        if lam.shape[0] == 0:
+            return
+        val = lam @ c - np.abs(lam @ G) @ h
+        i = int(np.argmax(val))
+        if val[i] > best_val:
+            best_val, best_lam = float(val[i]), lam[i]
+
+    N = 2 * n
+    take(np.eye(N))
+    i, j = np.triu_indices(N, 1)
+    for k in range(2):
+        den = G[i, k] - G[j, k]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            th = -G[j, k] / den
+        good = np.isfinite(th) & (th >= 0) & (th <= 1)
+        lam = np.zeros((int(good.sum()), N))
+        r = np.arange(lam.shape[0])
+        lam[r, i[good]] = th[good]
+        lam[r, j[good]] = 1 - th[good]
+        take(lam)
+    if N >= 3 and np.all(h > 0):
+        a, b, q = np.array(list(_triples(N))).T
+        M = np.stack([np.stack([G[a, 0], G[b, 0], G[q, 0]], -1),
+                      np.stack([G[a, 1], G[b, 1], G[q, 1]], -1),
+                      np.ones((a.size, 3))], axis=1)
+        det = np.linalg.det(M)
+        good = np.abs(det) > 1e-300
+        if np.any(good):
+            rhs = np.tile([[0.0], [0.0], [1.0]], (int(good.sum()), 1, 1))
+            sol = np.linalg.solve(M[good], rhs)[..., 0]
+            ok = np.all(sol >= 0, axis=1)
+            lam = np.zeros((int(ok.sum()), N))
+            r = np.arange(lam.shape[0])
+            for col, idx in enumerate((a[good][ok], b[good][ok], q[good][ok])):
+                lam[r, idx] = sol[ok, col]
+            take(lam)
+    w = best_lam[:n] - best_lam[n:]
+    return w, best_val

@@ -63,11 +63,12 @@ from kinsym.symbols import rho as s_rho
 
 __all__ = ["FORMAT", "ProofLogError", "ProofFailure", "Verified", "verify_log",
            "verify_file", "ArbKernels", "arb_kernels", "check_precision",
-           "interval", "to_rad", "box_lower_bound", "excluded_at", "cell_bound",
+           "interval", "to_rad", "box_lower_bound", "combined_lower_bound", "excluded_at", "cell_bound",
            "lower_float", "upper_float", "MAX_BOXES", "MAX_CELLS", "MAX_BYTES"]
 
 FORMAT = "kinsym-minimax-proof"
-VERSION = 1
+VERSION = 2
+VERSIONS = (1, 2)  # 2 adds the weights of the combined bound
 MAX_BOXES = 1_000_000  # a log beyond these sizes is refused, not read
 MAX_CELLS = 1_000_000
 MAX_BYTES = 200 * 2**20
@@ -141,6 +142,8 @@ class ArbKernels:
     phi: Callable  # (phi1, phi2, beta, a2) -> [f_phi1, f_phi2, f_11, f_12, f_22]
     cos_mu: Callable  # (phi1, beta, a2) -> cos(mu)
     a3: Callable  # (beta, a2) -> a3
+    pqr_n: Callable  # (phi1, beta, a2) -> [P, Q, R] / a2
+    pqr_n_d: Callable  # (phi1, beta, a2) -> [Pn_beta, Pn_a2, ..., Rn_a2]
 
 
 @cache
@@ -163,6 +166,9 @@ def arb_kernels() -> ArbKernels:
         phi=lam(g, [d.f_phi1, d.f_phi2, d.f_11, d.f_12, d.f_22]),
         cos_mu=lam((s_phi1, s_beta, s_a2), sp.sympify(d.cos_mu)),
         a3=lam((s_beta, s_a2), d.a3),
+        pqr_n=lam((s_phi1, s_beta, s_a2), [d.Pn, d.Qn, d.Rn]),
+        pqr_n_d=lam((s_phi1, s_beta, s_a2), [d.Pn_beta, d.Pn_a2, d.Qn_beta,
+                                             d.Qn_a2, d.Rn_beta, d.Rn_a2]),
     )
 
 
@@ -217,13 +223,29 @@ class _Natural:
     inside: bool = False  # arccos argument strictly in (-1, 1), one branch
 
 
+def _pqr(k: ArbKernels, phi: arb, beta: arb, a2: arb) -> list[arb]:
+    """(P, Q, R) / a2 (a2 > 0: the same direction (P, Q) and ratio R / |P, Q|
+    as P, Q, R of eq. 9a) over a box of designs: the natural enclosure
+    intersected with the mean-value form about the box centre (partials of
+    the derivation)."""
+    nat = k.pqr_n(phi, beta, a2)
+    if beta.rad() == 0 and a2.rad() == 0:
+        return nat
+    cb, ca = beta.mid(), a2.mid()
+    c = k.pqr_n(phi, cb, ca)
+    d = k.pqr_n_d(phi, beta, a2)
+    db, da = beta - cb, a2 - ca
+    return [_meet(n, c0 + d[2 * i] * db + d[2 * i + 1] * da)
+            for i, (n, c0) in enumerate(zip(nat, c, strict=True))]
+
+
 def _natural(k: ArbKernels, phi: arb, beta: arb, a2: arb, rho: arb,
              signs: tuple[int, ...]) -> _Natural | None:
     """e = atan2(Y, X): the direction (P, Q) turned back by the steering
     direction (u, v) of (3a) and on by s acos(-R / |P, Q|), in one angle (as in
     :func:`kinsym.fourbar.structural.structural_many`). None: no design of the
     ball assembles at this phi1 (the arccos argument is empty)."""
-    P, Q, R = k.pqr(phi, beta, a2)
+    P, Q, R = _pqr(k, phi, beta, a2)
     u, v, _d1, _d2 = k.steer(phi, rho)
     n2 = P * P + Q * Q
     ideal = (v / u).atan() if u > 0 else arb.atan2(v, u)
@@ -280,8 +302,8 @@ def _design_slopes(k: ArbKernels, phi: arb, B: arb, A: arb, s: int):
     = -dw / sqrt(1 - w^2) with dw = -(dR N^2 - R (P dP + Q dQ)) / N^3. In P,
     Q, R and their partials only: no enclosure of phi2 enters. None where
     1 - w^2 or N may vanish on the box."""
-    P, Q, R = k.pqr(phi, B, A)
-    Pb, Pa, Qb, Qa, Rb, Ra = k.pqr_d(phi, B, A)
+    P, Q, R = _pqr(k, phi, B, A)
+    Pb, Pa, Qb, Qa, Rb, Ra = k.pqr_n_d(phi, B, A)
     n2 = P * P + Q * Q
     if not n2 > 0:
         return None
@@ -296,6 +318,30 @@ def _design_slopes(k: ArbKernels, phi: arb, B: arb, A: arb, s: int):
         dw = -(dR * n2 - R * (P * dP + Q * dQ)) / (n2 * n)
         out.append((P * dQ - Q * dP) / n2 - s * dw / root)
     return out
+
+
+def _box_slopes(k, phi, B, A, signs, nat, e_c):
+    """((de/dbeta, de/da2), e) enclosed over the box (rad per rad, per unit
+    a2), or None: the slopes two ways, intersected: from P, Q, R (no phi2
+    needed), then -f_(beta, a2) / f_phi2 (eq. 9a, implicit) on the
+    enclosure of e they give (the mean-value form about the centre value
+    ``e_c``), which has no cancellation between the two angles of the output
+    angle. Needs ``nat.inside`` (one smooth branch over the box)."""
+    cb, ca = B.mid(), A.mid()
+    g = _design_slopes(k, phi, B, A, signs[0])
+    e_box = nat.e
+    for _ in range(3):
+        f2, fb, fa = k.design(phi, e_box + nat.ideal, B, A)
+        if f2 > 0 or f2 < 0:
+            gi = (-fb / f2, -fa / f2)
+            g = gi if g is None else (_meet(g[0], gi[0]), _meet(g[1], gi[1]))
+        if g is None:
+            return None
+        lift = e_c + g[0] * (B - cb) + g[1] * (A - ca)
+        if not (lift > -_PI and lift < _PI):
+            return None
+        e_box = _meet(lift, e_box)
+    return g, e_box
 
 
 def _mv(k, phi, B, A, rho, signs, nat) -> arb:
@@ -318,23 +364,10 @@ def _mv(k, phi, B, A, rho, signs, nat) -> arb:
     e_c = at(cb, ca)
     if e_c is None:
         return nat.e
-    # the slopes two ways, intersected: from P, Q, R (no phi2 needed), then
-    # -f_(beta, a2) / f_phi2 (eq. 9a, implicit) on the enclosure they give,
-    # which has no cancellation between the two angles of the output angle
-    g = _design_slopes(k, phi, B, A, signs[0])
-    e_box = nat.e
-    for _ in range(3):
-        f2, fb, fa = k.design(phi, e_box + nat.ideal, B, A)
-        if f2 > 0 or f2 < 0:
-            gi = (-fb / f2, -fa / f2)
-            g = gi if g is None else (_meet(g[0], gi[0]), _meet(g[1], gi[1]))
-        if g is None:
-            return nat.e
-        lift = e_c + g[0] * (B - cb) + g[1] * (A - ca)
-        if not (lift > -_PI and lift < _PI):
-            return nat.e
-        e_box = _meet(lift, e_box)
-    gb, ga = g
+    got = _box_slopes(k, phi, B, A, signs, nat, e_c)
+    if got is None:
+        return nat.e
+    (gb, ga), e_box = got
     nat = _Natural(e_box, True, nat.ideal, True)
 
     def face_b(b):  # beta = b, a2 over A: mean value in a2
@@ -388,6 +421,54 @@ def box_lower_bound(k: ArbKernels, phi_deg: float, beta_deg: tuple[float, float]
     if e < 0:
         return (-e).lower()
     return arb(0)
+
+
+def combined_lower_bound(k: ArbKernels, ws_deg: list[float], weights: list[float],
+                         beta_deg: tuple[float, float], a2: tuple[float, float],
+                         rho: float) -> arb | None:
+    """A ball whose lower end bounds max_j |e(phi1_j)| (rad) from below over
+    every design of the box: the dual of the linearised Chebyshev problem
+    min_d max_j |e_j(c) + g_j (d - c)|. For signed weights w_j,
+
+        max_j |e_j(d)| >= sum_j w_j e_j(d) / sum_j |w_j|
+
+    and by the mean-value theorem e_j(d) lies in e_j(c) + G_j (d - c), G_j
+    the slopes' enclosure over the box (:func:`_box_slopes`), c the box
+    centre; so the bound is the lower end of (sum_j w_j e_j(c) + sum_k
+    (sum_j w_j G_jk) (X_k - c_k)) / sum_j |w_j| over the box X. Any weights
+    give a valid bound (the search picks the LP's dual ones, which make it
+    the linearised minimax value). None where, at some witness angle, not
+    every design of the box assembles on one smooth branch."""
+    B, A = to_rad(interval(*beta_deg)), interval(*a2)
+    r = arb(rho)
+    signs = _signs(k, B, A)
+    if len(signs) != 1:
+        return None
+    cb, ca = B.mid(), A.mid()
+    total, sb, sa, norm = arb(0), arb(0), arb(0), arb(0)
+    for w_deg, wt in zip(ws_deg, weights, strict=True):
+        if wt == 0:
+            continue
+        phi = to_rad(arb(w_deg))
+        nat = _natural(k, phi, B, A, r, signs)
+        if nat is None or not nat.smooth:
+            return None
+        c = _natural(k, phi, cb, ca, r, signs)
+        if c is None:
+            return None
+        got = _box_slopes(k, phi, B, A, signs, nat, c.e)
+        if got is None:
+            return None
+        (gb, ga), _e = got
+        w = arb(wt)
+        total += w * c.e
+        sb += w * gb
+        sa += w * ga
+        norm += abs(w)
+    if not norm > 0:
+        return None
+    lb = (total + sb * (B - cb) + sa * (A - ca)) / norm
+    return lb.lower() if lb > 0 else arb(0)
 
 
 # ---------------------------------------------------------------- upper bound
@@ -526,8 +607,9 @@ def verify_log(doc: Any) -> Verified:
     if not isinstance(doc, dict) or doc.get("format") != FORMAT:
         _fail(f"not a {FORMAT} document; allowed: a log written by kinsym "
               "minimax")
-    if doc.get("version") != VERSION:
-        _fail(f"version={doc.get('version')!r:.20}; allowed: {VERSION}")
+    version = doc.get("version")
+    if version not in VERSIONS or isinstance(version, bool):
+        _fail(f"version={version!r:.20}; allowed: one of {list(VERSIONS)}")
     prob = _get(doc, "problem", "the log")
     rho = _num(_get(prob, "rho", "problem"), "rho")
     if not 0 < rho <= 10:
@@ -591,6 +673,18 @@ def verify_log(doc: Any) -> Verified:
             n_ex += 1
             continue
         claimed = _num(_get(bx, "lower_deg", f"box {i}"), f"box {i} lower_deg")
+        wts = bx.get("weights")
+        if wts is not None:  # the combined (linearised Chebyshev) bound
+            if version < 2 or not isinstance(wts, list) or len(wts) != len(ws):
+                _fail(f"box {i} weights: one real per witness angle expected "
+                      "(format version 2)")
+            wts = [_num(v, f"box {i} weight") for v in wts]
+            lb = combined_lower_bound(k, ws, wts, b, a, rho)
+            if lb is None or not to_rad(arb(claimed)) <= lb:
+                raise ProofFailure(f"proof log: box {i} does not re-prove its "
+                                   f"lower bound {claimed!r} deg")
+            lowest = min(lowest, claimed)
+            continue
         best = None
         for w in ws:
             lb = box_lower_bound(k, w, b, a, rho)
