@@ -24,7 +24,7 @@ from pathlib import Path
 
 from kinsym.errors import InputError, OutputWriteError
 
-__all__ = ["check_out_dir", "atomic_folder"]
+__all__ = ["check_out_dir", "atomic_folder", "atomic_write_text"]
 
 _ALLOWED = "a folder path (existing or to be created) in a writable place"
 
@@ -119,3 +119,25 @@ def atomic_folder(target: str | os.PathLike) -> Iterator[Path]:
                                    f"{_reason(exc)}") from None
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def atomic_write_text(target: str | os.PathLike, text: str, *,
+                      what: str = "the file") -> Path:
+    """Write ``text`` (UTF-8) to the file ``target`` all or nothing: a
+    temporary file beside it, renamed in when complete. Raises
+    OutputWriteError naming ``what`` (the CLI exits 1); ``target`` is then as
+    it was."""
+    out = Path(target)
+    tmp = None
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", dir=out.parent)
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.chmod(tmp, 0o666 & ~_umask())  # a new file as open() would make it
+        os.replace(tmp, out)
+    except (OSError, MemoryError) as exc:
+        if tmp is not None and os.path.exists(tmp):
+            os.unlink(tmp)
+        raise OutputWriteError(f"cannot write {what} {str(out)!r}: "
+                               f"{_reason(exc)}") from None
+    return out

@@ -15,6 +15,7 @@ from kinsym.minimax.certify import (
     MinimaxCertificate,
     certify_minimax,
 )
+from kinsym.minimax.rack import RackMinimaxCertificate, certify_rack_minimax
 from kinsym.minimax.upper import RangeBound, range_bound
 from kinsym.minimax.verify import (
     ProofFailure,
@@ -26,6 +27,7 @@ from kinsym.minimax.verify import (
 
 __all__ = [
     "DEFAULT_BOX", "TOL_DEG", "MinimaxCertificate", "ProofFailure",
-    "ProofLogError", "RangeBound", "Verified", "certify_minimax", "range_bound",
+    "ProofLogError", "RackMinimaxCertificate", "RangeBound", "Verified",
+    "certify_minimax", "certify_rack_minimax", "range_bound",
     "verify_file", "verify_log",
 ]

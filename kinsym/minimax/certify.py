@@ -28,7 +28,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -39,7 +38,6 @@ from flint import arb
 
 from kinsym.errors import (
     InputError,
-    OutputWriteError,
     check_int,
     check_interval,
     check_positive,
@@ -147,21 +145,10 @@ class MinimaxCertificate:
     def write_log(self, path: str | os.PathLike) -> Path:
         """Write the proof log as JSON, all or nothing (a temporary file
         beside the target, renamed in when complete)."""
-        target = Path(path)
+        from kinsym.export import atomic_write_text
+
         text = json.dumps(self.log(), indent=1, allow_nan=False) + "\n"
-        tmp = None
-        try:
-            fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.",
-                                       dir=target.parent)
-            with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                fh.write(text)
-            os.replace(tmp, target)
-        except OSError as exc:
-            if tmp is not None and os.path.exists(tmp):
-                os.unlink(tmp)
-            raise OutputWriteError(f"cannot write the proof log {target}: "
-                                   f"{exc.strerror or exc}") from None
-        return target
+        return atomic_write_text(path, text, what="the proof log")
 
     def to_dict(self, proof_log: Any = None) -> dict[str, Any]:
         """The ``minimax_certificate`` block: bounds, box, design, proof_log

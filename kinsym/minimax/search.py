@@ -9,6 +9,7 @@ with a1 = 1. Nothing here is a bound; it only steers the search.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -209,52 +210,43 @@ def chebyshev_weights(e: np.ndarray, J: np.ndarray, h: np.ndarray):
 
     a lower bound of that minimum for every w (and equal to it at the
     optimum, by LP duality). D is concave and piecewise linear on the simplex
-    of the 2n pieces +-(e_j + J_j d); its maximum sits on a vertex: one
-    piece, two pieces with one sum_j w_j J_jk = 0, or three with both. Every
-    vertex is enumerated (n is a handful of peaks). Returns (w, D)."""
-    n = e.size
+    of the 2n pieces +-(e_j + J_j d); its maximum sits on a vertex: m + 1
+    pieces with m of the sums sum_j w_j J_jk = 0 (m = 0 .. the number of
+    free parameters). Every vertex is enumerated (n is a handful of peaks;
+    J has one column per parameter). Returns (w, D)."""
+    e = np.asarray(e, float)
+    J = np.asarray(J, float).reshape(e.size, -1)
+    n, dim = J.shape
     c = np.concatenate([e, -e])
     G = np.vstack([J, -J])
     h = np.asarray(h, float)
-    best_val, best_lam = -np.inf, None
-
-    def take(lam):  # lam (m, 2n) rows on the simplex
-        nonlocal best_val, best_lam
-        if lam.shape[0] == 0:
-            return
-        val = lam @ c - np.abs(lam @ G) @ h
-        i = int(np.argmax(val))
-        if val[i] > best_val:
-            best_val, best_lam = float(val[i]), lam[i]
-
     N = 2 * n
-    take(np.eye(N))
-    i, j = np.triu_indices(N, 1)
-    for k in range(2):
-        den = G[i, k] - G[j, k]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            th = -G[j, k] / den
-        good = np.isfinite(th) & (th >= 0) & (th <= 1)
-        lam = np.zeros((int(good.sum()), N))
-        r = np.arange(lam.shape[0])
-        lam[r, i[good]] = th[good]
-        lam[r, j[good]] = 1 - th[good]
-        take(lam)
-    if N >= 3 and np.all(h > 0):
-        a, b, q = np.array(list(_triples(N))).T
-        M = np.stack([np.stack([G[a, 0], G[b, 0], G[q, 0]], -1),
-                      np.stack([G[a, 1], G[b, 1], G[q, 1]], -1),
-                      np.ones((a.size, 3))], axis=1)
-        det = np.linalg.det(M)
-        good = np.abs(det) > 1e-300
-        if np.any(good):
-            rhs = np.tile([[0.0], [0.0], [1.0]], (int(good.sum()), 1, 1))
-            sol = np.linalg.solve(M[good], rhs)[..., 0]
-            ok = np.all(sol >= 0, axis=1)
-            lam = np.zeros((int(ok.sum()), N))
-            r = np.arange(lam.shape[0])
-            for col, idx in enumerate((a[good][ok], b[good][ok], q[good][ok])):
-                lam[r, idx] = sol[ok, col]
-            take(lam)
+    free = [k for k in range(dim) if h[k] > 0]
+    best_val, best_lam = -np.inf, np.eye(N)[0]
+    for m in range(min(len(free), N - 1) + 1):
+        for K in itertools.combinations(free, m):
+            sup = np.array(list(itertools.combinations(range(N), m + 1)))
+            if m == 0:
+                lam = np.eye(N)
+            else:
+                M = np.concatenate([np.transpose(G[sup][:, :, list(K)], (0, 2, 1)),
+                                    np.ones((sup.shape[0], 1, m + 1))], axis=1)
+                det = np.linalg.det(M)
+                good = np.abs(det) > 1e-300
+                if not np.any(good):
+                    continue
+                rhs = np.zeros((int(good.sum()), m + 1, 1))
+                rhs[:, -1, 0] = 1.0
+                sol = np.linalg.solve(M[good], rhs)[..., 0]
+                ok = np.all(sol >= 0, axis=1)
+                rows = sup[good][ok]
+                lam = np.zeros((rows.shape[0], N))
+                np.put_along_axis(lam, rows, sol[ok], axis=1)
+            if lam.shape[0] == 0:
+                continue
+            val = lam @ c - np.abs(lam @ G) @ h
+            i = int(np.argmax(val))
+            if val[i] > best_val:
+                best_val, best_lam = float(val[i]), lam[i]
     w = best_lam[:n] - best_lam[n:]
     return w, best_val

@@ -536,6 +536,7 @@ class Verified:
     n_cells: int
     design: dict[str, float]
     box: dict[str, list[float]]
+    mechanism: str = "four-bar"
 
 
 def _fail(msg: str):
@@ -612,6 +613,10 @@ def verify_log(doc: Any) -> Verified:
     if version not in VERSIONS or isinstance(version, bool):
         _fail(f"version={version!r:.20}; allowed: one of {list(VERSIONS)}")
     prob = _get(doc, "problem", "the log")
+    if isinstance(prob, dict) and prob.get("mechanism") == "rack-and-pinion":
+        from kinsym.minimax.verify_rack import verify_rack_log
+
+        return verify_rack_log(doc, int(version))
     rho = _num(_get(prob, "rho", "problem"), "rho")
     if not 0 < rho <= 10:
         _fail(f"rho={rho!r}; allowed: 0 < rho <= 10")
