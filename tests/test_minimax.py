@@ -119,6 +119,72 @@ def test_box_bound_is_below_sampled_errors():
             assert lb <= abs(float(s.error[0])) + 1e-15
 
 
+def test_arb_kernels_equal_the_derivation_at_a_point():
+    """Every ball kernel against the derivation's expression evaluated by
+    sympy (45 digits) at one point: a printed quotient must keep its
+    parentheses (a / x**2 is not a / (x)*(x))."""
+    import sympy as sp
+    from flint import arb
+
+    from kinsym.symbols import a2, beta, phi1, phi2, rho
+
+    d = minimax_derivation()
+    k = V.arb_kernels()
+    at = {phi1: sp.Rational(3, 10), phi2: sp.Rational(1, 4),
+          beta: sp.Rational(-2, 5), a2: sp.Rational(3, 10), rho: sp.Rational(23, 50)}
+
+    def ball(s_):
+        q = at[s_]
+        return arb(q.p) / q.q
+
+    cases = [(k.pqr, (phi1, beta, a2), (d.P, d.Q, d.R)),
+             (k.pqr_n, (phi1, beta, a2), (d.Pn, d.Qn, d.Rn)),
+             (k.steer, (phi1, rho), (d.u, d.v, d.ideal_1, d.ideal_2)),
+             (k.phi, (phi1, phi2, beta, a2), (d.f_phi1, d.f_phi2, d.f_11,
+                                               d.f_12, d.f_22)),
+             (k.cos_mu, (phi1, beta, a2), (d.cos_mu,))]
+    for fn, args, exprs in cases:
+        got = fn(*(ball(a) for a in args))
+        got = got if isinstance(got, list) else [got]
+        for g, ex in zip(got, exprs, strict=True):
+            want = float(sp.N(ex.xreplace(at), 45))
+            assert abs(float(g.mid()) - want) <= 1e-12 * max(1.0, abs(want))
+
+
+def test_combined_bound_is_below_the_sampled_maximum():
+    """The combined bound of a box, with any weights, never exceeds the
+    largest |e| over its witness angles at designs sampled in the box."""
+    k = V.arb_kernels()
+    bb, aa = (-30.0, -28.0), (0.48, 0.5)
+    ws = [31.1918, 21.6, -24.5, -40.0]
+    rng = np.random.default_rng(4)
+    B, A = np.meshgrid(np.linspace(*bb, 9), np.linspace(*aa, 9))
+    samples = []
+    for b, a in zip(B.ravel(), A.ravel(), strict=True):
+        x, y = _xy(b, a)
+        samples.append(max(abs(float(structural_error(x, y, DUD[0], w, w, 1)
+                                     .error[0])) for w in ws))
+    for weights in ([0.26, -0.74, 0.0, 0.0], *rng.normal(size=(4, 4)).tolist()):
+        lb = V.combined_lower_bound(k, ws, weights, bb, aa, DUD[0])
+        assert lb is not None
+        assert float(lb) <= min(samples) + 1e-15
+
+
+def test_combined_bound_closes_a_box_about_the_optimum(dud_2d):
+    """About the two-parameter optimum the combined bound is within the
+    tolerance of U on a box where no single angle bounds it."""
+    k = V.arb_kernels()
+    b0, a0 = dud_2d.beta_deg, dud_2d.a2
+    bb, aa = (b0 - 0.005, b0 + 0.005), (a0 - 1e-4, a0)
+    from kinsym.minimax.certify import _combined
+
+    got = _combined(k, [31.1918, 21.6, -24.5, -40.0], bb, aa, b0, a0 - 5e-5, DUD[0])
+    assert got is not None and got[0] >= dud_2d.upper_deg - 2 * dud_2d.tol_deg
+    single = max(float(V.box_lower_bound(k, w, bb, aa, DUD[0]))
+                 for w in (31.1918, 21.6))
+    assert math.degrees(single) < got[0]
+
+
 # ------------------------------------------------------------- the upper bound
 
 def test_range_bound_encloses_the_dense_maximum():

@@ -64,9 +64,10 @@ def register(sub) -> None:
     p.add_argument("--n", type=_int, default=DUDITA["n"],
                    help="number of data points, uniform in phi1, ends included")
     p.add_argument("--digits", type=_digits, default=50,
-                   help=f"precision of the whole pipeline in decimal digits (Arb) "
-                   f"({DIGITS_RANGE[0]}..{DIGITS_RANGE[1]}), or 'none' for the "
-                   "float64 fast path")
+                   help="precision in decimal digits of the high-precision "
+                   "route (Arb balls from the data, kernels in a local mpmath "
+                   f"context; {DIGITS_RANGE[0]}..{DIGITS_RANGE[1]}), or 'none' "
+                   "for the float64 fast path")
     p.add_argument("--a1", type=_real, default=1.0,
                    help="kingpin distance AD in metres; the link lengths are in "
                    "its unit")

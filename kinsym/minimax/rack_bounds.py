@@ -339,7 +339,7 @@ def cell_bound(k: RackArbKernels, turn: str, lo_deg: float, hi_deg: float,
     for the design (alpha_deg, lam, h): upper >= max |e| on the cell, lower
     <= |e| at its midpoint; or a string naming what is not proven there
     ("assembly", "transmission", "transmission violated")."""
-    from kinsym.minimax.verify import interval, to_rad
+    from kinsym.minimax.verify import interval, taylor_abs_upper, to_rad
 
     alpha, lam, hh = design
     x = design_x(to_rad(arb(alpha)), arb(lam), arb(hh))
@@ -373,9 +373,7 @@ def cell_bound(k: RackArbKernels, turn: str, lo_deg: float, hi_deg: float,
         if not (low > 0 or gc[0] > 0):
             return "transmission"
     em, ec = at_m[0], at_c[0]
-    taylor = em[0].abs_upper() + em[1].abs_upper() * half \
-        + ec[2].abs_upper() * half * half
-    upper = taylor.upper()
+    upper = taylor_abs_upper(em[0], em[1], ec[2], half)
     nat = ec[0].abs_upper()
     if nat < upper:
         upper = nat

@@ -46,7 +46,7 @@ class RangeBound:
 
 def range_bound(beta_deg: float, a2: float, rho: float,
                 phi1_deg: tuple[float, float], *, cos_mu_max: float | None = None,
-                tol_rad: float = TOL_RAD, start: int = 24,
+                tol_rad: float = TOL_RAD, start: int = 8,
                 max_cells: int = _MAX_CELLS) -> RangeBound:
     """Bound max |e| of the design (beta_deg, a2) over the continuous range.
 

@@ -64,7 +64,7 @@ from kinsym.symbols import rho as s_rho
 __all__ = ["FORMAT", "ProofLogError", "ProofFailure", "Verified", "verify_log",
            "verify_file", "ArbKernels", "arb_kernels", "check_precision",
            "interval", "to_rad", "box_lower_bound", "combined_lower_bound",
-           "excluded_at", "cell_bound", "lower_float", "upper_float", "MAX_BOXES",
+           "excluded_at", "cell_bound", "taylor_abs_upper", "lower_float", "upper_float", "MAX_BOXES",
            "MAX_CELLS", "MAX_BYTES"]
 
 FORMAT = "kinsym-minimax-proof"
@@ -127,8 +127,9 @@ class _ArbPrinter(PythonCodePrinter):
         e = expr.exp
         if e.is_Integer and 1 <= abs(int(e)) <= 8:
             base = f"({self._print(expr.base)})"
+            # parenthesised: a / x**2 must not print as a / (x)*(x)
             prod = "*".join([base] * abs(int(e)))
-            return prod if int(e) > 0 else f"(arb(1) / ({prod}))"
+            return f"({prod})" if int(e) > 0 else f"(arb(1) / ({prod}))"
         raise TypeError(f"power {expr} in a certified kernel")
 
 
@@ -513,13 +514,32 @@ def cell_bound(k: ArbKernels, lo_deg: float, hi_deg: float, beta_deg: float,
     p1 = -f1 / f2
     p2 = -(f11 + 2 * f12 * p1 + f22 * p1 * p1) / f2
     dde = p2 - d2
-    taylor = nm.e.abs_upper() + de_m.abs_upper() * half \
-        + dde.abs_upper() * half * half / 2
-    upper = taylor.upper()
+    upper = taylor_abs_upper(nm.e, de_m, dde / 2, half)
     natural = nat.e.abs_upper()
     if natural < upper:
         upper = natural
     return upper, nm.e.abs_lower()
+
+
+def taylor_abs_upper(a: arb, b: arb, c: arb, r: arb) -> arb:
+    """An upper bound of |f(m + t)| over |t| <= r when f(m + t) = a + b t +
+    c(t) t^2 with a, b the value and slope at m and c(t) in the ball c (half
+    the second derivative over the cell; Taylor's theorem with the Lagrange
+    remainder). For each sign s of f: s f <= (s a) + (s b) t + (s c)_hi t^2,
+    bounded by (s a) + |b| r + max((s c)_hi, 0) r^2 and, where (s c)_hi < 0
+    (a peak: the quadratic is concave), by its vertex value (s a) + b^2 /
+    (4 |(s c)_hi|), whose error is third order in r, not second."""
+    out = None
+    for sg in (1, -1):
+        aa, chi = (sg * a).upper(), (sg * c).upper()
+        lin = aa + b.abs_upper() * r + (chi if chi > 0 else arb(0)) * r * r
+        best = lin.upper()
+        if chi < 0:
+            vert = (aa + b * b / (4 * abs(chi))).upper()
+            if vert < best:
+                best = vert
+        out = best if out is None or best > out else out
+    return out
 
 
 # ---------------------------------------------------------------- the log
