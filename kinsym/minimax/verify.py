@@ -64,7 +64,8 @@ from kinsym.symbols import rho as s_rho
 __all__ = ["FORMAT", "ProofLogError", "ProofFailure", "Verified", "verify_log",
            "verify_file", "ArbKernels", "arb_kernels", "check_precision",
            "interval", "to_rad", "box_lower_bound", "combined_lower_bound",
-           "excluded_at", "cell_bound", "taylor_abs_upper", "lower_float", "upper_float", "MAX_BOXES",
+           "excluded_at", "cell_bound", "taylor_abs_upper", "lower_float",
+           "upper_float", "MAX_BOXES",
            "MAX_CELLS", "MAX_BYTES"]
 
 FORMAT = "kinsym-minimax-proof"
