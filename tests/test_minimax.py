@@ -308,21 +308,33 @@ def test_low_ambient_precision_is_refused(monkeypatch):
     class Flint:
         ctx = Ctx()
 
-    monkeypatch.setattr(V, "flint", Flint)  # the module's view only
+    from kinsym.minimax import balls
+
+    monkeypatch.setattr(balls, "flint", Flint)  # the module's view only
     with pytest.raises(NumericalError, match="flint.ctx.prec is 30 bits"):
         V.check_precision()
+    with pytest.raises(NumericalError, match="flint.ctx.prec is 30 bits"):
+        certify_minimax(*DUD, **BOX_1D)
 
 
 # ------------------------------------------------------------- the checker
 
 def test_checker_imports_nothing_of_the_solver():
-    tree = ast.parse(Path(V.__file__).read_text(encoding="utf-8"))
-    mods = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
-    mods |= {a.name for n in ast.walk(tree) if isinstance(n, ast.Import)
-             for a in n.names}
-    kin = {m for m in mods if m and m.startswith("kinsym")}
-    assert kin <= {"kinsym.derived", "kinsym.errors", "kinsym.minimax.derive",
-                   "kinsym.symbols"}
+    """The checker's modules (four-bar and rack-and-pinion) import the
+    derivations and each other, never a search."""
+    from kinsym.minimax import balls, rack_bounds, verify_rack
+
+    allowed = {"kinsym.derived", "kinsym.errors", "kinsym.minimax.derive",
+               "kinsym.symbols", "kinsym.minimax.balls", "kinsym.minimax.verify",
+               "kinsym.minimax.verify_rack", "kinsym.minimax.rack_bounds",
+               "kinsym.rack.derivation", "kinsym.rack.derive"}
+    for mod in (V, balls, rack_bounds, verify_rack):
+        tree = ast.parse(Path(mod.__file__).read_text(encoding="utf-8"))
+        mods = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
+        mods |= {a.name for n in ast.walk(tree) if isinstance(n, ast.Import)
+                 for a in n.names}
+        kin = {m for m in mods if m and m.startswith("kinsym")}
+        assert kin <= allowed, (mod.__name__, kin - allowed)
 
 
 def _bounded_index(log):

@@ -73,7 +73,7 @@ def _trig(expr, c, sn):
 @cache
 def rack_arb_kernels() -> RackArbKernels:
     """Lambdify the rack derivation for balls and series (once per process)."""
-    from kinsym.minimax.verify import _ArbMath, _ArbPrinter
+    from kinsym.minimax.balls import _ArbMath, _ArbPrinter
 
     D = rack_derivation()
     md = minimax_derivation()
@@ -199,13 +199,13 @@ def error_at(k: RackArbKernels, turn: str, d, x, sg, rho: arb,
 # ---------------------------------------------------------------- boxes
 
 def _box(alpha_deg, lam, hh):
-    from kinsym.minimax.verify import interval, to_rad
+    from kinsym.minimax.balls import interval, to_rad
 
     return (to_rad(interval(*alpha_deg)), interval(*lam), interval(*hh))
 
 
 def _pairwise(lam, hh, arm, offset, joint):
-    from kinsym.minimax.verify import interval
+    from kinsym.minimax.balls import interval
 
     L, H = interval(*lam), interval(*hh)
     a0, a1 = arb(arm[0]), arb(arm[1])
@@ -244,7 +244,7 @@ def excluded_at(k: RackArbKernels, why: str, turn: str, d_deg: float,
     ``why`` "assembly" (a root not real, or a sign off its straight-ahead
     one, for every design; or the straight-ahead signs themselves undecided
     never count) or "transmission" (every design below mu_min there)."""
-    from kinsym.minimax.verify import to_rad
+    from kinsym.minimax.balls import to_rad
 
     X = _box(*box)
     sg, x = _signs_box(k, X)
@@ -290,7 +290,7 @@ def box_lower_bound(k: RackArbKernels, witnesses: list[tuple[str, float]],
     arithmetic; one witness of weight +-1 is the plain mean-value bound
     (intersected with the natural one). None where a witness' branch or
     sign is not decided over the box (or no design qualifies there)."""
-    from kinsym.minimax.verify import to_rad
+    from kinsym.minimax.balls import to_rad
 
     X = _box(*box)
     sg, _x = _signs_box(k, X)
@@ -339,7 +339,7 @@ def cell_bound(k: RackArbKernels, turn: str, lo_deg: float, hi_deg: float,
     for the design (alpha_deg, lam, h): upper >= max |e| on the cell, lower
     <= |e| at its midpoint; or a string naming what is not proven there
     ("assembly", "transmission", "transmission violated")."""
-    from kinsym.minimax.verify import interval, taylor_abs_upper, to_rad
+    from kinsym.minimax.balls import interval, taylor_abs_upper, to_rad
 
     alpha, lam, hh = design
     x = design_x(to_rad(arb(alpha)), arb(lam), arb(hh))

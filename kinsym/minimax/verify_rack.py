@@ -27,8 +27,8 @@ from typing import Any
 
 from flint import arb
 
-from kinsym.minimax import rack_bounds as RB
-from kinsym.minimax.verify import (
+import kinsym.minimax.rack_bounds as RB
+from kinsym.minimax.balls import (
     MAX_BOXES,
     MAX_CELLS,
     ProofFailure,
