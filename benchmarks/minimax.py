@@ -68,7 +68,7 @@ def main(argv: list[str] | None = None) -> int:
     w, c, rb = _timed(lambda: range_bound(-24.5, 0.3, *SPEC), max(reps, 5))
     out["range_bound"] = {"wall_s": w, "cpu_s": c, "cells": len(rb.cuts) - 1}
     rows.append(["continuous-range upper bound, one design "
-                 f"({len(rb.cuts) - 1} cells)", "<= 10 ms", fmt_time(w),
+                 f"({len(rb.cuts) - 1} cells)", "at most 10 ms", fmt_time(w),
                  fmt_time(c), _met(c, GOALS["range_bound_s"])])
 
     w, c, c1 = _timed(lambda: certify_minimax(*SPEC, **one_d), reps)
@@ -76,7 +76,7 @@ def main(argv: list[str] | None = None) -> int:
     out["beta_alone"] = {"wall_s": w, "cpu_s": c, "gap_deg": gap1,
                          "boxes": c1.n_processed, "closed": c1.closed}
     rows.append([f"trapezoid, beta alone (a2 = 0.3): gap {gap1:.1e} deg, "
-                 f"{c1.n_processed} boxes", "<= 0.1 s", fmt_time(w),
+                 f"{c1.n_processed} boxes", "at most 0.1 s", fmt_time(w),
                  fmt_time(c), _met(c, GOALS["beta_alone_s"])])
 
     w, c, c2 = _timed(lambda: certify_minimax(*SPEC, **DEFAULT_BOX), 1)
@@ -86,7 +86,7 @@ def main(argv: list[str] | None = None) -> int:
                            "lower_deg": c2.lower_deg, "upper_deg": c2.upper_deg}
     rows.append([f"trapezoid, 2 unknowns over {DEFAULT_BOX}: [{c2.lower_deg:.6f},"
                  f" {c2.upper_deg:.6f}] deg, gap {gap2:.1e} deg, "
-                 f"{c2.n_processed} boxes", "<= 1 s, gap <= 1e-4 deg",
+                 f"{c2.n_processed} boxes", "at most 1 s, gap at most 1e-4 deg",
                  fmt_time(w), fmt_time(c),
                  "yes" if c <= GOALS["two_unknowns_s"] and c2.closed else "no"])
     wv, cv, _v = _timed(lambda: verify_log(c2.log()), 1)
@@ -103,9 +103,9 @@ def main(argv: list[str] | None = None) -> int:
                    "stopped": c3.stopped, "lower_deg": c3.lower_deg,
                    "upper_deg": c3.upper_deg}
     state = "closed" if c3.closed else f"not closed ({c3.stopped})"
-    rows.append([f"rack and pinion, 3 unknowns, mu >= 35 deg and the box: "
+    rows.append([f"rack and pinion, 3 unknowns, mu at least 35 deg and the box: "
                  f"[{c3.lower_deg:.6f}, {c3.upper_deg:.6f}] deg, {state}, "
-                 f"{c3.n_processed} boxes", "<= 60 s", fmt_time(w), fmt_time(c),
+                 f"{c3.n_processed} boxes", "at most 60 s", fmt_time(w), fmt_time(c),
                  "yes" if w <= GOALS["rack_s"] and c3.closed else "no"])
 
     text = ("# Certified minimax benchmarks\n\n"

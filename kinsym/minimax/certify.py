@@ -13,7 +13,9 @@ e the structural error (as in :mod:`kinsym.refine.minimax`), the design
   (:func:`kinsym.refine.minimax`), a coarse grid; each polished by a
   box-constrained local minimax.
 * L: every box of a bisection of the design box gets a lower bound from its
-  witness angles (the peaks of |e| at its centre and its parent's), or is
+  witness angles (the peaks of |e| at its centre and its parent's), one at
+  a time and then together (the combined bound: the dual of the linearised
+  Chebyshev problem over the peaks, whose weights enter the log), or is
   excluded where no design of it assembles or keeps the transmission bound
   (:mod:`kinsym.minimax.verify`); a box is final once its bound is within
   ``tol_deg`` of U. L is the least bound of the final boxes.

@@ -8,12 +8,15 @@ lam and rack offset h in units of p; :mod:`kinsym.minimax.rack_bounds`), with
 the transmission bound mu >= mu_min and the packaging box as rigorous
 constraints. As for the trapezoid (:mod:`kinsym.minimax.certify`):
 
-* U: a design from :func:`kinsym.rack.rack_and_pinion` (its transmission
-  bound raised by a small margin, so that the bound is proven with room),
-  bounded over the continuous range of both turns by adaptive cells.
-* L: a bisection of the search box; each box is excluded (packaging,
-  assembly, transmission) or bounded by one witness angle or by the
-  combined (linearised Chebyshev) bound over the peaks of its centre.
+* U: a design polished by sequential linear programming from the given
+  start, or from the least-squares critical points and the local optima of
+  :func:`kinsym.rack.rack_and_pinion` (the transmission bound raised by a
+  small margin, so that it is proven with room), bounded over the
+  continuous range of both turns by adaptive cells.
+* L: a best-first bisection of the search box (the open box of least bound
+  is split next); each box is excluded (packaging, assembly, transmission)
+  or bounded by one witness angle or by the combined (linearised
+  Chebyshev) bound over the peaks of its centre, when it is made.
 
 The search stops at ``time_limit_s`` or ``max_boxes``; what it has not closed
 by then enters the log with the bound it has, and ``closed`` says whether
@@ -410,7 +413,8 @@ def certify_rack_minimax(track_m: float, wheelbase_m: float, *,
     angles 0..``max_inner_deg`` on both turns, mu >= ``mu_min_deg``, the
     packaging ``box`` in units of t). ``start``: a natural design (a_x, a_y,
     p, h) to polish into the incumbent, such as ``rack_and_pinion(...).design``
-    (without one, :func:`kinsym.rack.rack_and_pinion` runs here).
+    (without one, the least-squares critical points and
+    :func:`kinsym.rack.rack_and_pinion` run here, inside the time limit).
 
     Returns a :class:`RackMinimaxCertificate`; when the search stops at
     ``time_limit_s`` or ``max_boxes`` before U - L <= ``tol_deg``, the
@@ -434,17 +438,17 @@ def certify_rack_minimax(track_m: float, wheelbase_m: float, *,
     k = RB.rack_arb_kernels()
     sbox = search_box(box)
 
-    # the incumbent: the given design and the least-squares critical points,
-    # polished; without a given design also the constrained optimum of
-    # kinsym.rack (its local optima from every seed)
+    # the incumbent: the given design polished; without one, the
+    # least-squares critical points and the constrained optimum of kinsym.rack
+    # (its local optima from every seed), polished
     pk = (box.arm, box.offset, box.joint)
     best = None
     di_c = np.radians(np.linspace(0.0, mx, 401))
     for margin in (MU_MARGIN_DEG, 10 * MU_MARGIN_DEG):
         mu_i = min(mu + margin, 89.0)
         starts = [_gauge(start)] if start is not None else []
-        starts += _seeds(ratio, mx, box, sbox)[:3]
         if start is None:
+            starts += _seeds(ratio, mx, box, sbox)[:3]
             try:
                 res = rack_and_pinion(1.0, 1.0 / ratio, max_inner_deg=mx,
                                       mu_min_deg=mu_i, box=box)
