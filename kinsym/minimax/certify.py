@@ -67,7 +67,7 @@ TOL_DEG = 1e-4  # U - L target (deg)
 #: linkages (a3 > 0) with arms up to half the kingpin distance, where the
 #: minimax optimum of Duditia's specification sits on the arm-length bound
 DEFAULT_BOX = {"beta_deg": (-60.0, -5.0), "a2": (0.05, 0.5)}
-_GRID = 201  # phi1 points of a box centre's float error curve
+_GRID = 101  # phi1 points of a box centre's float error curve
 _TOP = 3  # peaks of the centre's curve added as witnesses
 _KEEP = 6  # witnesses carried to a child
 _MIN_REL = 1e-13

@@ -438,34 +438,43 @@ def certify_rack_minimax(track_m: float, wheelbase_m: float, *,
     k = RB.rack_arb_kernels()
     sbox = search_box(box)
 
-    # the incumbent: the given design polished; without one, the
-    # least-squares critical points and the constrained optimum of kinsym.rack
-    # (its local optima from every seed), polished
+    # the incumbent: the given design polished; without one (or where it
+    # cannot be proven), the least-squares critical points and the local
+    # optima of kinsym.rack's constrained optimum, polished
     pk = (box.arm, box.offset, box.joint)
     best = None
     di_c = np.radians(np.linspace(0.0, mx, 401))
+
+    def rack_optima(mu_i):
+        try:
+            res = rack_and_pinion(1.0, 1.0 / ratio, max_inner_deg=mx,
+                                  mu_min_deg=mu_i, box=box)
+        except (InputError, NumericalError):
+            return []
+        return [_gauge(o.x) for o in res.local_optima[:3]]
+
     for margin in (MU_MARGIN_DEG, 10 * MU_MARGIN_DEG):
         mu_i = min(mu + margin, 89.0)
-        starts = [_gauge(start)] if start is not None else []
-        if start is None:
-            starts += _seeds(ratio, mx, box, sbox)[:3]
-            try:
-                res = rack_and_pinion(1.0, 1.0 / ratio, max_inner_deg=mx,
-                                      mu_min_deg=mu_i, box=box)
-                starts += [_gauge(o.x) for o in res.local_optima[:3]]
-            except (InputError, NumericalError):
-                pass
-        cands = []
-        for sd in starts:
-            got = local_minimax_rack(sd, ratio, mx, mu_i, box, sbox)
-            cands += [sd] if got is None else [got, sd]
-        cands.sort(key=lambda v: _grid_max(v, ratio, di_c, math.radians(mu_i), pk))
-        for des in cands[:4]:
-            if not RB.packaging_included((des[1], des[1]), (des[2], des[2]), *pk):
-                continue
-            up, cells = range_bound_rack(des, ratio, mx, mu)
-            if up is not None:
-                best = (des, up, cells, None)
+        levels = ([lambda: [_gauge(start)]] if start is not None else []) + [
+            lambda mu_i=mu_i: _seeds(ratio, mx, box, sbox)[:3] + (
+                rack_optima(mu_i) if start is None else []),
+            lambda mu_i=mu_i: rack_optima(mu_i) if start is not None else []]
+        for level in levels:
+            cands = []
+            for sd in level():
+                got = local_minimax_rack(sd, ratio, mx, mu_i, box, sbox)
+                cands += [sd] if got is None else [got, sd]
+            cands.sort(key=lambda v, mu_i=mu_i: _grid_max(
+                v, ratio, di_c, math.radians(mu_i), pk))
+            for des in cands[:4]:
+                if not RB.packaging_included((des[1], des[1]), (des[2], des[2]),
+                                             *pk):
+                    continue
+                up, cells = range_bound_rack(des, ratio, mx, mu)
+                if up is not None:
+                    best = (des, up, cells, None)
+                    break
+            if best is not None:
                 break
         if best is not None:
             break

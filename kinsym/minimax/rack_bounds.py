@@ -180,19 +180,23 @@ def error_at(k: RackArbKernels, turn: str, d, x, sg, rho: arb,
     """The error of one turn at inner d (rad; ball or series) over the designs
     x: (error, transmission margin cross^2 - tan2 dot^2 or None). None: no
     design qualifies there; raises _Fail where undecided."""
-    got = _turn(k, turn, d, x, sg)
-    if got is None:
-        return None
-    ang, sv = got
-    tgt = _target(k, d, rho)
-    if tgt is None:
-        raise _Fail
-    err = ang - tgt if turn == "left" else ang + tgt
-    marg = None
-    if tan2 is not None:
-        wheel = d if turn == "left" else ang
-        dot, cross = k.arm(wheel.cos(), wheel.sin(), sv, *x)
-        marg = cross * cross - tan2 * dot * dot
+    try:
+        got = _turn(k, turn, d, x, sg)
+        if got is None:
+            return None
+        ang, sv = got
+        tgt = _target(k, d, rho)
+        if tgt is None:
+            raise _Fail
+        err = ang - tgt if turn == "left" else ang + tgt
+        marg = None
+        if tan2 is not None:
+            wheel = d if turn == "left" else ang
+            dot, cross = k.arm(wheel.cos(), wheel.sin(), sv, *x)
+            marg = cross * cross - tan2 * dot * dot
+    except (ValueError, ZeroDivisionError):
+        # a series divided by one whose constant ball holds 0: not decided
+        raise _Fail from None
     return err, marg
 
 

@@ -210,17 +210,22 @@ def chebyshev_weights(e: np.ndarray, J: np.ndarray, h: np.ndarray):
 
     a lower bound of that minimum for every w (and equal to it at the
     optimum, by LP duality). D is concave and piecewise linear on the simplex
-    of the 2n pieces +-(e_j + J_j d); its maximum sits on a vertex: m + 1
+    of the n pieces s_j (e_j + J_j d), s_j the sign of e_j; its maximum sits
+    on a vertex: m + 1
     pieces with m of the sums sum_j w_j J_jk = 0 (m = 0 .. the number of
     free parameters). Every vertex is enumerated (n is a handful of peaks;
     J has one column per parameter). Returns (w, D)."""
     e = np.asarray(e, float)
     J = np.asarray(J, float).reshape(e.size, -1)
     n, dim = J.shape
-    c = np.concatenate([e, -e])
-    G = np.vstack([J, -J])
+    # the pieces of the sign each error has at the centre: the other sign's
+    # piece is below zero near the centre and carries no weight at the
+    # optimum of a box about it (fewer vertices to enumerate)
+    sg = np.where(e >= 0, 1.0, -1.0)
+    c = sg * e
+    G = sg[:, None] * J
     h = np.asarray(h, float)
-    N = 2 * n
+    N = n
     free = [k for k in range(dim) if h[k] > 0]
     best_val, best_lam = -np.inf, np.eye(N)[0]
     for m in range(min(len(free), N - 1) + 1):
@@ -248,5 +253,4 @@ def chebyshev_weights(e: np.ndarray, J: np.ndarray, h: np.ndarray):
             i = int(np.argmax(val))
             if val[i] > best_val:
                 best_val, best_lam = float(val[i]), lam[i]
-    w = best_lam[:n] - best_lam[n:]
-    return w, best_val
+    return sg * best_lam, best_val
