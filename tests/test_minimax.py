@@ -119,6 +119,72 @@ def test_box_bound_is_below_sampled_errors():
             assert lb <= abs(float(s.error[0])) + 1e-15
 
 
+def test_arb_kernels_equal_the_derivation_at_a_point():
+    """Every ball kernel against the derivation's expression evaluated by
+    sympy (45 digits) at one point: a printed quotient must keep its
+    parentheses (a / x**2 is not a / (x)*(x))."""
+    import sympy as sp
+    from flint import arb
+
+    from kinsym.symbols import a2, beta, phi1, phi2, rho
+
+    d = minimax_derivation()
+    k = V.arb_kernels()
+    at = {phi1: sp.Rational(3, 10), phi2: sp.Rational(1, 4),
+          beta: sp.Rational(-2, 5), a2: sp.Rational(3, 10), rho: sp.Rational(23, 50)}
+
+    def ball(s_):
+        q = at[s_]
+        return arb(q.p) / q.q
+
+    cases = [(k.pqr, (phi1, beta, a2), (d.P, d.Q, d.R)),
+             (k.pqr_n, (phi1, beta, a2), (d.Pn, d.Qn, d.Rn)),
+             (k.steer, (phi1, rho), (d.u, d.v, d.ideal_1, d.ideal_2)),
+             (k.phi, (phi1, phi2, beta, a2), (d.f_phi1, d.f_phi2, d.f_11,
+                                               d.f_12, d.f_22)),
+             (k.cos_mu, (phi1, beta, a2), (d.cos_mu,))]
+    for fn, args, exprs in cases:
+        got = fn(*(ball(a) for a in args))
+        got = got if isinstance(got, list) else [got]
+        for g, ex in zip(got, exprs, strict=True):
+            want = float(sp.N(ex.xreplace(at), 45))
+            assert abs(float(g.mid()) - want) <= 1e-12 * max(1.0, abs(want))
+
+
+def test_combined_bound_is_below_the_sampled_maximum():
+    """The combined bound of a box, with any weights, never exceeds the
+    largest |e| over its witness angles at designs sampled in the box."""
+    k = V.arb_kernels()
+    bb, aa = (-30.0, -28.0), (0.48, 0.5)
+    ws = [31.1918, 21.6, -24.5, -40.0]
+    rng = np.random.default_rng(4)
+    B, A = np.meshgrid(np.linspace(*bb, 9), np.linspace(*aa, 9))
+    samples = []
+    for b, a in zip(B.ravel(), A.ravel(), strict=True):
+        x, y = _xy(b, a)
+        samples.append(max(abs(float(structural_error(x, y, DUD[0], w, w, 1)
+                                     .error[0])) for w in ws))
+    for weights in ([0.26, -0.74, 0.0, 0.0], *rng.normal(size=(4, 4)).tolist()):
+        lb = V.combined_lower_bound(k, ws, weights, bb, aa, DUD[0])
+        assert lb is not None
+        assert float(lb) <= min(samples) + 1e-15
+
+
+def test_combined_bound_closes_a_box_about_the_optimum(dud_2d):
+    """About the two-parameter optimum the combined bound is within the
+    tolerance of U on a box where no single angle bounds it."""
+    k = V.arb_kernels()
+    b0, a0 = dud_2d.beta_deg, dud_2d.a2
+    bb, aa = (b0 - 0.005, b0 + 0.005), (a0 - 1e-4, a0)
+    from kinsym.minimax.certify import _combined
+
+    got = _combined(k, [31.1918, 21.6, -24.5, -40.0], bb, aa, b0, a0 - 5e-5, DUD[0])
+    assert got is not None and got[0] >= dud_2d.upper_deg - 2 * dud_2d.tol_deg
+    single = max(float(V.box_lower_bound(k, w, bb, aa, DUD[0]))
+                 for w in (31.1918, 21.6))
+    assert math.degrees(single) < got[0]
+
+
 # ------------------------------------------------------------- the upper bound
 
 def test_range_bound_encloses_the_dense_maximum():
@@ -242,21 +308,33 @@ def test_low_ambient_precision_is_refused(monkeypatch):
     class Flint:
         ctx = Ctx()
 
-    monkeypatch.setattr(V, "flint", Flint)  # the module's view only
+    from kinsym.minimax import balls
+
+    monkeypatch.setattr(balls, "flint", Flint)  # the module's view only
     with pytest.raises(NumericalError, match="flint.ctx.prec is 30 bits"):
         V.check_precision()
+    with pytest.raises(NumericalError, match="flint.ctx.prec is 30 bits"):
+        certify_minimax(*DUD, **BOX_1D)
 
 
 # ------------------------------------------------------------- the checker
 
 def test_checker_imports_nothing_of_the_solver():
-    tree = ast.parse(Path(V.__file__).read_text(encoding="utf-8"))
-    mods = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
-    mods |= {a.name for n in ast.walk(tree) if isinstance(n, ast.Import)
-             for a in n.names}
-    kin = {m for m in mods if m and m.startswith("kinsym")}
-    assert kin <= {"kinsym.derived", "kinsym.errors", "kinsym.minimax.derive",
-                   "kinsym.symbols"}
+    """The checker's modules (four-bar and rack-and-pinion) import the
+    derivations and each other, never a search."""
+    from kinsym.minimax import balls, rack_bounds, verify_rack
+
+    allowed = {"kinsym.derived", "kinsym.errors", "kinsym.minimax.derive",
+               "kinsym.symbols", "kinsym.minimax.balls", "kinsym.minimax.verify",
+               "kinsym.minimax.verify_rack", "kinsym.minimax.rack_bounds",
+               "kinsym.rack.derivation", "kinsym.rack.derive"}
+    for mod in (V, balls, rack_bounds, verify_rack):
+        tree = ast.parse(Path(mod.__file__).read_text(encoding="utf-8"))
+        mods = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
+        mods |= {a.name for n in ast.walk(tree) if isinstance(n, ast.Import)
+                 for a in n.names}
+        kin = {m for m in mods if m and m.startswith("kinsym")}
+        assert kin <= allowed, (mod.__name__, kin - allowed)
 
 
 def _bounded_index(log):
@@ -305,7 +383,9 @@ def test_checker_rejects_altered_claims_and_design(dud_1d):
 @pytest.mark.parametrize("mutate", [
     lambda d: d.pop("boxes"),
     lambda d: d.update(format="something else"),
-    lambda d: d.update(version=2),
+    lambda d: d.update(version=3),
+    lambda d: d["boxes"][0].update(weights=["x"]),
+    lambda d: d["boxes"][0].update(weights=[1.0] * 70),
     lambda d: d["problem"].update(rho="0.46"),
     lambda d: d["problem"].update(phi1_deg=[10.0, -10.0]),
     lambda d: d["boxes"][0].update(beta_deg=[1.0]),

@@ -63,10 +63,11 @@ def register(sub) -> None:
     p.add_argument("--n", type=_int, default=DUDITA["n"],
                    help="number of data points, uniform in phi1, ends included")
     p.add_argument("--digits", type=_digits, default=50,
-                   help="decimal digits of the high-precision route (Arb ball "
-                   f"arithmetic, {DIGITS_RANGE[0]}..{DIGITS_RANGE[1]}), or 'none' "
-                   "for the float64 route; on both the real-root count is proven "
-                   "by inclusion discs")
+                   help="precision in decimal digits of the high-precision "
+                   "route (outward-rounded integer balls from the data, kernels "
+                   f"in a private mpmath context; {DIGITS_RANGE[0]}.."
+                   f"{DIGITS_RANGE[1]}), or 'none' for the float64 route; on "
+                   "both the real-root count is proven by inclusion discs")
     p.add_argument("--a1", type=_real, default=1.0,
                    help="kingpin distance AD in metres; the link lengths are in "
                    "its unit")

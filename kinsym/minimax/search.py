@@ -9,13 +9,15 @@ with a1 = 1. Nothing here is a bound; it only steers the search.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
 
 from kinsym.minimax.kernels import float_kernels
 
-__all__ = ["errors", "max_errors", "peaks", "local_minimax", "N_GRID"]
+__all__ = ["errors", "max_errors", "peaks", "local_minimax", "N_GRID",
+           "linear_model", "chebyshev_weights"]
 
 N_GRID = 401  # phi1 grid of the local minimax; its peaks are refined
 
@@ -188,3 +190,67 @@ def local_minimax(beta0: float, a20: float, rho: float, phi1_deg, *,
             if np.all(radius <= 1e-13 * np.maximum(1.0, np.abs(v))):
                 break
     return float(v[0]), float(v[1])
+
+
+def linear_model(beta: float, a2: float, rho: float, phi: np.ndarray):
+    """(e, J): the error (rad) of one design at the angles ``phi`` and its
+    derived slopes in (beta rad, a2), -f_(beta, a2) / f_phi2 (eq. 9a); None
+    when the design does not assemble at every angle."""
+    e, J, ok = _ej(np.array([beta, a2], float), rho, np.asarray(phi, float), None)
+    if not ok or not np.all(np.isfinite(J)):
+        return None
+    return e, J
+
+
+def chebyshev_weights(e: np.ndarray, J: np.ndarray, h: np.ndarray):
+    """Signed weights w (one per angle) maximising the dual of the
+    linearised Chebyshev problem min over |d| <= h of max_j |e_j + J_j d|:
+
+        D(w) = (sum_j w_j e_j - sum_k |sum_j w_j J_jk| h_k) / sum_j |w_j|,
+
+    a lower bound of that minimum for every w (and equal to it at the
+    optimum, by LP duality). D is concave and piecewise linear on the simplex
+    of the n pieces s_j (e_j + J_j d), s_j the sign of e_j; its maximum sits
+    on a vertex: m + 1
+    pieces with m of the sums sum_j w_j J_jk = 0 (m = 0 .. the number of
+    free parameters). Every vertex is enumerated (n is a handful of peaks;
+    J has one column per parameter). Returns (w, D)."""
+    e = np.asarray(e, float)
+    J = np.asarray(J, float).reshape(e.size, -1)
+    n, dim = J.shape
+    # the pieces of the sign each error has at the centre: the other sign's
+    # piece is below zero near the centre and carries no weight at the
+    # optimum of a box about it (fewer vertices to enumerate)
+    sg = np.where(e >= 0, 1.0, -1.0)
+    c = sg * e
+    G = sg[:, None] * J
+    h = np.asarray(h, float)
+    N = n
+    free = [k for k in range(dim) if h[k] > 0]
+    best_val, best_lam = -np.inf, np.eye(N)[0]
+    for m in range(min(len(free), N - 1) + 1):
+        for K in itertools.combinations(free, m):
+            sup = np.array(list(itertools.combinations(range(N), m + 1)))
+            if m == 0:
+                lam = np.eye(N)
+            else:
+                M = np.concatenate([np.transpose(G[sup][:, :, list(K)], (0, 2, 1)),
+                                    np.ones((sup.shape[0], 1, m + 1))], axis=1)
+                det = np.linalg.det(M)
+                good = np.abs(det) > 1e-300
+                if not np.any(good):
+                    continue
+                rhs = np.zeros((int(good.sum()), m + 1, 1))
+                rhs[:, -1, 0] = 1.0
+                sol = np.linalg.solve(M[good], rhs)[..., 0]
+                ok = np.all(sol >= 0, axis=1)
+                rows = sup[good][ok]
+                lam = np.zeros((rows.shape[0], N))
+                np.put_along_axis(lam, rows, sol[ok], axis=1)
+            if lam.shape[0] == 0:
+                continue
+            val = lam @ c - np.abs(lam @ G) @ h
+            i = int(np.argmax(val))
+            if val[i] > best_val:
+                best_val, best_lam = float(val[i]), lam[i]
+    return sg * best_lam, best_val

@@ -29,8 +29,12 @@ Why each step holds:
 * Upper bound of the design: its logged cells cover [lo, hi]; on each, the
   linkage provably assembles (the arccos argument strictly inside (-1, 1)),
   the transmission bound holds, and |e| is bounded by the second-order
-  Taylor form |e(m)| + |e'(m)| r + |e''(cell)| r^2 / 2 (phi2', phi2'' by
-  implicit differentiation of f).
+  Taylor form |e(m)| + |e'(m)| r + |e''(cell)| r^2 / 2, or where e is
+  concave (convex) on the cell by the vertex of that quadratic
+  (:func:`taylor_abs_upper`; phi2', phi2'' by implicit differentiation of f).
+* Lower bound of a box from several angles at once (format version 2,
+  ``weights``): :func:`combined_lower_bound`, the dual of the linearised
+  Chebyshev problem.
 * The assembly branch s: phi2 = atan2(Q, P) + s acos(-R / |P, Q|) with
   phi2 = 0 at phi1 = 0 gives s = -sign(Q(0)), and Q(0) = a2 cos(beta) a3
   (a3 = 1 - 2 a2 sin(beta), eq. 6), so s = -sign(a3) for |beta| < 90 deg;
@@ -47,13 +51,34 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
-import flint
 import sympy as sp
 from flint import arb
-from sympy.printing.pycode import PythonCodePrinter
 
 from kinsym.derived import kernel
-from kinsym.errors import InputError, NumericalError
+from kinsym.errors import NumericalError
+from kinsym.minimax.balls import (
+    FORMAT,
+    MAX_BOXES,
+    MAX_BYTES,
+    MAX_CELLS,
+    VERSION,
+    VERSIONS,
+    ProofFailure,
+    ProofLogError,
+    Verified,
+    _ArbMath,
+    _ArbPrinter,
+    _fail,
+    _get,
+    _num,
+    _pair,
+    check_precision,
+    interval,
+    lower_float,
+    taylor_abs_upper,
+    to_rad,
+    upper_float,
+)
 from kinsym.minimax.derive import minimax_derivation
 from kinsym.symbols import a2 as s_a2
 from kinsym.symbols import beta as s_beta
@@ -63,72 +88,10 @@ from kinsym.symbols import rho as s_rho
 
 __all__ = ["FORMAT", "ProofLogError", "ProofFailure", "Verified", "verify_log",
            "verify_file", "ArbKernels", "arb_kernels", "check_precision",
-           "interval", "to_rad", "box_lower_bound", "excluded_at", "cell_bound",
-           "lower_float", "upper_float", "MAX_BOXES", "MAX_CELLS", "MAX_BYTES"]
-
-FORMAT = "kinsym-minimax-proof"
-VERSION = 1
-MAX_BOXES = 1_000_000  # a log beyond these sizes is refused, not read
-MAX_CELLS = 1_000_000
-MAX_BYTES = 200 * 2**20
-
-
-class ProofLogError(InputError):
-    """A proof log that is not one (unreadable, malformed, out of range)."""
-
-
-class ProofFailure(NumericalError):
-    """A well-formed proof log whose claim does not re-prove (the CLI prints
-    it as "proof failed" and exits 1)."""
-
-    label = "proof failed"
-    exit_code = 1
-
-
-def check_precision() -> int:
-    """The ambient Arb precision in bits; refused below 53 (never set here:
-    it is process-wide)."""
-    prec = int(flint.ctx.prec)
-    if prec < 53:
-        raise NumericalError(f"flint.ctx.prec is {prec} bits; allowed: >= 53 bits "
-                             "(the certificate reads the ambient precision and "
-                             "never sets it)")
-    return prec
-
-
-class _ArbMath:
-    """The ``math`` namespace of the Arb kernels."""
-
-    @staticmethod
-    def sin(t):
-        return t.sin()
-
-    @staticmethod
-    def cos(t):
-        return t.cos()
-
-
-class _ArbPrinter(PythonCodePrinter):
-    """Exact constants (a rational as arb(p) / q) and powers as products (a
-    ball's ``**`` overestimates), so every evaluation is an enclosure."""
-
-    def _print_Rational(self, expr):
-        return f"(arb({expr.p}) / {expr.q})"
-
-    def _print_Integer(self, expr):
-        return f"arb({expr.p})"
-
-    def _print_Float(self, expr):
-        raise TypeError(f"inexact constant {expr} in a certified kernel")
-
-    def _print_Pow(self, expr, rational=False):
-        e = expr.exp
-        if e.is_Integer and 1 <= abs(int(e)) <= 8:
-            base = f"({self._print(expr.base)})"
-            prod = "*".join([base] * abs(int(e)))
-            return prod if int(e) > 0 else f"(arb(1) / ({prod}))"
-        raise TypeError(f"power {expr} in a certified kernel")
-
+           "interval", "to_rad", "box_lower_bound", "combined_lower_bound",
+           "excluded_at", "cell_bound", "taylor_abs_upper", "lower_float",
+           "upper_float", "MAX_BOXES", "MAX_CELLS", "MAX_BYTES", "VERSION",
+           "VERSIONS"]
 
 @dataclass(frozen=True)
 class ArbKernels:
@@ -141,6 +104,8 @@ class ArbKernels:
     phi: Callable  # (phi1, phi2, beta, a2) -> [f_phi1, f_phi2, f_11, f_12, f_22]
     cos_mu: Callable  # (phi1, beta, a2) -> cos(mu)
     a3: Callable  # (beta, a2) -> a3
+    pqr_n: Callable  # (phi1, beta, a2) -> [P, Q, R] / a2
+    pqr_n_d: Callable  # (phi1, beta, a2) -> [Pn_beta, Pn_a2, ..., Rn_a2]
 
 
 @cache
@@ -163,37 +128,13 @@ def arb_kernels() -> ArbKernels:
         phi=lam(g, [d.f_phi1, d.f_phi2, d.f_11, d.f_12, d.f_22]),
         cos_mu=lam((s_phi1, s_beta, s_a2), sp.sympify(d.cos_mu)),
         a3=lam((s_beta, s_a2), d.a3),
+        pqr_n=lam((s_phi1, s_beta, s_a2), [d.Pn, d.Qn, d.Rn]),
+        pqr_n_d=lam((s_phi1, s_beta, s_a2), [d.Pn_beta, d.Pn_a2, d.Qn_beta,
+                                             d.Qn_a2, d.Rn_beta, d.Rn_a2]),
     )
 
 
 # ---------------------------------------------------------------- balls
-
-def interval(lo: float, hi: float) -> arb:
-    """The ball enclosing the real interval [lo, hi] (floats taken exactly)."""
-    return arb(lo).union(arb(hi))
-
-
-def lower_float(x: arb) -> float:
-    """A float <= every point of the ball x."""
-    lo = x.lower()
-    f = float(lo)
-    if not arb(f) <= lo:
-        f = math.nextafter(f, -math.inf)
-    return f
-
-
-def upper_float(x: arb) -> float:
-    """A float >= every point of the ball x."""
-    hi = x.upper()
-    f = float(hi)
-    if not arb(f) >= hi:
-        f = math.nextafter(f, math.inf)
-    return f
-
-
-def to_rad(deg: arb) -> arb:
-    return deg * arb.pi() / 180
-
 
 def _clip_unit(r: arb) -> arb | None:
     """The ball r intersected with [-1, 1]; None when they are disjoint."""
@@ -217,13 +158,29 @@ class _Natural:
     inside: bool = False  # arccos argument strictly in (-1, 1), one branch
 
 
+def _pqr(k: ArbKernels, phi: arb, beta: arb, a2: arb) -> list[arb]:
+    """(P, Q, R) / a2 (a2 > 0: the same direction (P, Q) and ratio R / |P, Q|
+    as P, Q, R of eq. 9a) over a box of designs: the natural enclosure
+    intersected with the mean-value form about the box centre (partials of
+    the derivation)."""
+    nat = k.pqr_n(phi, beta, a2)
+    if beta.rad() == 0 and a2.rad() == 0:
+        return nat
+    cb, ca = beta.mid(), a2.mid()
+    c = k.pqr_n(phi, cb, ca)
+    d = k.pqr_n_d(phi, beta, a2)
+    db, da = beta - cb, a2 - ca
+    return [_meet(n, c0 + d[2 * i] * db + d[2 * i + 1] * da)
+            for i, (n, c0) in enumerate(zip(nat, c, strict=True))]
+
+
 def _natural(k: ArbKernels, phi: arb, beta: arb, a2: arb, rho: arb,
              signs: tuple[int, ...]) -> _Natural | None:
     """e = atan2(Y, X): the direction (P, Q) turned back by the steering
     direction (u, v) of (3a) and on by s acos(-R / |P, Q|), in one angle (as in
     :func:`kinsym.fourbar.structural.structural_many`). None: no design of the
     ball assembles at this phi1 (the arccos argument is empty)."""
-    P, Q, R = k.pqr(phi, beta, a2)
+    P, Q, R = _pqr(k, phi, beta, a2)
     u, v, _d1, _d2 = k.steer(phi, rho)
     n2 = P * P + Q * Q
     ideal = (v / u).atan() if u > 0 else arb.atan2(v, u)
@@ -280,8 +237,8 @@ def _design_slopes(k: ArbKernels, phi: arb, B: arb, A: arb, s: int):
     = -dw / sqrt(1 - w^2) with dw = -(dR N^2 - R (P dP + Q dQ)) / N^3. In P,
     Q, R and their partials only: no enclosure of phi2 enters. None where
     1 - w^2 or N may vanish on the box."""
-    P, Q, R = k.pqr(phi, B, A)
-    Pb, Pa, Qb, Qa, Rb, Ra = k.pqr_d(phi, B, A)
+    P, Q, R = _pqr(k, phi, B, A)
+    Pb, Pa, Qb, Qa, Rb, Ra = k.pqr_n_d(phi, B, A)
     n2 = P * P + Q * Q
     if not n2 > 0:
         return None
@@ -296,6 +253,30 @@ def _design_slopes(k: ArbKernels, phi: arb, B: arb, A: arb, s: int):
         dw = -(dR * n2 - R * (P * dP + Q * dQ)) / (n2 * n)
         out.append((P * dQ - Q * dP) / n2 - s * dw / root)
     return out
+
+
+def _box_slopes(k, phi, B, A, signs, nat, e_c):
+    """((de/dbeta, de/da2), e) enclosed over the box (rad per rad, per unit
+    a2), or None: the slopes two ways, intersected: from P, Q, R (no phi2
+    needed), then -f_(beta, a2) / f_phi2 (eq. 9a, implicit) on the
+    enclosure of e they give (the mean-value form about the centre value
+    ``e_c``), which has no cancellation between the two angles of the output
+    angle. Needs ``nat.inside`` (one smooth branch over the box)."""
+    cb, ca = B.mid(), A.mid()
+    g = _design_slopes(k, phi, B, A, signs[0])
+    e_box = nat.e
+    for _ in range(3):
+        f2, fb, fa = k.design(phi, e_box + nat.ideal, B, A)
+        if f2 > 0 or f2 < 0:
+            gi = (-fb / f2, -fa / f2)
+            g = gi if g is None else (_meet(g[0], gi[0]), _meet(g[1], gi[1]))
+        if g is None:
+            return None
+        lift = e_c + g[0] * (B - cb) + g[1] * (A - ca)
+        if not (lift > -_PI and lift < _PI):
+            return None
+        e_box = _meet(lift, e_box)
+    return g, e_box
 
 
 def _mv(k, phi, B, A, rho, signs, nat) -> arb:
@@ -318,23 +299,10 @@ def _mv(k, phi, B, A, rho, signs, nat) -> arb:
     e_c = at(cb, ca)
     if e_c is None:
         return nat.e
-    # the slopes two ways, intersected: from P, Q, R (no phi2 needed), then
-    # -f_(beta, a2) / f_phi2 (eq. 9a, implicit) on the enclosure they give,
-    # which has no cancellation between the two angles of the output angle
-    g = _design_slopes(k, phi, B, A, signs[0])
-    e_box = nat.e
-    for _ in range(3):
-        f2, fb, fa = k.design(phi, e_box + nat.ideal, B, A)
-        if f2 > 0 or f2 < 0:
-            gi = (-fb / f2, -fa / f2)
-            g = gi if g is None else (_meet(g[0], gi[0]), _meet(g[1], gi[1]))
-        if g is None:
-            return nat.e
-        lift = e_c + g[0] * (B - cb) + g[1] * (A - ca)
-        if not (lift > -_PI and lift < _PI):
-            return nat.e
-        e_box = _meet(lift, e_box)
-    gb, ga = g
+    got = _box_slopes(k, phi, B, A, signs, nat, e_c)
+    if got is None:
+        return nat.e
+    (gb, ga), e_box = got
     nat = _Natural(e_box, True, nat.ideal, True)
 
     def face_b(b):  # beta = b, a2 over A: mean value in a2
@@ -390,6 +358,54 @@ def box_lower_bound(k: ArbKernels, phi_deg: float, beta_deg: tuple[float, float]
     return arb(0)
 
 
+def combined_lower_bound(k: ArbKernels, ws_deg: list[float], weights: list[float],
+                         beta_deg: tuple[float, float], a2: tuple[float, float],
+                         rho: float) -> arb | None:
+    """A ball whose lower end bounds max_j |e(phi1_j)| (rad) from below over
+    every design of the box: the dual of the linearised Chebyshev problem
+    min_d max_j |e_j(c) + g_j (d - c)|. For signed weights w_j,
+
+        max_j |e_j(d)| >= sum_j w_j e_j(d) / sum_j |w_j|
+
+    and by the mean-value theorem e_j(d) lies in e_j(c) + G_j (d - c), G_j
+    the slopes' enclosure over the box (:func:`_box_slopes`), c the box
+    centre; so the bound is the lower end of (sum_j w_j e_j(c) + sum_k
+    (sum_j w_j G_jk) (X_k - c_k)) / sum_j |w_j| over the box X. Any weights
+    give a valid bound (the search picks the LP's dual ones, which make it
+    the linearised minimax value). None where, at some witness angle, not
+    every design of the box assembles on one smooth branch."""
+    B, A = to_rad(interval(*beta_deg)), interval(*a2)
+    r = arb(rho)
+    signs = _signs(k, B, A)
+    if len(signs) != 1:
+        return None
+    cb, ca = B.mid(), A.mid()
+    total, sb, sa, norm = arb(0), arb(0), arb(0), arb(0)
+    for w_deg, wt in zip(ws_deg, weights, strict=True):
+        if wt == 0:
+            continue
+        phi = to_rad(arb(w_deg))
+        nat = _natural(k, phi, B, A, r, signs)
+        if nat is None or not nat.smooth:
+            return None
+        c = _natural(k, phi, cb, ca, r, signs)
+        if c is None:
+            return None
+        got = _box_slopes(k, phi, B, A, signs, nat, c.e)
+        if got is None:
+            return None
+        (gb, ga), _e = got
+        w = arb(wt)
+        total += w * c.e
+        sb += w * gb
+        sa += w * ga
+        norm += abs(w)
+    if not norm > 0:
+        return None
+    lb = (total + sb * (B - cb) + sa * (A - ca)) / norm
+    return lb.lower() if lb > 0 else arb(0)
+
+
 # ---------------------------------------------------------------- upper bound
 
 def cell_bound(k: ArbKernels, lo_deg: float, hi_deg: float, beta_deg: float,
@@ -431,60 +447,11 @@ def cell_bound(k: ArbKernels, lo_deg: float, hi_deg: float, beta_deg: float,
     p1 = -f1 / f2
     p2 = -(f11 + 2 * f12 * p1 + f22 * p1 * p1) / f2
     dde = p2 - d2
-    taylor = nm.e.abs_upper() + de_m.abs_upper() * half \
-        + dde.abs_upper() * half * half / 2
-    upper = taylor.upper()
+    upper = taylor_abs_upper(nm.e, de_m, dde / 2, half)
     natural = nat.e.abs_upper()
     if natural < upper:
         upper = natural
     return upper, nm.e.abs_lower()
-
-
-# ---------------------------------------------------------------- the log
-
-@dataclass(frozen=True)
-class Verified:
-    """What the log proves: the enclosure [lower_deg, upper_deg] of the
-    minimum, over the design box, of the maximum steering error (deg)."""
-
-    lower_deg: float
-    upper_deg: float
-    n_boxes: int
-    n_excluded: int
-    n_cells: int
-    design: dict[str, float]
-    box: dict[str, list[float]]
-
-
-def _fail(msg: str):
-    raise ProofLogError(f"proof log: {msg}")
-
-
-def _num(v: Any, what: str) -> float:
-    if isinstance(v, bool) or not isinstance(v, int | float):
-        _fail(f"{what}={v!r} is not a number; allowed: a finite real")
-    try:
-        f = float(v)
-    except OverflowError:
-        f = math.inf
-    if not math.isfinite(f):
-        _fail(f"{what}={v!r} is not finite; allowed: a finite real")
-    return f
-
-
-def _pair(v: Any, what: str) -> tuple[float, float]:
-    if not isinstance(v, list) or len(v) != 2:
-        _fail(f"{what}={v!r:.60} is not a [lo, hi] pair; allowed: two reals")
-    lo, hi = _num(v[0], what), _num(v[1], what)
-    if lo > hi:
-        _fail(f"{what}=[{lo!r}, {hi!r}] has lo > hi; allowed: lo <= hi")
-    return lo, hi
-
-
-def _get(d: Any, key: str, what: str):
-    if not isinstance(d, dict) or key not in d:
-        _fail(f"{what} has no '{key}'; allowed: the {FORMAT} format")
-    return d[key]
 
 
 def _covers(boxes: list[tuple[tuple[float, float], tuple[float, float]]],
@@ -526,9 +493,14 @@ def verify_log(doc: Any) -> Verified:
     if not isinstance(doc, dict) or doc.get("format") != FORMAT:
         _fail(f"not a {FORMAT} document; allowed: a log written by kinsym "
               "minimax")
-    if doc.get("version") != VERSION:
-        _fail(f"version={doc.get('version')!r:.20}; allowed: {VERSION}")
+    version = doc.get("version")
+    if version not in VERSIONS or isinstance(version, bool):
+        _fail(f"version={version!r:.20}; allowed: one of {list(VERSIONS)}")
     prob = _get(doc, "problem", "the log")
+    if isinstance(prob, dict) and prob.get("mechanism") == "rack-and-pinion":
+        from kinsym.minimax.verify_rack import verify_rack_log
+
+        return verify_rack_log(doc, int(version))
     rho = _num(_get(prob, "rho", "problem"), "rho")
     if not 0 < rho <= 10:
         _fail(f"rho={rho!r}; allowed: 0 < rho <= 10")
@@ -591,6 +563,18 @@ def verify_log(doc: Any) -> Verified:
             n_ex += 1
             continue
         claimed = _num(_get(bx, "lower_deg", f"box {i}"), f"box {i} lower_deg")
+        wts = bx.get("weights")
+        if wts is not None:  # the combined (linearised Chebyshev) bound
+            if version < 2 or not isinstance(wts, list) or len(wts) != len(ws):
+                _fail(f"box {i} weights: one real per witness angle expected "
+                      "(format version 2)")
+            wts = [_num(v, f"box {i} weight") for v in wts]
+            lb = combined_lower_bound(k, ws, wts, b, a, rho)
+            if lb is None or not to_rad(arb(claimed)) <= lb:
+                raise ProofFailure(f"proof log: box {i} does not re-prove its "
+                                   f"lower bound {claimed!r} deg")
+            lowest = min(lowest, claimed)
+            continue
         best = None
         for w in ws:
             lb = box_lower_bound(k, w, b, a, rho)
