@@ -32,12 +32,15 @@ def fresh_documents() -> dict[str, dict]:
     from kinsym.rack import derivation as rack
     from kinsym.refine import derive as refine
     from kinsym.spherical import derivation as spherical
+    from kinsym.tolerance import derive as tolerance
+    from kinsym.tolerance import derive_rack as tolerance_rack
 
     loaders = (fourbar.fourbar_derivation, kernels.octic_cse,
                derive_bound.data_bound, focal.derivation,
                spherical.derivation, design.range_expressions,
                design_metrics.metric_expressions, refine.sensitivities, rack.derivation,
-               minimax.minimax_derivation)
+               minimax.minimax_derivation, tolerance.trapezoid, tolerance.sixbar,
+               tolerance_rack.rack)
     for load in loaders:
         load.cache_clear()
     with cache.recording() as record:

@@ -397,7 +397,8 @@ def test_shipped_files_are_declared_package_data():
     names = {p.stem for p in cache.SHIPPED_DIR.glob("*.json")}
     assert names == {"fourbar", "octic-cse", "focal", "spherical", "design-range",
                      "refine-sensitivities", "data-bound", "design-metrics",
-                     "rack", "minimax"}
+                     "rack", "minimax", "tolerance-trapezoid", "tolerance-sixbar",
+                     "tolerance-rack"}
 
 
 def _copy_shipped(tmp_path, monkeypatch, edit) -> Path:

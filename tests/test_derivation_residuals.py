@@ -24,6 +24,7 @@ from kinsym.refine import derive as refine
 from kinsym.spherical import derivation as spherical
 from kinsym.spherical.derive_transmission import t_a, t_b
 from kinsym.tolerance import derive as tolerance
+from kinsym.tolerance import derive_rack as tolerance_rack
 
 ROOTS = {"fourbar": fourbar.fourbar_derivation, "focal": focal.derivation,
          "spherical": spherical.derivation, "design-range": design.range_expressions,
@@ -32,7 +33,8 @@ ROOTS = {"fourbar": fourbar.fourbar_derivation, "focal": focal.derivation,
          "rack": rack.derivation, "data-bound": derive_bound.data_bound,
          "minimax": minimax.minimax_derivation,
          "tolerance-trapezoid": tolerance.trapezoid,
-         "tolerance-sixbar": tolerance.sixbar}
+         "tolerance-sixbar": tolerance.sixbar,
+         "tolerance-rack": tolerance_rack.rack}
 
 
 #: changes that the generic ones cannot stand for: the constant of

@@ -1,8 +1,10 @@
 """Tolerances of the built steering linkage (beyond the paper).
 
-Layers: derive (sympy: the loops, the wanted angle of eq. 3a as made, the
-steering error's partials by implicit differentiation) -> mechanisms (the
-trapezoid of Sec. 2 and the focal six-bar of Sec. 3 as hardpoints; batch
+Layers: derive, derive_rack (sympy: the loops, the wanted angle of eq. 3a
+as made, the steering error's partials by implicit differentiation; shipped
+as ``tolerance-*.json``) -> mechanisms (the trapezoid of Sec. 2, the focal
+six-bar of Sec. 3 and the rack and pinion of :mod:`kinsym.rack` as
+hardpoints; batch
 position analysis on the dyad kernel of :mod:`kinsym.linkage`; derived
 sensitivity kernels) -> models (ISO 2768-1, CSV/JSON, distributions) ->
 study (Monte Carlo, first-order RSS and worst case, ranking, adjustment,
@@ -12,7 +14,9 @@ block).
 
 from kinsym.tolerance.design import design_hardpoints, design_tolerance
 from kinsym.tolerance.mechanisms import (
+    KINDS,
     Mechanism,
+    rack_mechanism,
     sixbar_mechanism,
     trapezoid_from_point,
     trapezoid_hardpoints,
@@ -31,13 +35,14 @@ from kinsym.tolerance.study import (
     loosest_class,
     monte_carlo,
     robust_choice,
+    sensitivity_markdown,
     sensitivity_table,
     spec_for,
 )
 
-__all__ = ["CLASSES", "ISO2768_ANGULAR_DEG", "ISO2768_LINEAR_MM", "Mechanism",
-           "ToleranceSpec", "ToleranceStudy", "adjustment", "design_hardpoints",
-           "design_tolerance", "iso2768", "loosest_class", "monte_carlo",
-           "read_tolerances", "robust_choice", "sensitivity_table",
-           "sixbar_mechanism", "spec_for", "trapezoid_from_point",
-           "trapezoid_hardpoints"]
+__all__ = ["CLASSES", "ISO2768_ANGULAR_DEG", "ISO2768_LINEAR_MM", "KINDS",
+           "Mechanism", "ToleranceSpec", "ToleranceStudy", "adjustment",
+           "design_hardpoints", "design_tolerance", "iso2768", "loosest_class",
+           "monte_carlo", "rack_mechanism", "read_tolerances", "robust_choice",
+           "sensitivity_markdown", "sensitivity_table", "sixbar_mechanism",
+           "spec_for", "trapezoid_from_point", "trapezoid_hardpoints"]

@@ -31,12 +31,14 @@ from __future__ import annotations
 
 import functools
 import random
+import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
 
 import sympy as sp
 
-from kinsym.derived import Derivation, PointCheck
+from kinsym.derived import Derivation, PointCheck, kernel, load
 
 __all__ = ["TRAPEZOID_HARDPOINTS", "TRAPEZOID_LINKS", "SIXBAR_HARDPOINTS",
            "SIXBAR_LINKS", "Trapezoid", "SixBar", "trapezoid", "sixbar",
@@ -90,6 +92,83 @@ def _checks(named: dict[str, sp.Expr]) -> dict[str, PointCheck]:
     return {k: functools.partial(_vanishes, v) for k, v in named.items()}
 
 
+@cache
+def _mp_context():
+    """The private mpmath context of the spot checks (50 digits; mpmath.mp
+    is left alone)."""
+    import mpmath
+
+    ctx = mpmath.MPContext()
+    ctx.dps = _DIGITS
+    return ctx
+
+
+@functools.lru_cache(maxsize=8)
+def _mp_kernel(symbols: tuple, exprs: tuple) -> Callable:
+    """One lambdified function of ``exprs`` in :func:`_mp_context` (kept:
+    a second check of the same derivation costs no lambdify)."""
+    from sympy.printing.pycode import MpmathPrinter
+
+    return kernel(symbols, list(exprs), modules=[{"mpmath": _mp_context()}],
+                  printer=MpmathPrinter)
+
+
+class _AtPoints:
+    """Named expressions evaluated at random points, at 50 digits in a
+    private mpmath context (one lambdified function, built on first use):
+    the spot check a loaded file gets in every process. Building each
+    residual symbolically and substituting a point into it costs seconds;
+    here a residual is arithmetic on values (fields and their partials) at
+    the point, and every residual of one check shares its two points."""
+
+    def __init__(self, exprs: dict[str, sp.Expr], symbols):
+        self.symbols = tuple(sorted(set(symbols), key=str))
+        # one function of everything (cse shares the fields' subexpressions)
+        self.groups = ((tuple(exprs), tuple(sp.sympify(e) for e in exprs.values())),)
+        self._ctx = _mp_context()
+        self._points: dict[int, tuple] = {}
+        self._memo: dict[tuple, dict] = {}
+
+    def points(self, rng: random.Random) -> tuple[dict, ...]:
+        """Two points for ``rng`` (drawn once per random source): rationals
+        a few units in size, both signs of every real symbol across the two,
+        positive symbols positive; values {symbol: mpf}."""
+        if id(rng) not in self._points:
+            signs = [rng.choice((-1, 1)) for _ in self.symbols]
+            pts = []
+            for k in range(2):
+                pts.append({s: self._ctx.mpf(rng.randint(1, 3999))
+                            / rng.randint(997, 1999)
+                            * (1 if s.is_positive else (-1) ** k * g)
+                            for s, g in zip(self.symbols, signs, strict=True)})
+            self._points = {id(rng): (rng, tuple(pts))}  # rng kept: id stays unique
+        return self._points[id(rng)][1]
+
+    def values(self, at: dict) -> dict:
+        """{name: value} at the point ``at`` ({symbol: mpf})."""
+        key = tuple(at[s] for s in self.symbols)
+        if key not in self._memo:
+            if len(self._memo) > 64:
+                self._memo.clear()
+            vals = {}
+            for names, exprs in self.groups:
+                vals.update(zip(names, _mp_kernel(self.symbols, exprs)(*key),
+                                strict=True))
+            self._memo[key] = vals
+        return self._memo[key]
+
+    def check(self, residual) -> PointCheck:
+        """A :data:`PointCheck` of ``residual(values, at)`` = 0 at both points
+        (|value| <= 1e-30 at 50 digits; a true identity leaves ~1e-45)."""
+        def holds(rng: random.Random) -> bool:
+            for at in self.points(rng):
+                v = residual(lambda point=at: self.values(point), at)
+                if not self._ctx.isfinite(v) or abs(v) > self._ctx.mpf(10) ** -30:
+                    return False
+            return True
+        return holds
+
+
 def _jacobian(hp: tuple, links: tuple) -> tuple[sp.Expr, ...]:
     """d hardpoint_i / d link_j, row-major (the link basis's chain rule)."""
     return tuple(sp.diff(h, q) for h in hp for q in links)
@@ -116,6 +195,28 @@ def _on_rear_axle(ideal: sp.Expr, KL: sp.Matrix, KR: sp.Matrix) -> sp.Expr:
     ox = KL[0] * sp.sin(dL) + lam_s * sp.cos(dL) - KR[0] * sp.sin(dL)
     oy = KL[1] * sp.sin(dL) + lam_s * sp.sin(dL) - KR[1] * sp.sin(dL)
     return c * oy - s * ox
+
+
+def _trapezoid_loop() -> sp.Expr:
+    """|A_L(dL) - A_R(dR)|^2 - L^2 from the vectors (unexpanded: its
+    partials are cheap, for the check of a loaded ``g``)."""
+    KLx, KLy, KRx, KRy, ALx, ALy, ARx, ARy, L = _TH
+    KL, KR = sp.Matrix([KLx, KLy]), sp.Matrix([KRx, KRy])
+    AL, AR = sp.Matrix([ALx, ALy]), sp.Matrix([ARx, ARy])
+    u = KL + _rot(AL - KL, dL) - KR - _rot(AR - KR, dR)
+    return u.dot(u) - L**2
+
+
+def _sixbar_loops() -> tuple[sp.Expr, sp.Expr]:
+    """|F(tF) - P(dL)|^2 - p^2 and |Q(dR) - F(tF)|^2 - q^2 from the vectors
+    (unexpanded, as :func:`_trapezoid_loop`)."""
+    Ax, Ay, Sx, Sy, Dx, Dy, Px, Py, Qx, Qy, r, p, q = _SH
+    A, S, D = sp.Matrix([Ax, Ay]), sp.Matrix([Sx, Sy]), sp.Matrix([Dx, Dy])
+    P0, Q0 = sp.Matrix([Px, Py]), sp.Matrix([Qx, Qy])
+    F = S + r * sp.Matrix([sp.cos(tF), sp.sin(tF)])
+    u1 = F - (A + _rot(P0 - A, dL))
+    u2 = D + _rot(Q0 - D, dR) - F
+    return u1.dot(u1) - p**2, u2.dot(u2) - q**2
 
 
 @dataclass(frozen=True)
@@ -145,30 +246,55 @@ class Trapezoid(Derivation):
     def residuals(self):
         KLx, KLy, KRx, KRy, ALx, ALy, ARx, ARy, L = _TH
         KL, KR = sp.Matrix([KLx, KLy]), sp.Matrix([KRx, KRy])
-        out = {"g_dR is dg/ddR": self.g_dR - sp.diff(self.g, dR)}
+        n, q = len(_TH), len(_TL)
+        loop = _trapezoid_loop()
+        aux = {"g": self.g, "loop": loop, "g_dR": self.g_dR,
+               "dg/dR": sp.diff(loop, dR),
+               "Lt": self.toe_length,
+               "axes": _on_rear_axle(self.ideal, KL, KR)}
         for i, p in enumerate(_TH):
+            aux |= {f"e{i}": self.e_hp[i], f"toe{i}": self.toe_hp[i],
+                    f"g{i}": sp.diff(loop, p), f"i{i}": sp.diff(self.ideal, p),
+                    f"Lt{i}": sp.diff(self.toe_length, p),
+                    f"hp{i}": self.hp_of_links[i]}
+            for j, v in enumerate(_TL):
+                aux[f"J{i},{j}"] = self.hp_jacobian[i * q + j]
+                aux[f"dJ{i},{j}"] = sp.diff(self.hp_of_links[i], v)
+        P = _AtPoints(aux, self.SYMBOLS)
+
+        def toe(at, extra=None):  # the point with the toe-set tie rod
+            return P.values({**at, L: P.values(at)["Lt"], **(extra or {})})
+
+        out = {"g is the loop from the vectors": lambda v, at: (
+                   (w := v())["g"] - w["loop"]),
+               "g_dR is dg/ddR": lambda v, at: v()["g_dR"] - v()["dg/dR"]}
+        for i in range(n):
             out[f"implicit slope in {TRAPEZOID_HARDPOINTS[i]}"] = (
-                self.e_hp[i] * self.g_dR + sp.diff(self.g, p)
-                + sp.diff(self.ideal, p) * self.g_dR)
+                lambda v, at, i=i: (w := v())[f"e{i}"] * w["g_dR"] + w[f"g{i}"]
+                + w[f"i{i}"] * w["g_dR"])
         out["loop closes at straight ahead with the toe-set tie rod"] = (
-            self.g.subs({dL: 0, dR: 0, L: self.toe_length}))
-        Lt = self.toe_length
-        for i, p in enumerate(_TH[:-1]):
-            out[f"toe-set slope in {TRAPEZOID_HARDPOINTS[i]}"] = self.toe_hp[i] - (
-                self.e_hp[i] + self.e_hp[-1] * sp.diff(Lt, p)).subs(L, Lt)
-        out["toe-set slope in the tie rod (re-chosen)"] = self.toe_hp[-1]
-        out["ideal axes meet on the rear axle"] = _on_rear_axle(self.ideal, KL, KR)
+            lambda v, at: toe(at, {dL: 0, dR: 0})["g"])
+        for i in range(n - 1):
+            out[f"toe-set slope in {TRAPEZOID_HARDPOINTS[i]}"] = (
+                lambda v, at, i=i: (w := v())[f"toe{i}"] - (t := toe(at))[f"e{i}"]
+                - t[f"e{n - 1}"] * w[f"Lt{i}"])
+        out["toe-set slope in the tie rod (re-chosen)"] = (
+            lambda v, at: v()[f"toe{n - 1}"])
+        out["ideal axes meet on the rear axle"] = lambda v, at: v()["axes"]
+
+        def hp(w):  # the hardpoints of the link basis at the point
+            return [w[f"hp{i}"] for i in range(n)]
+
         t, aL, aR = _TL[:3]
-        sub = dict(zip(_TH[:8], self.hp_of_links[:8], strict=True))
-        out["link basis: arm lengths"] = (
-            ((ALx - KLx) ** 2 + (ALy - KLy) ** 2 - aL**2).subs(sub)
-            + ((ARx - KRx) ** 2 + (ARy - KRy) ** 2 - aR**2).subs(sub))
-        out["link basis: kingpin track"] = (KRx - KLx - t).subs(sub)
-        out["link basis: Jacobian"] = sum(
-            (a - b) ** 2 for a, b in zip(self.hp_jacobian,
-                                        _jacobian(self.hp_of_links, _TL),
-                                        strict=True))
-        return _checks(out)
+        out["link basis: arm lengths"] = lambda v, at: (lambda h: (
+            (h[4] - h[0]) ** 2 + (h[5] - h[1]) ** 2 - at[aL] ** 2
+            + (h[6] - h[2]) ** 2 + (h[7] - h[3]) ** 2 - at[aR] ** 2))(hp(v()))
+        out["link basis: kingpin track"] = lambda v, at: (
+            (h := hp(v()))[2] - h[0] - at[t])
+        out["link basis: Jacobian"] = lambda v, at: sum(
+            ((w := v())[f"J{i},{j}"] - w[f"dJ{i},{j}"]) ** 2
+            for i in range(n) for j in range(q))
+        return {k: P.check(f) for k, f in out.items()}
 
 
 def derive_trapezoid() -> Trapezoid:
@@ -178,9 +304,7 @@ def derive_trapezoid() -> Trapezoid:
     rule (the Jacobian of the link basis)."""
     KLx, KLy, KRx, KRy, ALx, ALy, ARx, ARy, L = _TH
     KL, KR = sp.Matrix([KLx, KLy]), sp.Matrix([KRx, KRy])
-    AL, AR = sp.Matrix([ALx, ALy]), sp.Matrix([ARx, ARy])
-    u = KL + _rot(AL - KL, dL) - KR - _rot(AR - KR, dR)
-    g = sp.expand(u.dot(u) - L**2)
+    g = sp.expand(_trapezoid_loop())
     g_dR = sp.diff(g, dR)
     ideal = _ideal(KL, KR)
     e_hp = tuple(-sp.diff(g, p) / g_dR - sp.diff(ideal, p) for p in _TH)
@@ -223,39 +347,59 @@ class SixBar(Derivation):
 
     def residuals(self):
         Ax, Ay, Sx, Sy, Dx, Dy, Px, Py, Qx, Qy, r, p, q = _SH
-        out = {"g1_tF": self.g1_tF - sp.diff(self.g1, tF),
-               "g2_tF": self.g2_tF - sp.diff(self.g2, tF),
-               "g2_dR": self.g2_dR - sp.diff(self.g2, dR)}
-        for i, v in enumerate(_SH):
-            n = SIXBAR_HARDPOINTS[i]
-            out[f"implicit slope of tF in {n}"] = (
-                self.dtF_hp[i] * self.g1_tF + sp.diff(self.g1, v))
-            # g2 stays zero: g2_p + g2_tF tF_p + g2_dR dR_p = 0, dR_p = e_p + ideal_p
-            out[f"implicit slope of dR in {n}"] = (
-                sp.diff(self.g2, v) + self.g2_tF * self.dtF_hp[i]
-                + self.g2_dR * (self.e_hp[i] + sp.diff(self.ideal, v)))
-        out["ideal axes meet on the rear axle"] = _on_rear_axle(
-            self.ideal, sp.Matrix([Ax, Ay]), sp.Matrix([Dx, Dy]))
-        w = sp.Matrix([Qx, Qy]) - sp.Matrix([Sx, Sy]) - r * sp.Matrix(
+        n, nl = len(_SH), len(_SL)
+        w_ = sp.Matrix([Qx, Qy]) - sp.Matrix([Sx, Sy]) - r * sp.Matrix(
             [sp.cos(tF), sp.sin(tF)])
-        h = sp.sqrt(w.dot(w))  # the toe-set q, with tF at straight ahead
+        h = sp.sqrt(w_.dot(w_))  # the toe-set q, with tF at straight ahead
+        l1, l2 = _sixbar_loops()
+        aux = {"g1_tF": self.g1_tF, "g2_tF": self.g2_tF, "g2_dR": self.g2_dR,
+               "g1": self.g1, "g2": self.g2, "l1": l1, "l2": l2,
+               "dg1/dtF": sp.diff(l1, tF), "dg2/dtF": sp.diff(l2, tF),
+               "dg2/dR": sp.diff(l2, dR), "dh/dtF": sp.diff(h, tF),
+               "axes": _on_rear_axle(self.ideal, sp.Matrix([Ax, Ay]),
+                                     sp.Matrix([Dx, Dy]))}
         for i, v in enumerate(_SH):
+            aux |= {f"tF{i}": self.dtF_hp[i], f"e{i}": self.e_hp[i],
+                    f"toe{i}": self.toe_q_hp[i], f"g1{i}": sp.diff(l1, v),
+                    f"g2{i}": sp.diff(l2, v), f"i{i}": sp.diff(self.ideal, v),
+                    f"h{i}": sp.diff(h, v), f"hp{i}": self.hp_of_links[i]}
+            for j, u in enumerate(_SL):
+                aux[f"J{i},{j}"] = self.hp_jacobian[i * nl + j]
+                aux[f"dJ{i},{j}"] = sp.diff(self.hp_of_links[i], u)
+        P = _AtPoints(aux, self.SYMBOLS)
+        out = {"g1, g2 are the loops from the vectors": lambda v, at: (
+                   (w := v())["g1"] - w["l1"]) ** 2 + (w["g2"] - w["l2"]) ** 2,
+               "g1_tF": lambda v, at: (w := v())["g1_tF"] - w["dg1/dtF"],
+               "g2_tF": lambda v, at: (w := v())["g2_tF"] - w["dg2/dtF"],
+               "g2_dR": lambda v, at: (w := v())["g2_dR"] - w["dg2/dR"]}
+        for i in range(n):
+            nm = SIXBAR_HARDPOINTS[i]
+            out[f"implicit slope of tF in {nm}"] = (
+                lambda v, at, i=i: (w := v())[f"tF{i}"] * w["g1_tF"] + w[f"g1{i}"])
+            # g2 stays zero: g2_p + g2_tF tF_p + g2_dR dR_p = 0, dR_p = e_p + ideal_p
+            out[f"implicit slope of dR in {nm}"] = (
+                lambda v, at, i=i: (w := v())[f"g2{i}"] + w["g2_tF"] * w[f"tF{i}"]
+                + w["g2_dR"] * (w[f"e{i}"] + w[f"i{i}"]))
+        out["ideal axes meet on the rear axle"] = lambda v, at: v()["axes"]
+        for i in range(n):
             out[f"toe-set slope of q in {SIXBAR_HARDPOINTS[i]}"] = (
-                self.toe_q_hp[i] - sp.diff(h, v)
-                - sp.diff(h, tF) * self.dtF_hp[i].subs(dL, 0))
-        d, s, m, n_ = _SL[:4]
-        sub = dict(zip(_SH[:10], self.hp_of_links[:10], strict=True))
-        out["link basis: lengths AS, AP, DQ, AD"] = (
-            ((Sx - Ax) - s).subs(sub) + ((Dx - Ax) - d).subs(sub)
-            + ((Px - Ax) ** 2 + (Py - Ay) ** 2 - m**2).subs(sub)
-            + ((Qx - Dx) ** 2 + (Qy - Dy) ** 2 - n_**2).subs(sub))
-        out["link basis: A, S and D on the kingpin line"] = (
-            Ay**2 + Sy**2 + Dy**2).subs(sub)
-        out["link basis: Jacobian"] = sum(
-            (a - b) ** 2 for a, b in zip(self.hp_jacobian,
-                                        _jacobian(self.hp_of_links, _SL),
-                                        strict=True))
-        return _checks(out)
+                lambda v, at, i=i: (w := v())[f"toe{i}"] - w[f"h{i}"]
+                - w["dh/dtF"] * P.values({**at, dL: 0})[f"tF{i}"])
+        d, s, m, n_ = (_SL[k] for k in range(4))
+
+        def hp(w):  # the hardpoints of the link basis at the point
+            return [w[f"hp{i}"] for i in range(n)]
+
+        out["link basis: lengths AS, AP, DQ, AD"] = lambda v, at: (lambda x: (
+            x[2] - x[0] - at[s] + x[4] - x[0] - at[d]
+            + (x[6] - x[0]) ** 2 + (x[7] - x[1]) ** 2 - at[m] ** 2
+            + (x[8] - x[4]) ** 2 + (x[9] - x[5]) ** 2 - at[n_] ** 2))(hp(v()))
+        out["link basis: A, S and D on the kingpin line"] = lambda v, at: (
+            (x := hp(v()))[1] ** 2 + x[3] ** 2 + x[5] ** 2)
+        out["link basis: Jacobian"] = lambda v, at: sum(
+            ((w := v())[f"J{i},{j}"] - w[f"dJ{i},{j}"]) ** 2
+            for i in range(n) for j in range(nl))
+        return {k: P.check(f) for k, f in out.items()}
 
 
 def derive_sixbar() -> SixBar:
@@ -266,11 +410,9 @@ def derive_sixbar() -> SixBar:
     there; 5. the link basis."""
     Ax, Ay, Sx, Sy, Dx, Dy, Px, Py, Qx, Qy, r, p, q = _SH
     A, S, D = sp.Matrix([Ax, Ay]), sp.Matrix([Sx, Sy]), sp.Matrix([Dx, Dy])
-    P0, Q0 = sp.Matrix([Px, Py]), sp.Matrix([Qx, Qy])
+    Q0 = sp.Matrix([Qx, Qy])
     F = S + r * sp.Matrix([sp.cos(tF), sp.sin(tF)])
-    u1 = F - (A + _rot(P0 - A, dL))
-    u2 = D + _rot(Q0 - D, dR) - F
-    g1, g2 = sp.expand(u1.dot(u1) - p**2), sp.expand(u2.dot(u2) - q**2)
+    g1, g2 = (sp.expand(e) for e in _sixbar_loops())
     g1_tF, g2_tF, g2_dR = sp.diff(g1, tF), sp.diff(g2, tF), sp.diff(g2, dR)
     ideal = _ideal(A, D)
     dtF = tuple(-sp.diff(g1, v) / g1_tF for v in _SH)
@@ -291,18 +433,18 @@ def derive_sixbar() -> SixBar:
 
 @cache
 def trapezoid() -> Trapezoid:
-    """The validated trapezoid derivation (proven once per process)."""
-    d = derive_trapezoid()
-    d.validate()
-    return d
+    """The validated trapezoid derivation: shipped (``tolerance-trapezoid``)
+    or from the disk cache when warm and spot-checked, else derived and
+    proven (:func:`kinsym.derived.load`)."""
+    return load(Trapezoid, "tolerance-trapezoid", derive_trapezoid,
+                (sys.modules[__name__],))
 
 
 @cache
 def sixbar() -> SixBar:
-    """The validated six-bar derivation (proven once per process)."""
-    d = derive_sixbar()
-    d.validate()
-    return d
+    """The validated six-bar derivation (``tolerance-sixbar``, as
+    :func:`trapezoid`)."""
+    return load(SixBar, "tolerance-sixbar", derive_sixbar, (sys.modules[__name__],))
 
 
 def symbols_of(basis: tuple[str, ...]) -> tuple[sp.Symbol, ...]:

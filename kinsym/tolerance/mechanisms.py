@@ -20,9 +20,13 @@ from kinsym.derived import kernel
 from kinsym.errors import InputError, check_interval, check_positive
 from kinsym.linkage import dyad_angle
 from kinsym.tolerance import derive as D
+from kinsym.tolerance import derive_rack as DR
 
 __all__ = ["Mechanism", "trapezoid_from_point", "trapezoid_hardpoints",
-           "sixbar_mechanism", "CHUNK"]
+           "sixbar_mechanism", "rack_mechanism", "KINDS", "CHUNK"]
+
+#: the linkages a :class:`Mechanism` can be
+KINDS = ("trapezoid", "sixbar", "rack")
 
 CHUNK = 4096  # samples per block of the batch (bounds memory at ~10 MB/array)
 
@@ -52,6 +56,16 @@ def _sixbar_kernels():
             "jac": kernel(links, list(d.hp_jacobian))}
 
 
+@cache
+def _rack_kernels():
+    d = DR.rack()
+    hp = DR.symbols()
+    args = (D.dR, DR.s_rack, D.dL, D.wheelbase, *hp)
+    return {"ideal": kernel((D.dL, D.wheelbase, *hp), d.ideal),
+            "e_hp": kernel(args, list(d.e_hp)),
+            "toe_hp": kernel(args[:-2], list(d.toe_hp))}
+
+
 def _rotate(vx, vy, c, s):
     return c * vx - s * vy, s * vx + c * vy
 
@@ -68,9 +82,11 @@ class Mechanism:
     """A built steering linkage: its dimensions (hardpoint basis, m) and how
     it moves.
 
-    ``kind`` "trapezoid" or "sixbar"; ``nominal`` the hardpoint basis
-    (:data:`~kinsym.tolerance.derive.TRAPEZOID_HARDPOINTS` or ``SIXBAR_...``),
-    ``links`` the link basis (lengths m, angles rad); ``wheelbase`` (m) sets
+    ``kind`` "trapezoid", "sixbar" or "rack"; ``nominal`` the hardpoint
+    basis (:data:`~kinsym.tolerance.derive.TRAPEZOID_HARDPOINTS`,
+    ``SIXBAR_...`` or :data:`~kinsym.tolerance.derive_rack.RACK_HARDPOINTS`),
+    ``links`` the link basis (lengths m, angles rad; the rack's is its
+    hardpoint basis); ``wheelbase`` (m) sets
     the wanted outer angle; ``range_deg`` the left wheel's angles (deg,
     positive left) over which the error counts.
     """
@@ -82,22 +98,33 @@ class Mechanism:
     range_deg: tuple[float, float]
     label: str = ""
 
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise InputError(f"kind={self.kind!r} is not allowed; allowed: {KINDS}")
+        if len(self.nominal) != len(self.names):
+            raise InputError(f"nominal has {len(self.nominal)} dimensions; "
+                             f"allowed: {len(self.names)} ({self.kind})")
+
     @property
     def names(self) -> tuple[str, ...]:
-        return (D.TRAPEZOID_HARDPOINTS if self.kind == "trapezoid"
-                else D.SIXBAR_HARDPOINTS)
+        return {"trapezoid": D.TRAPEZOID_HARDPOINTS, "sixbar": D.SIXBAR_HARDPOINTS,
+                "rack": DR.RACK_HARDPOINTS}[self.kind]
 
     @property
     def link_names(self) -> tuple[str, ...]:
-        return D.TRAPEZOID_LINKS if self.kind == "trapezoid" else D.SIXBAR_LINKS
+        return {"trapezoid": D.TRAPEZOID_LINKS, "sixbar": D.SIXBAR_LINKS,
+                "rack": DR.RACK_HARDPOINTS}[self.kind]
 
     @property
     def adjustable(self) -> str:
-        """The tie rod re-chosen when toe is set at assembly."""
-        return "tie_rod" if self.kind == "trapezoid" else "QF (q)"
+        """The tie rod re-chosen when toe is set at assembly (the rack's
+        right one for its adjustment; toe set re-chooses both)."""
+        return {"trapezoid": "tie_rod", "sixbar": "QF (q)",
+                "rack": "tie_rod_R"}[self.kind]
 
     def _k(self):
-        return _trapezoid_kernels() if self.kind == "trapezoid" else _sixbar_kernels()
+        return {"trapezoid": _trapezoid_kernels, "sixbar": _sixbar_kernels,
+                "rack": _rack_kernels}[self.kind]()
 
     def grid(self, n: int = 201) -> np.ndarray:
         """n left-wheel angles (rad) uniform over the range, ends included."""
@@ -106,12 +133,16 @@ class Mechanism:
     def hardpoints_of_links(self, links: np.ndarray) -> np.ndarray:
         """(N, P) hardpoint basis of (N, Q) link-basis rows."""
         links = np.atleast_2d(np.asarray(links, dtype=float))
+        if self.kind == "rack":
+            return links.copy()
         out = self._k()["hp_of_links"](*links.T)
         return np.stack([np.broadcast_to(np.asarray(v, float), links.shape[:1])
                          for v in out], axis=1)
 
     def link_jacobian(self) -> np.ndarray:
         """(P, Q) d hardpoint / d link at the nominal link basis."""
+        if self.kind == "rack":
+            return np.eye(len(self.names))
         jac = np.array(self._k()["jac"](*self.links), dtype=float)
         return jac.reshape(len(self.names), len(self.link_names))
 
@@ -128,6 +159,9 @@ class Mechanism:
         assemble somewhere on the range (its angles there are those of the
         nearest dead centre, never NaN).
         """
+        if self.kind == "rack":
+            dr, ok, p, _ = self._solve_rack(params, delta_l, toe_set)
+            return dr, ok, p
         p = np.array(np.atleast_2d(params), dtype=float)
         g = np.asarray(delta_l, dtype=float)[None, :]
         c, s = np.cos(g), np.sin(g)
@@ -165,8 +199,37 @@ class Mechanism:
         th, okr = dyad_angle(Dx, Dy, Fx, Fy, n, q, eQ)
         return wrap(th - t0), np.all(okl & okr, axis=1), p
 
+    def _solve_rack(self, params, delta_l, toe_set: bool):
+        """:meth:`solve` of the rack, with the rack travel s (N, G) (m): the
+        left loop is a quadratic in s, on the root whose sign of A_L.x -
+        R_L.x is the nominal one (the tie rod's side); the right wheel from
+        the dyad K_R A_R R_R(s) on its straight-ahead branch."""
+        p = np.array(np.atleast_2d(params), dtype=float)
+        g = np.asarray(delta_l, dtype=float)[None, :]
+        c, s = np.cos(g), np.sin(g)
+        (KLx, KLy, KRx, KRy, ALx, ALy, ARx, ARy,
+         RLx, RLy, RRx, RRy) = (p[:, i, None] for i in range(12))
+        if toe_set:
+            p[:, 12] = np.hypot(ALx - RLx, ALy - RLy)[:, 0]
+            p[:, 13] = np.hypot(ARx - RRx, ARy - RRy)[:, 0]
+        LL, LR = p[:, 12, None], p[:, 13, None]
+        vx, vy = _rotate(ALx - KLx, ALy - KLy, c, s)
+        X, Y = KLx + vx, KLy + vy
+        disc = LL * LL - (Y - RLy) ** 2
+        okl = disc >= 0
+        side = math.copysign(1.0, self.nominal[4] - self.nominal[8])
+        tr = X - RLx - side * np.sqrt(np.maximum(disc, 0.0))
+        aR = np.hypot(ARx - KRx, ARy - KRy)
+        t0 = np.arctan2(ARy - KRy, ARx - KRx)
+        eps = _branch(tuple(dyad_angle(KRx, KRy, RRx, RRy, aR, LR, e)[0]
+                            for e in (1, -1)), self._nominal_angle("R"))
+        th, okr = dyad_angle(KRx, KRy, RRx + tr, RRy + 0 * tr, aR, LR, eps)
+        return wrap(th - t0), np.all(okl & okr, axis=1), p, tr
+
     def _nominal_angle(self, which: str) -> float:
         v = self.nominal
+        if self.kind == "rack":
+            return math.atan2(v[7] - v[3], v[6] - v[2])  # right arm
         if self.kind == "trapezoid":
             return math.atan2(v[7] - v[3], v[6] - v[2])  # right arm
         if which == "R":
@@ -202,7 +265,13 @@ class Mechanism:
         dr, _, p = self.solve(nom[None, :], g, toe_set)
         p, dr = p[0], dr[0]
         k = self._k()
-        if self.kind == "trapezoid":
+        if self.kind == "rack":
+            tr = self._solve_rack(nom[None, :], g, toe_set)[3][0]
+            args = (dr, tr, g, self.wheelbase, *(p[:12] if toe_set else p))
+            rows = k["toe_hp" if toe_set else "e_hp"](*args)
+            J = np.stack([np.broadcast_to(np.asarray(v, float), g.shape)
+                          for v in rows], axis=1)
+        elif self.kind == "trapezoid":
             if toe_set:
                 rows = k["toe_hp"](dr, g, self.wheelbase, *p[:8])
             else:
@@ -304,3 +373,38 @@ def sixbar_mechanism(sb, wheelbase: float, phi1_deg: tuple[float, float],
     links = (sb.d, sb.s, sb.m, sb.n, sb.r, sb.p, sb.q, bL, bR)
     lo, hi = phi1_deg
     return Mechanism("sixbar", v, links, wheelbase, (-hi, -lo), label)
+
+
+def _outer_ackermann(inner: float, track: float, wheelbase: float) -> float:
+    """The outer wheel's angle (rad) of 100 % Ackermann for ``inner`` (rad):
+    cot d_o - cot d_i = t / wheelbase (eq. 3a with the kingpins on the axle)."""
+    return math.atan2(math.sin(inner) * wheelbase,
+                      wheelbase * math.cos(inner) + track * math.sin(inner))
+
+
+def rack_mechanism(rp, x=None, label: str = "") -> Mechanism:
+    """The rack and pinion of a :class:`kinsym.rack.RackAndPinion` result
+    ``rp`` as built: its six hardpoints (``rp.hardpoints_m``, or those of the
+    design ``x`` = (a_x, a_y, p, h) in units of the track, e.g. one of
+    ``rp.local_optima``, by :func:`kinsym.rack.hardpoints`) and both tie rods
+    |A - R| straight ahead, for the wanted angles of ``rp.wheelbase_m`` over
+    inner angles 0..``rp.max_inner_deg`` in both turns: the left wheel from
+    the right turn's outer angle (Ackermann's at full inner lock) to the left
+    turn's full lock. The error counted is the right wheel's against eq. 3a
+    for the left wheel's angle, in both turns (the study's one convention)."""
+    from kinsym.rack import hardpoints
+
+    track, wb = float(rp.track_m), float(rp.wheelbase_m)
+    check_positive("track_m", track)
+    check_positive("wheelbase_m", wb)
+    mx = check_interval("max_inner_deg", float(rp.max_inner_deg), 0.0, 80.0)
+    hp = rp.hardpoints_m if x is None else hardpoints(tuple(x), track)
+    v = tuple(float(c) for k in ("K_L", "K_R", "A_L", "A_R", "R_L", "R_R")
+              for c in hp[k])
+    if not all(math.isfinite(c) for c in v):
+        raise InputError(f"hardpoints={hp!r} are not finite; allowed: finite m")
+    ties = (math.hypot(v[4] - v[8], v[5] - v[9]),
+            math.hypot(v[6] - v[10], v[7] - v[11]))
+    nominal = (*v, *ties)
+    lo = -math.degrees(_outer_ackermann(math.radians(mx), track, wb))
+    return Mechanism("rack", nominal, nominal, wb, (lo, mx), label)

@@ -24,7 +24,8 @@ from kinsym.tolerance.mechanisms import CHUNK, Mechanism
 from kinsym.tolerance.models import ToleranceSpec, iso2768, parse_class
 
 __all__ = ["ToleranceStudy", "monte_carlo", "spec_for", "adjustment",
-           "robust_choice", "loosest_class", "sensitivity_table", "N_GRID",
+           "robust_choice", "loosest_class", "sensitivity_table",
+           "sensitivity_markdown", "N_GRID",
            "MAX_SAMPLES"]
 
 N_GRID = 101  # left-wheel angles of the Monte Carlo, uniform, ends included
@@ -40,13 +41,17 @@ def spec_for(mech: Mechanism, tolerance: str, *, basis: str = "hardpoints",
 
     from kinsym.tolerance.models import read_tolerances
 
+    if basis not in ("hardpoints", "links"):
+        raise InputError(f"basis={basis!r} is not allowed; allowed: "
+                         "'hardpoints' or 'links'")
     names = mech.names if basis == "hardpoints" else mech.link_names
     nominal = mech.nominal if basis == "hardpoints" else mech.links
     text = str(tolerance)
     if text.lower().replace(" ", "").startswith("iso2768") or not Path(text).exists():
         cls = parse_class(text)
         legs = None
-        if basis == "links":  # an arm's angle: its shorter leg is the arm
+        # an arm's angle: its shorter leg is the arm (the rack has no angle)
+        if basis == "links" and mech.kind != "rack":
             legs = {n: min(nominal[names.index(a)], nominal[0])
                     for n, a in zip(names[-2:] if mech.kind == "sixbar" else
                                     names[3:5], _arms(mech), strict=True)}
@@ -241,6 +246,26 @@ def sensitivity_table(study: ToleranceStudy) -> list[dict]:
                      "contribution_deg": abs(math.degrees(J[i, k] * study.spec.tol[k])),
                      "variance_share_percent": 100.0 * float(var[k]) / tot})
     return sorted(rows, key=lambda r: -r["variance_share_percent"])
+
+
+def sensitivity_markdown(study: ToleranceStudy, rows: int = 10) -> list[str]:
+    """Lines of a Markdown table of the first ``rows`` dimensions of
+    :func:`sensitivity_table` (its ranking), for the design Markdown and the
+    report: dimension, partial at the widest angle, the largest |partial|
+    over the range, +-T, |J T| and the share of the first-order variance."""
+    from kinsym.errors import check_int
+    from kinsym.fmt import fixed
+    from kinsym.markdown_table import table
+
+    rows = check_int("rows", rows, 1, 1000)
+    body = [(r["dimension"], f"{fixed(r['partial'], 4)} {r['unit']}",
+             fixed(r["max_abs_partial"], 4), fixed(r["tolerance"], 3)
+             + (" deg" if r["unit"] == "deg/deg" else " mm"),
+             fixed(r["contribution_deg"], 4), fixed(r["variance_share_percent"], 1))
+            for r in sensitivity_table(study)[:rows]]
+    return table(("dimension", f"partial at {fixed(study.grid_deg[study.widest], 1)}"
+                  " deg", "max abs partial", "tolerance +-", "abs(J T) deg",
+                  "variance share %"), body, "lrrrrr")
 
 
 def adjustment(mech: Mechanism, pitch_mm: float = 1.5, starts: int = 1
