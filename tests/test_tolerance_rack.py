@@ -25,6 +25,7 @@ from kinsym.tolerance import (
     adjustment,
     monte_carlo,
     rack_mechanism,
+    rack_tolerance,
     robust_choice,
     sensitivity_markdown,
     sensitivity_table,
@@ -245,6 +246,20 @@ def test_sensitivity_table_and_markdown():
     assert all("nan" not in line.lower() for line in md)
     with pytest.raises(InputError, match="rows"):
         sensitivity_markdown(st, rows=0)
+    with pytest.raises(InputError, match="study"):
+        sensitivity_markdown([], rows=3)
+
+
+def test_rack_tolerance_block_and_its_markdown():
+    import json
+
+    block = rack_tolerance(_result(), "ISO2768-m", toe_set=True, samples=300)
+    t = block["tolerance"]
+    assert t["mode"] == "toe set at assembly" and t["samples"] == 300
+    assert set(t["max_error_deg"]) == {"p50", "p95", "p99", "max"}
+    assert "NaN" not in json.dumps(t) and "Infinity" not in json.dumps(t)
+    md = sensitivity_markdown(t, rows=3)
+    assert len(md) == 5 and t["sensitivities"][0]["dimension"] in md[2]
 
 
 def test_robust_choice_across_designs():
@@ -276,3 +291,30 @@ def test_bad_mechanisms_are_refused():
     r.hardpoints_m = {**r.hardpoints_m, "A_L": [float("nan"), 0.1]}
     with pytest.raises(InputError, match="hardpoints"):
         rack_mechanism(r)
+
+
+@pytest.mark.parametrize("name,loader,deriver", [
+    ("tolerance-trapezoid", "trapezoid", "derive_trapezoid"),
+    ("tolerance-sixbar", "sixbar", "derive_sixbar"),
+    ("tolerance-rack", "rack", "derive_rack")])
+def test_warm_use_loads_the_shipped_derivation(name, loader, deriver, monkeypatch):
+    """The shipped file is used as it is (spot-checked): no derivation runs,
+    and what it holds is the fresh derivation's."""
+    from kinsym import cache
+    from kinsym.tolerance import derive as D
+
+    mod = DR if name == "tolerance-rack" else D
+    assert (cache.SHIPPED_DIR / f"{name}.json").is_file()
+    fresh = getattr(mod, deriver)()
+
+    def refuse():
+        raise AssertionError("derived although shipped")
+
+    monkeypatch.delenv("KINSYM_NO_CACHE", raising=False)
+    monkeypatch.setattr(mod, deriver, refuse)
+    load = getattr(mod, loader)
+    load.cache_clear()
+    try:
+        assert load().exprs() == fresh.exprs()
+    finally:
+        load.cache_clear()

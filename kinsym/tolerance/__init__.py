@@ -12,7 +12,7 @@ lock band, robust choice) -> :func:`design_tolerance` (the design tool's
 block).
 """
 
-from kinsym.tolerance.design import design_hardpoints, design_tolerance
+from kinsym.tolerance.design import design_hardpoints, design_tolerance, rack_tolerance
 from kinsym.tolerance.mechanisms import (
     KINDS,
     Mechanism,
@@ -43,6 +43,7 @@ from kinsym.tolerance.study import (
 __all__ = ["CLASSES", "ISO2768_ANGULAR_DEG", "ISO2768_LINEAR_MM", "KINDS",
            "Mechanism", "ToleranceSpec", "ToleranceStudy", "adjustment",
            "design_hardpoints", "design_tolerance", "iso2768", "loosest_class",
-           "monte_carlo", "rack_mechanism", "read_tolerances", "robust_choice",
-           "sensitivity_markdown", "sensitivity_table", "sixbar_mechanism",
-           "spec_for", "trapezoid_from_point", "trapezoid_hardpoints"]
+           "monte_carlo", "rack_mechanism", "rack_tolerance", "read_tolerances",
+           "robust_choice", "sensitivity_markdown", "sensitivity_table",
+           "sixbar_mechanism", "spec_for", "trapezoid_from_point",
+           "trapezoid_hardpoints"]

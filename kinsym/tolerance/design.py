@@ -2,10 +2,32 @@
 
 from __future__ import annotations
 
-from kinsym.tolerance.mechanisms import sixbar_mechanism, trapezoid_hardpoints
+from kinsym.tolerance.mechanisms import (
+    rack_mechanism,
+    sixbar_mechanism,
+    trapezoid_hardpoints,
+)
 from kinsym.tolerance.study import MAX_SAMPLES, monte_carlo, spec_for
 
-__all__ = ["design_tolerance", "design_hardpoints", "cli_block", "MAX_SAMPLES"]
+__all__ = ["design_tolerance", "design_hardpoints", "cli_block", "MAX_SAMPLES",
+           "rack_tolerance"]
+
+
+def rack_tolerance(rp, tolerance: str, *, toe_set: bool = False,
+                   samples: int = 20_000, seed: int = 0) -> dict:
+    """``{"tolerance": {...}}`` for a :class:`kinsym.rack.RackAndPinion`: the
+    Monte Carlo of the rack as built (:func:`rack_mechanism`: six hardpoints
+    and both tie rods) under ``tolerance`` (an ISO 2768 class or a CSV/JSON
+    file of +- mm on :data:`~kinsym.tolerance.derive_rack.RACK_HARDPOINTS`),
+    as made or with both tie rods set at assembly (``toe_set``); the block of
+    :func:`design_tolerance`, its table by
+    :func:`~kinsym.tolerance.sensitivity_markdown`."""
+    mech = rack_mechanism(rp, label="rack and pinion (built)")
+    study = monte_carlo(mech, spec_for(mech, tolerance), toe_set=toe_set,
+                        samples=samples, seed=seed)
+    block = study.to_dict()
+    block["mechanism"] = "rack and pinion (built)"
+    return {"tolerance": block}
 
 
 def design_tolerance(design, tolerance: str, *, toe_set: bool = False,

@@ -248,24 +248,32 @@ def sensitivity_table(study: ToleranceStudy) -> list[dict]:
     return sorted(rows, key=lambda r: -r["variance_share_percent"])
 
 
-def sensitivity_markdown(study: ToleranceStudy, rows: int = 10) -> list[str]:
+def sensitivity_markdown(study: ToleranceStudy | dict, rows: int = 10) -> list[str]:
     """Lines of a Markdown table of the first ``rows`` dimensions of
     :func:`sensitivity_table` (its ranking), for the design Markdown and the
     report: dimension, partial at the widest angle, the largest |partial|
-    over the range, +-T, |J T| and the share of the first-order variance."""
+    over the range, +-T, |J T| and the share of the first-order variance.
+    ``study`` a :class:`ToleranceStudy`, or the design tool's ``tolerance``
+    block (:meth:`ToleranceStudy.to_dict`, its ``sensitivities`` rows)."""
     from kinsym.errors import check_int
     from kinsym.fmt import fixed
     from kinsym.markdown_table import table
 
     rows = check_int("rows", rows, 1, 1000)
+    if isinstance(study, ToleranceStudy):
+        ranked, at = sensitivity_table(study), float(study.grid_deg[study.widest])
+    elif isinstance(study, dict) and "sensitivities" in study:
+        ranked, at = study["sensitivities"], float(study["sd_at_left_wheel_deg"])
+    else:
+        raise InputError(f"study={type(study).__name__} is not allowed; allowed: "
+                         "a ToleranceStudy or its to_dict() block")
     body = [(r["dimension"], f"{fixed(r['partial'], 4)} {r['unit']}",
              fixed(r["max_abs_partial"], 4), fixed(r["tolerance"], 3)
              + (" deg" if r["unit"] == "deg/deg" else " mm"),
              fixed(r["contribution_deg"], 4), fixed(r["variance_share_percent"], 1))
-            for r in sensitivity_table(study)[:rows]]
-    return table(("dimension", f"partial at {fixed(study.grid_deg[study.widest], 1)}"
-                  " deg", "max abs partial", "tolerance +-", "abs(J T) deg",
-                  "variance share %"), body, "lrrrrr")
+            for r in ranked[:rows]]
+    return table(("dimension", f"partial at {fixed(at, 1)} deg", "max abs partial",
+                  "tolerance +-", "abs(J T) deg", "variance share %"), body, "lrrrrr")
 
 
 def adjustment(mech: Mechanism, pitch_mm: float = 1.5, starts: int = 1
