@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import functools
 import random
+import re
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -103,10 +104,11 @@ def _mp_context():
     return ctx
 
 
-@functools.lru_cache(maxsize=8)
+@functools.lru_cache(maxsize=256)
 def _mp_kernel(symbols: tuple, exprs: tuple) -> Callable:
-    """One lambdified function of ``exprs`` in :func:`_mp_context` (kept:
-    a second check of the same derivation costs no lambdify)."""
+    """One lambdified function of ``exprs`` (one field's, or its partials) in
+    :func:`_mp_context`, kept: a check of a changed field rebuilds only
+    that field's function."""
     from sympy.printing.pycode import MpmathPrinter
 
     return kernel(symbols, list(exprs), modules=[{"mpmath": _mp_context()}],
@@ -123,8 +125,12 @@ class _AtPoints:
 
     def __init__(self, exprs: dict[str, sp.Expr], symbols):
         self.symbols = tuple(sorted(set(symbols), key=str))
-        # one function of everything (cse shares the fields' subexpressions)
-        self.groups = ((tuple(exprs), tuple(sp.sympify(e) for e in exprs.values())),)
+        groups: dict[str, list] = {}
+        for name, e in exprs.items():  # "e3" -> "e": one field, one function
+            groups.setdefault(re.match(r"[^0-9]*", name).group(), []).append(
+                (name, sp.sympify(e)))
+        self.groups = tuple((tuple(n for n, _ in g), tuple(e for _, e in g))
+                            for g in groups.values())
         self._ctx = _mp_context()
         self._points: dict[int, tuple] = {}
         self._memo: dict[tuple, dict] = {}
