@@ -318,3 +318,18 @@ def test_warm_use_loads_the_shipped_derivation(name, loader, deriver, monkeypatc
         assert load().exprs() == fresh.exprs()
     finally:
         load.cache_clear()
+
+
+def test_huge_tolerances_drop_racks_that_do_not_assemble_never_nan():
+    from kinsym.tolerance.models import ToleranceSpec
+
+    m = rack()
+    big = ToleranceSpec(m.names, (0.08,) * len(m.names))
+    st = monte_carlo(m, big, samples=300, seed=1)
+    assert st.failed > 0 and st.max_error.size == 300 - st.failed
+    assert np.all(np.isfinite(st.max_error))
+    # a left tie rod too short to reach the rack is reported, not NaN
+    short = np.array(m.nominal)
+    short[12] = 0.5 * abs(short[5] - short[9])
+    dr, ok, _ = m.solve(short[None], m.grid(5))
+    assert not ok[0] and np.all(np.isfinite(dr))
