@@ -115,6 +115,9 @@ def _mp_kernel(symbols: tuple, exprs: tuple) -> Callable:
                   printer=MpmathPrinter)
 
 
+_CHECKED: set[str] = set()  # derivations checked once in this process
+
+
 class _AtPoints:
     """Named expressions evaluated at random points, at 50 digits in a
     private mpmath context (one lambdified function, built on first use):
@@ -123,7 +126,7 @@ class _AtPoints:
     here a residual is arithmetic on values (fields and their partials) at
     the point, and every residual of one check shares its two points."""
 
-    def __init__(self, exprs: dict[str, sp.Expr], symbols):
+    def __init__(self, exprs: dict[str, sp.Expr], symbols, owner: str = ""):
         self.symbols = tuple(sorted(set(symbols), key=str))
         groups: dict[str, list] = {}
         for name, e in exprs.items():  # "e3" -> "e": one field, one function
@@ -131,6 +134,12 @@ class _AtPoints:
                 (name, sp.sympify(e)))
         self.groups = tuple((tuple(n for n, _ in g), tuple(e for _, e in g))
                             for g in groups.values())
+        if owner not in _CHECKED:
+            # a process's first check of a derivation (the one a load gets):
+            # one function of everything is built faster than one per field
+            _CHECKED.add(owner)
+            self.groups = ((tuple(n for ns, _ in self.groups for n in ns),
+                            tuple(e for _, es in self.groups for e in es)),)
         self._ctx = _mp_context()
         self._points: dict[int, tuple] = {}
         self._memo: dict[tuple, dict] = {}
@@ -266,7 +275,7 @@ class Trapezoid(Derivation):
             for j, v in enumerate(_TL):
                 aux[f"J{i},{j}"] = self.hp_jacobian[i * q + j]
                 aux[f"dJ{i},{j}"] = sp.diff(self.hp_of_links[i], v)
-        P = _AtPoints(aux, self.SYMBOLS)
+        P = _AtPoints(aux, self.SYMBOLS, type(self).__name__)
 
         def toe(at, extra=None):  # the point with the toe-set tie rod
             return P.values({**at, L: P.values(at)["Lt"], **(extra or {})})
@@ -372,7 +381,7 @@ class SixBar(Derivation):
             for j, u in enumerate(_SL):
                 aux[f"J{i},{j}"] = self.hp_jacobian[i * nl + j]
                 aux[f"dJ{i},{j}"] = sp.diff(self.hp_of_links[i], u)
-        P = _AtPoints(aux, self.SYMBOLS)
+        P = _AtPoints(aux, self.SYMBOLS, type(self).__name__)
         out = {"g1, g2 are the loops from the vectors": lambda v, at: (
                    (w := v())["g1"] - w["l1"]) ** 2 + (w["g2"] - w["l2"]) ** 2,
                "g1_tF": lambda v, at: (w := v())["g1_tF"] - w["dg1/dtF"],

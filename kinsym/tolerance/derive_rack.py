@@ -122,7 +122,7 @@ class Rack(Derivation):
                     f"toe{i}": self.toe_hp[i], f"g1{i}": sp.diff(l1, v),
                     f"g2{i}": sp.diff(l2, v), f"i{i}": sp.diff(self.ideal, v),
                     f"tl{i}": sp.diff(tl, v), f"tr{i}": sp.diff(tr, v)}
-        P = _AtPoints(aux, self.SYMBOLS)
+        P = _AtPoints(aux, self.SYMBOLS, type(self).__name__)
 
         def toe(at, extra=None):  # the point with both toe-set tie rods
             w = P.values(at)
