@@ -25,9 +25,10 @@ $(STAMP): pyproject.toml constraints.txt setup.py
 	$(PY) -m pip install --quiet -c constraints.txt -e ".[test,notebooks,dev,dask]"
 	touch $(STAMP) $(EXT)
 
-$(EXT): $(STAMP) kinsym/fourbar/_cstructural.c
-	test -n "$$(find kinsym/fourbar -name '_cstructural*.so' -newer \
-	    kinsym/fourbar/_cstructural.c)" || $(PY) -m pip install --quiet --no-deps -e .
+$(EXT): $(STAMP) $(wildcard kinsym/fourbar/_c*.c)
+	for c in $(filter %.c,$^); do m=$$(basename $$c .c); \
+	    test -n "$$(find kinsym/fourbar -name "$$m*.so" -newer $$c)" || \
+	    { $(PY) -m pip install --quiet --no-deps -e . || exit 1; break; }; done
 	touch $(EXT)
 
 test: $(STAMP) $(EXT)
@@ -66,8 +67,13 @@ reproduce: $(STAMP) $(EXT)
 lab: $(STAMP)
 	JUPYTER_PREFER_ENV_PATH=1 $(VENV)/bin/jupyter lab notebooks $$([ "$$(id -u)" = 0 ] && echo --allow-root)
 
+# the engine's goals, then each capability beyond the paper against its own
+# (build/BENCHMARKS*.md)
 bench: $(STAMP) $(EXT)
 	$(PY) benchmarks/run.py
+	$(PY) benchmarks/minimax.py
+	$(PY) benchmarks/rack.py
+	$(PY) benchmarks/tolerance.py
 
 lint: $(STAMP)
 	$(PY) -m ruff check kinsym tests scripts benchmarks
