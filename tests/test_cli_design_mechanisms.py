@@ -185,6 +185,20 @@ def test_trapezoid_tolerance_block_and_sensitivity_table(trap_run):
     assert "share (%)" in head
 
 
+def test_rack_tolerance_block_and_sensitivity_table(cli, tmp_path):
+    rc, text, err = cli("--mechanism", "rack-and-pinion", "--json", "--out",
+                        str(tmp_path / "out"), "--tolerance", "ISO2768-m",
+                        "--toe-set", "--tolerance-samples", "300")
+    assert rc == 0, err
+    t = json.loads(text)["tolerance"]
+    assert t["class"] == "ISO2768-m" and t["samples"] == 300
+    assert t["mode"] != "as made" and "rack" in t["mechanism"]
+    q = t["max_error_deg"]
+    assert 0 <= q["p50"] <= q["p95"] <= q["p99"] <= q["max"]
+    md = (tmp_path / "out" / "design.md").read_text()
+    assert "## Tolerances" in md and "share (%)" in md.split("## Tolerances", 1)[1]
+
+
 @pytest.fixture(scope="module")
 def all_run(cli, tmp_path_factory):
     """--compare with the certificate, a tolerance study and every file."""
@@ -222,10 +236,11 @@ def test_compare_files_and_blocks(all_run):
     assert on_disk["comparison"] == d["comparison"]
     md = (out / "design.md").read_text()
     assert "## The mechanisms side by side" in md and "## Certified minimax" in md
-    # the six-bar's and the trapezoid's tolerance studies, each ranked
-    assert md.count("## Tolerances") == 2 and "| AP (m) |" in md
+    # the six-bar's, the trapezoid's and the rack's tolerance studies, ranked
+    assert md.count("## Tolerances") == 3 and "| AP (m) |" in md
     assert d["tolerance"]["mechanism"] == "focal six-bar (built)"
     assert d["trapezoid_tolerance"]["mechanism"] == "trapezoid (built)"
+    assert d["rack_and_pinion_tolerance"]["mechanism"] == "rack-and-pinion (built)"
     c = d["minimax_certificate"]
     ls = c["least_squares"]
     g = d["focal_sixbar"]["candidates"]
@@ -251,8 +266,10 @@ def test_compare_text(cli):
      "--arm-length=nan"),
     (["--mechanism", "rack-and-pinion", "--rack-joint", "0.2", "0.5"],
      "0 < LO <= HI < 0.5"),
-    (["--mechanism", "rack-and-pinion", "--tolerance", "ISO2768-m"],
+    (["--mechanism", "rack-and-pinion", "--certify-minimax"],
      "--mechanism rack-and-pinion is not supported"),
+    (["--mechanism", "rack-and-pinion", "--tolerance", "ISO2768-x"],
+     "--tolerance"),
     (["--mechanism", "trapezoid", "--target", "ackermann:80"], "ackermann:100"),
     (["--mechanism", "trapezoid", "--compare"], "--compare"),
     (["--mechanism", "trapezoid", "--minimax-log", "x.json"], "--minimax-log"),

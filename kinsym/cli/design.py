@@ -266,13 +266,6 @@ def _hardpoint_tolerance(args, hd):
     return block, sensitivity_table(study)
 
 
-def _rack_tolerance() -> bool:
-    """kinsym.tolerance models the rack and pinion."""
-    import kinsym.tolerance as tol
-
-    return hasattr(tol, "rack_mechanism")
-
-
 def _least_squares(args, cert, d=None) -> dict | None:
     """The Sec. 2 least-squares optimum (global minimum of z) and its max
     structural error over the certificate's range."""
@@ -319,12 +312,6 @@ def _run_mechanisms(args, mech: str) -> dict | str:
     from kinsym.tolerance.design import cli_block
 
     cli_block(args)  # the tolerance flags, checked before any work
-    if args.tolerance is not None and mech == "rack-and-pinion":
-        import kinsym.tolerance as tol
-        from kinsym.design.mechanisms import NO_RACK_TOLERANCE
-
-        if not hasattr(tol, "rack_mechanism"):
-            raise InputError(NO_RACK_TOLERANCE)
     writes = args.out is not None
     if args.dxf:
         if not writes:
@@ -402,7 +389,7 @@ def _run_mechanisms(args, mech: str) -> dict | str:
             cert_block["least_squares"] = _least_squares(args, cert, d)
         tol_six = _sixbar_tolerance(args, d) if d is not None else None
         tol_trap = _hardpoint_tolerance(args, trap) if "trapezoid" in want else None
-        tol_rack = _hardpoint_tolerance(args, rack) if _rack_tolerance() else None
+        tol_rack = _hardpoint_tolerance(args, rack)
         rows = comparison_rows(d, trap if "trapezoid" in want else None, rack)
         for name, why in failed.items():
             rows.append({"mechanism": name, "error": why})

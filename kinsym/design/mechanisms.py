@@ -41,7 +41,7 @@ __all__ = ["MECHANISMS", "TRAPEZOID_BETA_DEG", "ERROR_DEFINITION",
            "TRANSMISSION_DEFINITION", "HardpointDesign", "design_trapezoid",
            "design_rack", "parse_box", "rack_box", "joint_positions",
            "comparison_rows", "MECHANISM_NAMES", "error_curve",
-           "tolerance_study", "MU_TOL_DEG", "NO_RACK_TOLERANCE"]
+           "tolerance_study", "MU_TOL_DEG"]
 
 MECHANISMS = ("focal-sixbar", "trapezoid", "rack-and-pinion")
 MECHANISM_NAMES = {"focal-sixbar": "focal six-bar (Sec. 3)",
@@ -61,10 +61,6 @@ _WIDEN = 4  # widenings of the trapezoid's range to its travel, at most
 #: the optimisers hold the transmission limit on a grid of the travel; between
 #: its points the angle may dip below it by this much (deg) and still pass
 MU_TOL_DEG = 0.01
-NO_RACK_TOLERANCE = ("--tolerance with --mechanism rack-and-pinion is not "
-                     "supported (kinsym.tolerance does not model the rack and "
-                     "pinion); allowed: --mechanism focal-sixbar, trapezoid or "
-                     "all")
 
 
 def rack_box(arm=None, offset=None, joint=None):
@@ -436,18 +432,18 @@ def error_curve(hd: HardpointDesign, n: int = 181) -> dict[str, np.ndarray]:
 
 def tolerance_study(hd: HardpointDesign, tolerance: str, *,
                     toe_set: bool = False, samples: int = 20_000, seed: int = 0):
-    """The Monte Carlo of :mod:`kinsym.tolerance` for a trapezoid, or a rack
-    and pinion where kinsym.tolerance models it (``rack_mechanism``), as a
-    :class:`kinsym.tolerance.ToleranceStudy`. Raises InputError naming a
-    mechanism kinsym.tolerance does not model."""
-    import kinsym.tolerance as T
-    from kinsym.tolerance import monte_carlo, spec_for, trapezoid_from_point
+    """The Monte Carlo of :mod:`kinsym.tolerance` for a trapezoid or a rack
+    and pinion, as a :class:`kinsym.tolerance.ToleranceStudy`. Raises
+    InputError naming a mechanism kinsym.tolerance does not model."""
+    from kinsym.tolerance import (
+        monte_carlo,
+        rack_mechanism,
+        spec_for,
+        trapezoid_from_point,
+    )
 
     if hd.mechanism == "rack-and-pinion":
-        make = getattr(T, "rack_mechanism", None)
-        if make is None:
-            raise InputError(NO_RACK_TOLERANCE)
-        mech = make(hd.source, label="rack and pinion")
+        mech = rack_mechanism(hd.source, label="rack and pinion")
         return monte_carlo(mech, spec_for(mech, tolerance), toe_set=toe_set,
                            samples=samples, seed=seed)
     if hd.mechanism != "trapezoid":
