@@ -22,19 +22,17 @@ from kinsym.fourbar.engine import (
     xcubic,
 )
 from kinsym.fourbar.engine import structural as stage_structural
+from tests import _imports as _walk
 
 ENGINE = Path(engine.__file__).parent
 FOURBAR = ENGINE.parent
 
 
 def _imports(path: Path) -> set[str]:
+    """Every module and ``module.name`` the file imports (the one walker)."""
     out = set()
-    for node in ast.walk(ast.parse(path.read_text())):
-        if isinstance(node, ast.Import):
-            out |= {a.name for a in node.names}
-        elif isinstance(node, ast.ImportFrom) and node.module:
-            out.add(node.module)
-            out |= {f"{node.module}.{a.name}" for a in node.names}
+    for base, names in _walk.statements(path.read_text(), "kinsym.fourbar.engine"):
+        out |= {base} | {f"{base}.{n}" for n in names}
     return out
 
 

@@ -4,7 +4,6 @@ independent dense search, and the proof log's checker against altered logs."""
 
 from __future__ import annotations
 
-import ast
 import copy
 import math
 from pathlib import Path
@@ -27,6 +26,7 @@ from kinsym.minimax import (
 from kinsym.minimax import verify as V
 from kinsym.minimax.derive import MinimaxDerivation, minimax_derivation
 from kinsym.minimax.search import float_kernels
+from tests import _imports as _walk
 
 DUD = (DUDITA["rho"], DUDITA["phi1_deg"])
 FH = (FAHEY_HUSTON["rho"], FAHEY_HUSTON["phi1_deg"])
@@ -329,10 +329,8 @@ def test_checker_imports_nothing_of_the_solver():
                "kinsym.minimax.verify_rack", "kinsym.minimax.rack_bounds",
                "kinsym.rack.derivation", "kinsym.rack.derive"}
     for mod in (V, balls, rack_bounds, verify_rack):
-        tree = ast.parse(Path(mod.__file__).read_text(encoding="utf-8"))
-        mods = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
-        mods |= {a.name for n in ast.walk(tree) if isinstance(n, ast.Import)
-                 for a in n.names}
+        src = Path(mod.__file__).read_text(encoding="utf-8")
+        mods = {m for m, _ in _walk.statements(src, "kinsym.minimax")}
         kin = {m for m in mods if m and m.startswith("kinsym")}
         assert kin <= allowed, (mod.__name__, kin - allowed)
 
