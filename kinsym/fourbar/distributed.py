@@ -228,22 +228,23 @@ def _on_cluster(client, rho, lo, hi, n, bounds, progress, kwargs,
     parts: list[BatchResult | None] = [None] * len(futures)
     lost: dict[int, str] = {}
     lost_errors = _lost_errors()
-    ac, left, alone_since, checked = as_completed(futures, loop=client.loop), \
-        len(futures), None, time.monotonic()
+    ac, left = as_completed(futures, loop=client.loop), len(futures)
+    watch = _Watch(client, no_worker_s, len(futures))
     try:
         while left:
             done = ac.next_batch(block=False)
             if not done:
                 time.sleep(_TICK_S)
-            if done or time.monotonic() - checked >= _POLL_S:
-                alone_since = _watch_workers(client, bool(done), alone_since,
-                                             no_worker_s, left, len(futures))
-                checked = time.monotonic()
+                watch.idle(left)
+                continue
+            watch.progressed()
             for fut in done:
                 left -= 1
                 i = index[fut.key]
                 try:
-                    parts[i] = fut.result()
+                    # a chunk done on a worker that then died is rerun by the
+                    # scheduler, so its result can still wait for a worker
+                    parts[i] = watch.result(fut, left + 1)
                 except lost_errors as exc:
                     lost[i] = type(exc).__name__
                     continue
@@ -265,30 +266,51 @@ def _on_cluster(client, rho, lo, hi, n, bounds, progress, kwargs,
     return concat_results(parts)
 
 
-def _watch_workers(client, progressed: bool, alone_since, no_worker_s: float,
-                   pending: int, total: int):
-    """The moment since which no worker has been connected (None while one
-    is, or while chunks still come back); ClusterError past ``no_worker_s``."""
-    import time
+class _Watch:
+    """Fails the sweep once no worker has been connected for ``no_worker_s``
+    while chunks are unfinished (the scheduler would hold them forever)."""
 
-    if progressed:
-        return None
-    try:
-        workers = client.scheduler_info(n_workers=-1)["workers"]
-    except OSError:  # the scheduler is unreachable: no worker either
-        workers = {}
-    if workers:
-        return None
-    now = time.monotonic()
-    if alone_since is None:
-        return now
-    if now - alone_since > no_worker_s:
-        raise ClusterError(
-            f"no worker has been connected to the scheduler for "
-            f"{no_worker_s:g} s (no_worker_s) with {pending} of {total} chunks "
-            "unfinished; nothing is returned without them (start workers and "
-            "run again)")
-    return alone_since
+    def __init__(self, client, no_worker_s: float, total: int):
+        import time
+
+        self.client, self.no_worker_s, self.total = client, no_worker_s, total
+        self.clock = time.monotonic
+        self.alone_since: float | None = None
+        self.checked = self.clock()
+
+    def progressed(self) -> None:
+        self.alone_since = None
+
+    def idle(self, pending: int) -> None:
+        """Called while nothing comes back; asks the scheduler once per poll."""
+        now = self.clock()
+        if now - self.checked < _POLL_S:
+            return
+        self.checked = now
+        try:
+            workers = self.client.scheduler_info(n_workers=-1)["workers"]
+        except OSError:  # the scheduler is unreachable: no worker either
+            workers = {}
+        if workers:
+            self.alone_since = None
+            return
+        if self.alone_since is None:
+            self.alone_since = now
+        elif now - self.alone_since > self.no_worker_s:
+            raise ClusterError(
+                f"no worker has been connected to the scheduler for "
+                f"{self.no_worker_s:g} s (no_worker_s) with {pending} of "
+                f"{self.total} chunks unfinished; nothing is returned without "
+                "them (start workers and run again)")
+
+    def result(self, fut, pending: int):
+        """``fut.result()``, watching the workers while it waits."""
+        while True:
+            try:
+                return fut.result(timeout=_POLL_S)
+            except TimeoutError:
+                self.checked = -float("inf")  # ask now: a poll has passed
+                self.idle(pending)
 
 
 def _lost_errors() -> tuple[type[BaseException], ...]:
