@@ -9,10 +9,18 @@ position analysis on the dyad kernel of :mod:`kinsym.linkage`; derived
 sensitivity kernels) -> models (ISO 2768-1, CSV/JSON, distributions) ->
 study (Monte Carlo, first-order RSS and worst case, ranking, adjustment,
 lock band, robust choice) -> :func:`design_tolerance` (the design tool's
-block).
+block); drive (the spherical four-bar drive of Sec. 4: derived partials
+in its arcs and clockings, Monte Carlo of its maximum error).
 """
 
 from kinsym.tolerance.design import design_hardpoints, design_tolerance, rack_tolerance
+from kinsym.tolerance.drive import (
+    DRIVE_NAMES,
+    DriveStudy,
+    drive_mechanism,
+    drive_partials,
+    drive_study,
+)
 from kinsym.tolerance.mechanisms import (
     KINDS,
     Mechanism,
@@ -40,7 +48,9 @@ from kinsym.tolerance.study import (
     spec_for,
 )
 
-__all__ = ["CLASSES", "ISO2768_ANGULAR_DEG", "ISO2768_LINEAR_MM", "KINDS",
+__all__ = ["DRIVE_NAMES", "DriveStudy", "drive_mechanism", "drive_partials",
+           "drive_study",
+           "CLASSES", "ISO2768_ANGULAR_DEG", "ISO2768_LINEAR_MM", "KINDS",
            "Mechanism", "ToleranceSpec", "ToleranceStudy", "adjustment",
            "design_hardpoints", "design_tolerance", "iso2768", "loosest_class",
            "monte_carlo", "rack_mechanism", "rack_tolerance", "read_tolerances",
