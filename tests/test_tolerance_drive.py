@@ -121,3 +121,12 @@ def test_bad_input_names_the_parameter(drive, kw, name):
 def test_not_a_drive_is_refused():
     with pytest.raises(InputError, match="drive"):
         drive_study("Table 2", 0.1)
+
+
+def test_loose_tolerance_counts_the_unassembled_and_prints_no_nan(drive):
+    s = drive_study(drive, 5.0, samples=500, seed=0)
+    assert 0 < s.failed < 500 and s.max_error.size == 500 - s.failed
+    d = s.to_dict()
+    vals = [*d["max_error_deg"].values(), d["first_order_sd_deg"],
+            d["monte_carlo_sd_deg"], d["linearised_p99_deg"]]
+    assert all(math.isfinite(v) for v in vals)
