@@ -25,6 +25,7 @@ from kinsym.spherical import derivation as spherical
 from kinsym.spherical.derive_transmission import t_a, t_b
 from kinsym.tolerance import derive as tolerance
 from kinsym.tolerance import derive_rack as tolerance_rack
+from kinsym.tolerance import drive as tolerance_drive
 
 ROOTS = {"fourbar": fourbar.fourbar_derivation, "focal": focal.derivation,
          "spherical": spherical.derivation, "design-range": design.range_expressions,
@@ -34,7 +35,8 @@ ROOTS = {"fourbar": fourbar.fourbar_derivation, "focal": focal.derivation,
          "minimax": minimax.minimax_derivation,
          "tolerance-trapezoid": tolerance.trapezoid,
          "tolerance-sixbar": tolerance.sixbar,
-         "tolerance-rack": tolerance_rack.rack}
+         "tolerance-rack": tolerance_rack.rack,
+         "tolerance-drive": tolerance_drive.derive_drive}
 
 
 #: changes that the generic ones cannot stand for: the constant of

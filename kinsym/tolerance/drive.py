@@ -80,18 +80,13 @@ class DriveSensitivity(Derivation):
         io = derivation().io
         direct = io.F_alpha.subs({Th: theta0_ + sense_ * theta_,
                                   Ga: gamma0_ + gamma_})
-        return {
-            # implicit differentiation: d/dp G(gamma_gen(p), p) = 0
-            "G_gamma de/dp = G_p": tuple(
-                sp.expand(Gg * d - sp.diff(self.G, p))
-                for d, p in zip(self.de, _PARAMS, strict=True)) == (0,) * 6,
-            # G through the k's is the closure u.v - cos(alpha3) divided by
-            # sin(alpha2) sin(alpha4), derived independently in Sec. 4.3
-            "G = F_alpha": self.G - direct,
-        }
-
-    def spot_residuals(self):
-        return {"G = F_alpha": self.residuals()["G = F_alpha"]}
+        # implicit differentiation: d/dp G(gamma_gen(p), p) = 0, one per p
+        out = {f"G_gamma de/d{n} = G_{n}": Gg * d - sp.diff(self.G, p)
+               for n, d, p in zip(DRIVE_NAMES, self.de, _PARAMS, strict=True)}
+        # G through the k's is the closure u.v - cos(alpha3) divided by
+        # sin(alpha2) sin(alpha4), derived independently in Sec. 4.3
+        out["G = F_alpha"] = self.G - direct
+        return out
 
 
 @cache
