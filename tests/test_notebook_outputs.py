@@ -40,6 +40,23 @@ def test_notebook_is_on_the_kinsym_kernel_and_checkable(path):
     assert _script().problems(path) == []
 
 
+@pytest.mark.parametrize("path", ALL, ids=lambda p: p.name)
+def test_committed_outputs_hold_no_warning_of_the_machine_that_ran_them(path):
+    """A stream written by a kinsym warning (a kernel not built there, a
+    cache repaired there) or naming a path outside the repository describes
+    the machine that executed the notebook, not the code: on a clean build it
+    is missing and nbval fails."""
+    nb = json.loads(path.read_text(encoding="utf-8"))
+    for i, cell in enumerate(c for c in nb["cells"] if c["cell_type"] == "code"):
+        for out in cell.get("outputs", []):
+            if out.get("output_type") != "stream":
+                continue
+            text = "".join(out.get("text", ""))
+            assert "NoCompiledKernel" not in text, (path.name, i)
+            assert not re.search(r"/work/|/home/|/tmp/|site-packages", text), \
+                (path.name, i, text[:200])
+
+
 # nbval compares every output type but image/png; an animation's GIF bytes
 # differ between machines, so its data URI is masked by the sanitize file and
 # what it draws is compared through its manifest. Test markers are cell tags
