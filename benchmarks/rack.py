@@ -22,13 +22,12 @@ from pathlib import Path
 
 import numpy as np
 from _timing import fmt_time, machine_info
-from scipy.optimize import differential_evolution
 
 from kinsym.markdown_table import table
-from kinsym.rack import DEFAULT_BOX, ackermann, lsq, rack_and_pinion, simulate_many
+from kinsym.rack import DEFAULT_BOX, ackermann, lsq, rack_and_pinion
 from kinsym.rack.api import GRID
 from kinsym.rack.kernels import kernels
-from kinsym.rack.optimum import objective
+from kinsym.rack.optimum import de_baseline, objective
 
 ROOT = Path(__file__).resolve().parent.parent
 GOALS = {"certified_lsq_s": 1.0, "constrained_optimum_s": 10.0}
@@ -48,23 +47,10 @@ def _time(func, repeats: int) -> tuple[float, float]:
 
 def de_runs(seeds: int) -> list[float]:
     """Best penalised max error (rad) of each seed of differential evolution
-    (population 48, 150 generations) in the default box on the optimum's
-    grid, the transmission limit as a penalty."""
-    box, mu_min = DEFAULT_BOX, math.radians(MU)
+    in the default box on the optimum's grid (kinsym.rack.optimum.de_baseline)."""
     inner = math.radians(40.0) * np.arange(GRID) / (GRID - 1)
-    outer = ackermann(RATIO)(inner)
-
-    def f(V):
-        X = np.atleast_2d(V.T)
-        a = np.hypot(X[:, 0], X[:, 1])
-        pen = np.maximum(0, box.arm[0] - a) + np.maximum(0, a - box.arm[1])
-        err, mu, ok = simulate_many(X, inner, outer)
-        return np.where(ok, err + 10 * (pen + np.maximum(0.0, mu_min - mu)), 10.0)
-
-    bounds = [(-box.arm[1], box.arm[1])] * 2 + [box.p, box.offset]
-    return [float(differential_evolution(
-        f, bounds, seed=s, maxiter=150, popsize=12, tol=1e-10, polish=False,
-        vectorized=True, updating="deferred").fun) for s in range(seeds)]
+    return de_baseline(inner, ackermann(RATIO)(inner), math.radians(MU),
+                       DEFAULT_BOX, seeds)
 
 
 def main(argv: list[str] | None = None) -> int:

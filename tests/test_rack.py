@@ -13,7 +13,7 @@ import subprocess
 import numpy as np
 import pytest
 import sympy as sp
-from scipy.optimize import brentq, differential_evolution
+from scipy.optimize import brentq
 
 from kinsym.errors import InputError
 from kinsym.rack import (
@@ -28,7 +28,7 @@ from kinsym.rack import (
 from kinsym.rack import derive as dv
 from kinsym.rack.api import GRID
 from kinsym.rack.derivation import derivation
-from kinsym.rack.optimum import objective
+from kinsym.rack.optimum import de_baseline, objective
 from kinsym.rack.simulate import simulate_many
 
 RATIO = 0.46  # Dudita's kingpin track / wheelbase
@@ -283,20 +283,8 @@ def test_optimum_at_least_as_good_as_differential_evolution(result):
     mu_min = math.radians(35.0)
     inner = math.radians(MAX_INNER) * np.arange(GRID) / (GRID - 1)
     outer = ackermann(RATIO)(inner)
-    box = DEFAULT_BOX
-
-    def f(V):
-        X = np.atleast_2d(V.T)
-        a = np.hypot(X[:, 0], X[:, 1])
-        pen = np.maximum(0, box.arm[0] - a) + np.maximum(0, a - box.arm[1])
-        err, mu, ok = simulate_many(X, inner, outer)
-        return np.where(ok, err + 10 * (pen + np.maximum(0.0, mu_min - mu)), 10.0)
-
-    bounds = [(-box.arm[1], box.arm[1])] * 2 + [box.p, box.offset]
     ours = objective(result.design, inner, outer, mu_min)[0]
-    runs = [differential_evolution(f, bounds, seed=seed, maxiter=150, popsize=12,
-                                   tol=1e-10, polish=False, vectorized=True,
-                                   updating="deferred").fun for seed in range(8)]
+    runs = de_baseline(inner, outer, mu_min, DEFAULT_BOX, 8)
     assert ours <= min(runs) + 1e-12
     # every local optimum is listed with its transmission angle, feasible
     assert all(o.mu_min >= mu_min - 1e-9 for o in result.local_optima)

@@ -19,9 +19,10 @@ from scipy.optimize import minimize
 from scipy.stats import qmc
 
 from kinsym.errors import InputError
-from kinsym.rack.simulate import errors_many, simulate
+from kinsym.rack.simulate import errors_many, simulate, simulate_many
 
-__all__ = ["Box", "DEFAULT_BOX", "LocalOptimum", "family_scales", "objective",
+__all__ = ["Box", "DEFAULT_BOX", "LocalOptimum", "de_baseline", "family_scales",
+           "objective",
            "local_optima", "in_box"]
 
 
@@ -93,6 +94,27 @@ class LocalOptimum:
     max_error: float
     mu_min: float
     seed: str
+
+
+def de_baseline(inner, outer, mu_min: float, box: Box, seeds: int) -> list[float]:
+    """The best penalised maximum error (rad) of each seed 0..seeds-1 of
+    scipy's differential evolution (population 48, 150 generations) in
+    ``box`` on the grid ``inner`` -> ``outer``, the transmission limit
+    ``mu_min`` (rad) and the arm-length limits as penalties: the metaheuristic
+    the literature uses, as a baseline for the constrained optimum."""
+    from scipy.optimize import differential_evolution
+
+    def f(V):
+        X = np.atleast_2d(V.T)
+        a = np.hypot(X[:, 0], X[:, 1])
+        pen = np.maximum(0, box.arm[0] - a) + np.maximum(0, a - box.arm[1])
+        err, mu, ok = simulate_many(X, inner, outer)
+        return np.where(ok, err + 10 * (pen + np.maximum(0.0, mu_min - mu)), 10.0)
+
+    bounds = [(-box.arm[1], box.arm[1])] * 2 + [box.p, box.offset]
+    return [float(differential_evolution(
+        f, bounds, seed=s, maxiter=150, popsize=12, tol=1e-10, polish=False,
+        vectorized=True, updating="deferred").fun) for s in range(seeds)]
 
 
 def _peaks(a: np.ndarray, n: int) -> np.ndarray:
